@@ -70,6 +70,8 @@ class StreamDecoder {
                         "version " + std::to_string(major) + "." + std::to_string(minor) +
                             "; this decoder implements " + std::to_string(kVersionMajor) + "." +
                             std::to_string(kVersionMinor));
+    sequence_.version_minor = int(minor);
+    D3DMC_COVER("version:1." + std::to_string(minor));
   }
 
   // 7.3.2 unit( ). Returns the offset of the next unit.
@@ -244,6 +246,13 @@ class StreamDecoder {
     sequence_.lattice_step = read_f64(SyntaxElement::lattice_step, "");
     if (!(sequence_.lattice_step > 0)) throw SyntaxFailure{ErrorClass::out_of_range, "lattice_step is not positive"};
     sequence_.time_scale = uint32_t(read_u(SyntaxElement::time_scale));
+    if (sequence_.version_minor >= 1) {
+      sequence_.spatial_prediction_enabled = read_u(SyntaxElement::spatial_prediction_enabled_flag) != 0;
+      sequence_.temporal_prediction_enabled = read_u(SyntaxElement::temporal_prediction_enabled_flag) != 0;
+      read_u(SyntaxElement::reserved_zero_6bits);
+      D3DMC_COVER(std::string("tools:spatial_") + (sequence_.spatial_prediction_enabled ? "on" : "off"));
+      D3DMC_COVER(std::string("tools:temporal_") + (sequence_.temporal_prediction_enabled ? "on" : "off"));
+    }
     if (reader.bits_left() != 0)
       throw SyntaxFailure{ErrorClass::trailing_data, std::to_string(reader.bits_left() / 8) + " bytes after the sequence header"};
   }

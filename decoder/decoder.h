@@ -11,13 +11,16 @@
 
 namespace d3dmc::dec {
 
-// 7.3.3 sequence_header( ).
+// 7.3.1 version_minor and 7.3.3 sequence_header( ).
 struct SequenceHeader {
+  int version_minor = 0;
   uint32_t frame_count = 0;
   int position_bits = 0;
   double lattice_origin[3] = {0, 0, 0};
   double lattice_step = 1;
   uint32_t time_scale = 1;
+  bool spatial_prediction_enabled = false;   // 1.1 tools; false in 1.0 streams
+  bool temporal_prediction_enabled = false;
 };
 
 enum class HashCheck { absent, match, mismatch };

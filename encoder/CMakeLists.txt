@@ -10,6 +10,7 @@ add_library(d3dmc_encoder STATIC
   rd_planner.cpp
   p_mesh_coder.cpp
   lattice.cpp
+  coding_tools.cpp
   encoder.cpp
   report.cpp)
 target_include_directories(d3dmc_encoder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -29,6 +29,9 @@ const char* kUsage =
     "  --mode MODE            rdo (default): the RD-optimized octree with all cell modes;\n"
     "                         rdo-ti, rdo-ti-direct: RDO with trilinear only / trilinear and direct;\n"
     "                         direct: every vector coded (AFX-IC); fixed: Zhang & Owen octree\n"
+    "  --tools LIST           coding tools beyond the paper: all (default), paper (none: a\n"
+    "                         version 1.0 stream), or a list such as all,-temporal or spatial\n"
+    "                         (tools: spatial, temporal)\n"
     "  --qbits N              motion vector quantization, 5..11 bits (default: rdo modes search\n"
     "                         5..11 per mesh; direct and fixed use 8)\n"
     "  --lambda X             RDO trade-off: J = D + X R, D the summed vertex error relative to the\n"
@@ -136,6 +139,9 @@ int main(int argc, char** argv) {
         const std::string mode = value();
         if (!enc::parse_mode(mode, &config.mode))
           throw std::runtime_error("--mode is direct, fixed, rdo-ti, rdo-ti-direct or rdo, not '" + mode + "'");
+      } else if (arg == "--tools") {
+        std::string error;
+        if (!enc::parse_tools(value(), &config.tools, &error)) throw std::runtime_error("--tools: " + error);
       } else if (arg == "--qbits") config.mv_quant_bits = to_int(arg, value());
       else if (arg == "--lambda") config.lambda = to_double(arg, value());
       else if (arg == "--threads") config.threads = to_int(arg, value());

@@ -122,7 +122,8 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
   auto mesh_time = [&](size_t i) { return config.mesh_times.empty() ? uint32_t(i) : config.mesh_times[i]; };
 
   Tracer trace(config.trace);
-  StreamWriter stream(trace);
+  const int version_minor = config.tools.any() ? 1 : 0;
+  StreamWriter stream(trace, version_minor);
   {
     std::ostringstream text;
     Tracer payload_trace(trace.on() ? &text : nullptr);
@@ -142,6 +143,11 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
     for (int c = 0; c < 3; ++c) f64(SyntaxElement::lattice_origin, lattice.origin[c], "[" + std::to_string(c) + "]");
     f64(SyntaxElement::lattice_step, lattice.step, "");
     element(SyntaxElement::time_scale, config.time_scale);
+    if (version_minor >= 1) {
+      element(SyntaxElement::spatial_prediction_enabled_flag, config.tools.spatial_prediction);
+      element(SyntaxElement::temporal_prediction_enabled_flag, config.tools.temporal_prediction);
+      element(SyntaxElement::reserved_zero_6bits, 0);
+    }
     stream.add_unit(UnitType::sequence_header, writer.bytes(), text.str());
   }
 

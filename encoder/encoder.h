@@ -27,8 +27,35 @@ enum class Mode {
 const char* mode_name(Mode mode);
 bool parse_mode(const std::string& name, Mode* mode);
 
+// The coding tools beyond the paper (stream version 1.1), each switched for a whole stream. All
+// off is the paper's configuration, written as a version 1.0 stream.
+struct CodingTools {
+  bool spatial_prediction = false;   // cell_mode predicted: motion predicted from decoded mesh neighbours
+  bool temporal_prediction = false;  // per P-mesh: the reference extrapolated at constant velocity
+
+  static CodingTools paper() { return CodingTools{}; }
+  static CodingTools all();
+  bool any() const;                  // the stream needs version 1.1
+  bool operator==(const CodingTools& o) const {
+    return spatial_prediction == o.spatial_prediction && temporal_prediction == o.temporal_prediction;
+  }
+};
+
+// One row per tool: what the command line, the statistics and the proposal workflow call it.
+struct ToolInfo {
+  const char* name;
+  const char* description;
+  bool CodingTools::*flag;
+};
+const std::vector<ToolInfo>& coding_tool_table();
+// "paper" (all off), "all", or a comma-separated list applied left to right: "all,-temporal",
+// "paper,spatial", "spatial,temporal" (a list that starts with a tool name starts from paper).
+bool parse_tools(const std::string& text, CodingTools* tools, std::string* error);
+std::string tools_text(const CodingTools& tools);  // "paper", "all" or the names of the tools on
+
 struct EncoderConfig {
   Mode mode = Mode::rdo;
+  CodingTools tools = CodingTools::paper();
   int position_bits = 14;         // lattice resolution, 1..24
   int mv_quant_bits = 0;          // motion vector quantization 5..11; 0: direct and fixed use 8,
                                   // the RDO modes search 5..11 for the least J

@@ -8,15 +8,15 @@
 
 namespace d3dmc::enc {
 
-StreamWriter::StreamWriter(Tracer& trace) : trace_(trace) {
+StreamWriter::StreamWriter(Tracer& trace, int version_minor) : trace_(trace) {
   BitWriter header;
   header.write_bits(kStreamMagic, 32);
   header.write_bits(kVersionMajor, 8);
-  header.write_bits(kVersionMinor, 8);
+  header.write_bits(uint64_t(version_minor), 8);
   bytes_ = header.bytes();
   trace_.element(0, SyntaxElement::stream_magic, kStreamMagic);
   trace_.element(32, SyntaxElement::version_major, kVersionMajor);
-  trace_.element(40, SyntaxElement::version_minor, kVersionMinor);
+  trace_.element(40, SyntaxElement::version_minor, version_minor);
 }
 
 void StreamWriter::add_unit(UnitType type, const std::vector<uint8_t>& payload, const std::string& payload_trace) {

@@ -12,7 +12,8 @@ namespace d3dmc::enc {
 
 class StreamWriter {
  public:
-  explicit StreamWriter(Tracer& trace);
+  // version_minor: 0 for a stream of the 1.0 subset, 1 when it uses a 1.1 tool.
+  StreamWriter(Tracer& trace, int version_minor);
 
   // Stream bit position of the first payload bit of the next unit.
   uint64_t next_payload_bit() const { return (uint64_t(bytes_.size()) + kUnitHeaderBytes) * 8; }

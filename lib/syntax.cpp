@@ -59,6 +59,7 @@ const char* cell_mode_name(CellMode mode) {
     case CellMode::direct: return "direct";
     case CellMode::mean: return "mean";
     case CellMode::trilinear: return "trilinear";
+    case CellMode::predicted: return "predicted";
   }
   return "?";
 }

@@ -8,7 +8,7 @@ namespace d3dmc {
 
 inline constexpr uint32_t kStreamMagic = 0x44334D43;  // "D3MC"
 inline constexpr int kVersionMajor = 1;
-inline constexpr int kVersionMinor = 0;
+inline constexpr int kVersionMinor = 1;  // the highest this code reads and writes
 
 enum class Descriptor { U, UV, UE, SE, F64, B8, AE, F1 };
 
@@ -60,7 +60,7 @@ enum class IntraOrderMode : uint8_t {
 const char* intra_order_mode_name(IntraOrderMode mode);
 
 // 7.4.7 cell_mode values.
-enum class CellMode : uint8_t { direct = 0, mean = 1, trilinear = 2 };
+enum class CellMode : uint8_t { direct = 0, mean = 1, trilinear = 2, predicted = 3 };
 const char* cell_mode_name(CellMode mode);
 
 inline constexpr int kMinQuantBits = 5;

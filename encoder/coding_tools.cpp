@@ -1,0 +1,72 @@
+// The registry of the coding tools beyond the paper (encoder.h).
+#include <sstream>
+
+#include "encoder.h"
+
+namespace d3dmc::enc {
+
+const std::vector<ToolInfo>& coding_tool_table() {
+  static const std::vector<ToolInfo> table = {
+      {"spatial", "spatial prediction: cell_mode predicted, each vertex's motion from its decoded mesh neighbours",
+       &CodingTools::spatial_prediction},
+      {"temporal", "temporal prediction: a P-mesh may extrapolate its reference at constant velocity",
+       &CodingTools::temporal_prediction},
+  };
+  return table;
+}
+
+CodingTools CodingTools::all() {
+  CodingTools tools;
+  for (const ToolInfo& t : coding_tool_table()) tools.*t.flag = true;
+  return tools;
+}
+
+bool CodingTools::any() const { return !(*this == paper()); }
+
+bool parse_tools(const std::string& text, CodingTools* tools, std::string* error) {
+  CodingTools out = CodingTools::paper();
+  std::stringstream list(text);
+  std::string item;
+  bool first = true;
+  while (std::getline(list, item, ',')) {
+    if (item == "paper" || item == "all") {
+      if (!first) {
+        *error = "'" + item + "' may only start the tool list";
+        return false;
+      }
+      out = item == "all" ? CodingTools::all() : CodingTools::paper();
+      first = false;
+      continue;
+    }
+    const bool off = !item.empty() && item[0] == '-';
+    const std::string name = off ? item.substr(1) : item;
+    const ToolInfo* found = nullptr;
+    for (const ToolInfo& t : coding_tool_table())
+      if (name == t.name) found = &t;
+    if (!found) {
+      std::string names;
+      for (const ToolInfo& t : coding_tool_table()) names += std::string(names.empty() ? "" : ", ") + t.name;
+      *error = "unknown coding tool '" + name + "' (paper, all, " + names + ")";
+      return false;
+    }
+    out.*found->flag = !off;
+    first = false;
+  }
+  if (first) {
+    *error = "the tool list is empty";
+    return false;
+  }
+  *tools = out;
+  return true;
+}
+
+std::string tools_text(const CodingTools& tools) {
+  if (tools == CodingTools::paper()) return "paper";
+  if (tools == CodingTools::all()) return "all";
+  std::string text;
+  for (const ToolInfo& t : coding_tool_table())
+    if (tools.*t.flag) text += std::string(text.empty() ? "" : ",") + t.name;
+  return text;
+}
+
+}  // namespace d3dmc::enc
