@@ -20,9 +20,11 @@ int CabacDecoder::decode_terminate() {
   return 0;
 }
 
-int decode_cell_mode_bins(CabacDecoder& cabac, ContextState* ctx) {
+int decode_cell_mode_bins(CabacDecoder& cabac, ContextState* ctx, ContextState* bin2_ctx) {
   if (cabac.decode_decision(ctx[0]) == 0) return 0;
-  return cabac.decode_decision(ctx[1]) == 0 ? 1 : 2;
+  if (cabac.decode_decision(ctx[1]) == 0) return 1;
+  if (bin2_ctx == nullptr) return 2;
+  return cabac.decode_decision(*bin2_ctx) == 0 ? 2 : 3;
 }
 
 bool decode_uegk(CabacDecoder& cabac, ContextState* prefix_ctx, int unary_cutoff, int eg_order,

@@ -86,8 +86,9 @@ class CabacDecoder {
   uint64_t bins_ = 0;
 };
 
-// 9.2.2 TU with cMax = 2 for cell_mode, contexts ctx[0], ctx[1] (one per bin).
-int decode_cell_mode_bins(CabacDecoder& cabac, ContextState* ctx);
+// 9.2.2 TU for cell_mode, one context per bin: cMax = 2 with ctx[0], ctx[1]; cMax = 3 (spatial
+// prediction enabled) with bin2_ctx for the third bin.
+int decode_cell_mode_bins(CabacDecoder& cabac, ContextState* ctx, ContextState* bin2_ctx);
 
 // 9.2.3 signed UEGk: a truncated-unary prefix of at most unary_cutoff context-coded bins
 // (bin i uses prefix_ctx[i]), an Exp-Golomb suffix of order eg_order in bypass bins, and a

@@ -37,7 +37,7 @@ std::vector<std::string> required_points() {
     for (const char* kind : {"zero", "direct", "mean", "trilinear"}) out.push_back("cell:" + std::string(kind) + ":d" + std::to_string(depth));
     if (depth + 1 < kMaxPositionBits) out.push_back("cell:split:d" + std::to_string(depth));
   }
-  for (int b = kMinQuantBits; b <= kMaxQuantBits; ++b) out.push_back("mv_quant_bits:" + std::to_string(b));
+  for (int b = kMinQuantBits; b <= kMaxQuantBitsV1_1; ++b) out.push_back("mv_quant_bits:" + std::to_string(b));
   for (const char* p : {
            "cell:unit_side",             // a leaf of side 1 (depth = RootLog2)
            "cell:at_max_depth_multi",    // several vertices where octree_max_depth forbids a split

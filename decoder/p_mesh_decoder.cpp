@@ -22,11 +22,15 @@ std::string range_message(const char* name, int64_t value, int64_t min, int64_t 
 // 7.3.5 p_mesh_header( ).
 struct PMeshHeader {
   uint64_t mesh_time_delta_minus1 = 0;
+  int temporal_prediction_flag = 0;
   int mv_quant_bits = 0;
   int64_t mv_range[3] = {0, 0, 0};
   int octree_max_depth = 0;
   int mv_unary_cutoff = 0;
   int mv_eg_order = 0;
+  bool spatial_prediction = false;  // spatial_prediction_enabled_flag of the sequence
+  int residual_unary_cutoff = 0;
+  int residual_eg_order = 0;
 };
 
 class HeaderReader {
@@ -83,11 +87,13 @@ inline int64_t lerp(int64_t a, int64_t b, int64_t u, int s) {
 class OctreeDecoder {
  public:
   OctreeDecoder(const PMeshHeader& header, int position_bits, ContextTable& contexts, Tracer& trace,
-                const std::vector<LatticePoint>& reference, std::vector<LatticePoint>* output)
+                const std::vector<LatticePoint>& reference, const PredictionTopology* topology,
+                std::vector<LatticePoint>* output)
       : header_(header),
         contexts_(contexts),
         trace_(trace),
         reference_(reference),
+        topology_(topology),
         output_(*output),
         levels_(quant_levels(header.mv_quant_bits)),
         max_coded_(max_coded_mv(header.mv_quant_bits)),
@@ -111,7 +117,9 @@ class OctreeDecoder {
     lists_[1].resize(count);
     child_.resize(count);
     output_.resize(count);
+    if (header_.spatial_prediction) known_.assign(count, 1);
     cell(0, root_origin_, 0, count);
+    if (header_.spatial_prediction) predicted_vertices();
     const uint64_t position = cabac_.bin_count();
     const int end_of_mesh_flag = cabac_.decode_terminate();
     trace_.element(position, SyntaxElement::end_of_mesh_flag, end_of_mesh_flag);
@@ -138,8 +146,11 @@ class OctreeDecoder {
   int64_t decode_mv(SyntaxElement se, int c, int64_t index) {
     const uint64_t position = cabac_.bin_count();
     int64_t q = 0;
-    ContextState* prefix = &contexts_[kCtxMvPrefix + kMvPrefixContextsPerComponent * c];
-    if (!decode_uegk(cabac_, prefix, header_.mv_unary_cutoff, header_.mv_eg_order, &q))
+    const bool residual = se == SyntaxElement::mv_residual;
+    ContextState* prefix =
+        &contexts_[(residual ? kCtxResidualPrefix : kCtxMvPrefix) + kMvPrefixContextsPerComponent * c];
+    if (!decode_uegk(cabac_, prefix, residual ? header_.residual_unary_cutoff : header_.mv_unary_cutoff,
+                     residual ? header_.residual_eg_order : header_.mv_eg_order, &q))
       fail(ErrorClass::out_of_range, std::string(info(se).name) + ": Exp-Golomb prefix longer than " +
                                          std::to_string(kMaxEgPrefix));
     if (trace_.on())
@@ -189,12 +200,17 @@ class OctreeDecoder {
       return;
     }
     const uint64_t position = cabac_.bin_count();
-    const auto mode = CellMode(decode_cell_mode_bins(cabac_, &contexts_[kCtxCellMode]));
+    const auto mode = CellMode(decode_cell_mode_bins(
+        cabac_, &contexts_[kCtxCellMode], header_.spatial_prediction ? &contexts_[kCtxCellModeBin2] : nullptr));
     trace_.element(position, SyntaxElement::cell_mode, int(mode));
     D3DMC_COVER(std::string("cell:") + cell_mode_name(mode) + ":d" + std::to_string(depth));
     if (depth == root_log2_) D3DMC_COVER("cell:unit_side");
     if (depth == header_.octree_max_depth && end - begin >= 2) D3DMC_COVER("cell:at_max_depth_multi");
     switch (mode) {
+      case CellMode::predicted:
+        // 8.4.7: decoded after the octree, in PredictionOrder.
+        for (uint32_t i = begin; i < end; ++i) known_[order_[i]] = 0;
+        break;
       case CellMode::direct:
         for (uint32_t i = begin; i < end; ++i)
           reconstruct(order_[i], decode_vector(SyntaxElement::direct_mv, order_[i]));
@@ -232,6 +248,36 @@ class OctreeDecoder {
     }
   }
 
+  // 7.3.8 predicted_vertices( ) and 8.4.7: every vertex of a predicted cell, in PredictionOrder;
+  // its motion is the rounded mean of the decoded motion of its neighbours decoded before it
+  // plus the dequantized mv_residual.
+  void predicted_vertices() {
+    const PredictionTopology& t = *topology_;
+    for (const uint32_t v : t.order) {
+      if (known_[v]) continue;
+      int64_t sum[3] = {0, 0, 0};
+      int64_t n = 0;
+      for (uint32_t k = t.first[v]; k < t.first[v + 1]; ++k) {
+        const uint32_t u = t.neighbours[k];
+        if (!known_[u]) continue;
+        ++n;
+        for (int c = 0; c < 3; ++c) sum[c] += int64_t(output_[u][c]) - reference_[u][c];
+      }
+      if (n == 0) D3DMC_COVER("predicted:no_neighbour");
+      if (n >= 6) D3DMC_COVER("predicted:six_neighbours");
+      std::array<int64_t, 3> d{0, 0, 0};
+      for (int c = 0; c < 3; ++c) {
+        if (n > 0) {
+          const int64_t magnitude = ((sum[c] < 0 ? -sum[c] : sum[c]) + (n >> 1)) / n;
+          d[c] = sum[c] < 0 ? -magnitude : magnitude;
+        }
+        if (header_.mv_range[c] > 0) d[c] += decode_mv(SyntaxElement::mv_residual, c, v);
+      }
+      reconstruct(v, d);
+      known_[v] = 1;
+    }
+  }
+
   // 8.4.2: children in order k = bx + 2 by + 4 bz, vertices keep their relative order. A cell's
   // children are listed in the other list, over the same range: siblings' ranges are disjoint.
   void split(int depth, const LatticePoint& origin, uint32_t begin, uint32_t end) {
@@ -262,6 +308,7 @@ class OctreeDecoder {
   ContextTable& contexts_;
   Tracer& trace_;
   const std::vector<LatticePoint>& reference_;
+  const PredictionTopology* topology_;
   std::vector<LatticePoint>& output_;
   const int64_t levels_;
   const int64_t max_coded_;
@@ -272,23 +319,34 @@ class OctreeDecoder {
   std::vector<uint32_t> lists_[2];  // the vertices of the cells of even and of odd depth
   std::vector<uint8_t> child_;  // child index of order_[ i ] during a split
   std::vector<int64_t> dequantized_[3];  // by component and magnitude
+  std::vector<uint8_t> known_;  // spatial prediction: the vertex's motion is decoded
 };
 
 }  // namespace
 
 void decode_p_mesh(BitReader& reader, const SequenceHeader& sequence, ContextTable& contexts, Tracer& trace,
-                   const LatticeFrame& reference, LatticeFrame* frame) {
+                   const PMeshReferences& references, LatticeFrame* frame) {
+  const LatticeFrame& reference = references.reference;
   HeaderReader header_reader(reader, trace);
   PMeshHeader header;
   header.mesh_time_delta_minus1 = uint64_t(header_reader.read(SyntaxElement::mesh_time_delta_minus1,
                                                               info(SyntaxElement::mesh_time_delta_minus1).max));
-  header.mv_quant_bits = int(header_reader.read(SyntaxElement::mv_quant_bits, kMaxQuantBits));
+  if (sequence.temporal_prediction_enabled && references.before_reference) {
+    header.temporal_prediction_flag = int(header_reader.read(SyntaxElement::temporal_prediction_flag, 1));
+    D3DMC_COVER(std::string("temporal:flag_") + (header.temporal_prediction_flag ? "1" : "0"));
+  }
+  header.mv_quant_bits = int(header_reader.read(SyntaxElement::mv_quant_bits, max_quant_bits(sequence.version_minor)));
   const int64_t max_range = (int64_t{1} << sequence.position_bits) - 1;
   for (int c = 0; c < 3; ++c)
     header.mv_range[c] = header_reader.read(SyntaxElement::mv_range, max_range, "[" + std::to_string(c) + "]");
   header.octree_max_depth = int(header_reader.read(SyntaxElement::octree_max_depth, kMaxPositionBits));
   header.mv_unary_cutoff = int(header_reader.read(SyntaxElement::mv_unary_cutoff, kMaxUnaryCutoff));
   header.mv_eg_order = int(header_reader.read(SyntaxElement::mv_eg_order, kMaxEgOrder));
+  header.spatial_prediction = sequence.spatial_prediction_enabled;
+  if (header.spatial_prediction) {
+    header.residual_unary_cutoff = int(header_reader.read(SyntaxElement::residual_unary_cutoff, kMaxUnaryCutoff));
+    header.residual_eg_order = int(header_reader.read(SyntaxElement::residual_eg_order, kMaxEgOrder));
+  }
   while (!reader.byte_aligned()) {
     const uint64_t position = reader.stream_position();
     const uint32_t bit = reader.read_bit();
@@ -306,7 +364,23 @@ void decode_p_mesh(BitReader& reader, const SequenceHeader& sequence, ContextTab
   frame->mesh_index = reference.mesh_index + 1;
   frame->mesh_time = uint32_t(time);
   frame->faces = reference.faces;
-  OctreeDecoder octree(header, sequence.position_bits, contexts, trace, reference.positions, &frame->positions);
+  // 8.4.1: with temporal prediction the motion is relative to the reference extrapolated at
+  // constant velocity, 2 * reference - before_reference, clipped to the lattice.
+  std::vector<LatticePoint> extrapolated;
+  if (header.temporal_prediction_flag) {
+    const std::vector<LatticePoint>& before = *references.before_reference;
+    const int32_t lattice_max = int32_t((int64_t{1} << sequence.position_bits) - 1);
+    extrapolated.resize(reference.positions.size());
+    for (size_t v = 0; v < extrapolated.size(); ++v)
+      for (int c = 0; c < 3; ++c) {
+        const int64_t x = 2 * int64_t(reference.positions[v][c]) - before[v][c];
+        if (x < 0 || x > lattice_max) D3DMC_COVER("temporal:clip");
+        extrapolated[v][c] = int32_t(std::clamp<int64_t>(x, 0, lattice_max));
+      }
+  }
+  const std::vector<LatticePoint>& prediction_reference = header.temporal_prediction_flag ? extrapolated : reference.positions;
+  OctreeDecoder octree(header, sequence.position_bits, contexts, trace, prediction_reference, references.topology,
+                       &frame->positions);
   octree.decode(reader);
 }
 

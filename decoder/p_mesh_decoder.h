@@ -4,13 +4,23 @@
 #include "bit_reader.h"
 #include "contexts.h"
 #include "decoder.h"
+#include "prediction_topology.h"
 #include "tracer.h"
 
 namespace d3dmc::dec {
 
-// Parses one P-mesh payload and reconstructs frame from reference, the previous decoded frame
-// of the GOM. contexts carry from the previous P-mesh (9.3.1.3). Throws SyntaxFailure.
+// What a P-mesh is decoded from besides its payload.
+struct PMeshReferences {
+  const LatticeFrame& reference;  // the previous decoded frame of the GOM
+  // The frame decoded before the reference when the reference is a P-mesh, else null
+  // (temporal prediction, 8.4.1).
+  const std::vector<LatticePoint>* before_reference = nullptr;
+  const PredictionTopology* topology = nullptr;  // the GOM's, when spatial prediction is enabled
+};
+
+// Parses one P-mesh payload and reconstructs frame. contexts carry from the previous P-mesh
+// (9.3.1.3). Throws SyntaxFailure.
 void decode_p_mesh(BitReader& reader, const SequenceHeader& sequence, ContextTable& contexts, Tracer& trace,
-                   const LatticeFrame& reference, LatticeFrame* frame);
+                   const PMeshReferences& references, LatticeFrame* frame);
 
 }  // namespace d3dmc::dec

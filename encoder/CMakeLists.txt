@@ -8,6 +8,8 @@ add_library(d3dmc_encoder STATIC
   fixed_planner.cpp
   rate_model.cpp
   rd_planner.cpp
+  neighbourhood.cpp
+  spatial_prediction.cpp
   p_mesh_coder.cpp
   lattice.cpp
   coding_tools.cpp

@@ -70,9 +70,10 @@ void CabacEncoder::encode_terminate(int bin) {
   writer_->write_bits(((low_ >> 7) & 3) | 1, 2);
 }
 
-void encode_cell_mode_bins(CabacEncoder& cabac, ContextState* ctx, int mode) {
+void encode_cell_mode_bins(CabacEncoder& cabac, ContextState* ctx, ContextState* bin2_ctx, int mode) {
   cabac.encode_decision(ctx[0], mode > 0);
   if (mode > 0) cabac.encode_decision(ctx[1], mode > 1);
+  if (mode > 1 && bin2_ctx != nullptr) cabac.encode_decision(*bin2_ctx, mode > 2);
 }
 
 void encode_uegk(CabacEncoder& cabac, ContextState* prefix_ctx, int unary_cutoff, int eg_order, int64_t value) {

@@ -33,7 +33,8 @@ class CabacEncoder {
   uint64_t bins_ = 0;
 };
 
-void encode_cell_mode_bins(CabacEncoder& cabac, ContextState* ctx, int mode);
+// bin2_ctx: the third bin's context when spatial prediction is enabled (cMax = 3), else null.
+void encode_cell_mode_bins(CabacEncoder& cabac, ContextState* ctx, ContextState* bin2_ctx, int mode);
 void encode_uegk(CabacEncoder& cabac, ContextState* prefix_ctx, int unary_cutoff, int eg_order, int64_t value);
 
 }  // namespace d3dmc::enc

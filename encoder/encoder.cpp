@@ -10,6 +10,7 @@
 #include "contexts.h"
 #include "intra_coder.h"
 #include "lattice.h"
+#include "neighbourhood.h"
 #include "p_mesh_coder.h"
 #include "stream_writer.h"
 #include "trace_format.h"
@@ -42,8 +43,10 @@ void validate(const std::vector<meshio::Mesh>& frames, const EncoderConfig& conf
   if (frames.empty()) throw EncodeError("the sequence has no frames");
   if (config.position_bits < 1 || config.position_bits > kMaxPositionBits)
     throw EncodeError("position bits must be 1 to " + std::to_string(kMaxPositionBits));
-  if (config.mv_quant_bits != 0 && (config.mv_quant_bits < kMinQuantBits || config.mv_quant_bits > kMaxQuantBits))
-    throw EncodeError("motion vector quantization must be 5 to 11 bits (or 0: chosen by the encoder)");
+  const int max_bits = max_quant_bits(config.tools.any() ? 1 : 0);
+  if (config.mv_quant_bits != 0 && (config.mv_quant_bits < kMinQuantBits || config.mv_quant_bits > max_bits))
+    throw EncodeError("motion vector quantization must be 5 to " + std::to_string(max_bits) +
+                      " bits (or 0: chosen by the encoder)" + (config.tools.any() ? "" : "; up to 15 with coding tools on"));
   if (!(config.lambda >= 0) || !std::isfinite(config.lambda)) throw EncodeError("lambda must be a finite number >= 0");
   if (config.threads < 0) throw EncodeError("the thread count must not be negative");
   if (config.time_scale == 0) throw EncodeError("the time scale must be positive");
@@ -164,6 +167,7 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
   const std::vector<Triangle>* gom_input_faces = nullptr;
   size_t gom_vertex_count = 0;
   int meshes_in_gom = 0;
+  Neighbourhood neighbourhood;  // the GOM's, with spatial prediction
   for (size_t i = 0; i < frames.size(); ++i) {
     const meshio::Mesh& input = frames[i];
     const uint64_t start = stream.bytes().size();
@@ -192,6 +196,8 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
       recon.faces = std::make_shared<const std::vector<Triangle>>(intra.faces);
       contexts = initial_contexts();  // 9.3.1.2
       hasher.set_connectivity(uint32_t(recon.positions.size()), recon.faces.get());
+      if (config.tools.spatial_prediction)  // 8.4.7, once per GOM
+        neighbourhood = build_neighbourhood(uint32_t(recon.positions.size()), *recon.faces);
       gom_input_faces = &input.faces;
       gom_vertex_count = input.positions.size();
       meshes_in_gom = 0;
@@ -212,6 +218,10 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
       params.time_delta = recon.mesh_time - reference.mesh_time;
       params.mesh_index = uint32_t(i);
       params.overrides = config.overrides;
+      if (config.tools.spatial_prediction) params.neighbourhood = &neighbourhood;
+      params.temporal_enabled = config.tools.temporal_prediction;
+      params.max_quant_bits = max_quant_bits(version_minor);
+      if (meshes_in_gom >= 2) params.before_reference = &result.reconstruction[result.reconstruction.size() - 2].positions;
       PMeshCoded coded = encode_p_mesh(reference.positions, current, params, contexts, stream.next_payload_bit(), trace.on());
       stream.add_unit(UnitType::p_mesh, coded.payload, coded.trace);
       recon.positions = std::move(coded.reconstruction);
@@ -223,7 +233,8 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
       stats.bits_header = coded.bits_header;
       stats.leaf_cells = coded.leaf_cells;
       stats.zero_cells = coded.zero_cells;
-      for (int m = 0; m < 3; ++m) stats.mode_cells[m] = coded.mode_cells[m];
+      for (int m = 0; m < 4; ++m) stats.mode_cells[m] = coded.mode_cells[m];
+      stats.temporal_prediction = coded.temporal_prediction;
     }
     ++meshes_in_gom;
     if (config.frame_hash) {

@@ -85,7 +85,8 @@ struct MeshStats {
   int mv_quant_bits = 0;
   uint32_t leaf_cells = 0;    // coded leaf cells, all-zero ones included
   uint32_t zero_cells = 0;
-  uint32_t mode_cells[3] = {0, 0, 0};  // by CellMode
+  uint32_t mode_cells[4] = {0, 0, 0, 0};  // by CellMode
+  bool temporal_prediction = false;       // P-mesh: coded against the extrapolated reference
   double bits_structure = 0;  // P-mesh: cell_nonzero_flag and split_flag bins
   double bits_modes = 0;      // P-mesh: cell_mode bins
   double bits_vectors = 0;    // P-mesh: motion value bins

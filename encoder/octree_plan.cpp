@@ -116,6 +116,7 @@ void reconstruct_plan(const CellPlan& plan, int depth, const LatticePoint& origi
                        reference, position_bits, out);
     return;
   }
+  if (plan.mode == CellMode::predicted) return;  // after the octree (8.4.7)
   const int64_t lattice_max = (int64_t{1} << position_bits) - 1;
   const int s = geometry.root_log2 - depth;
   Motion corner[8];
@@ -135,6 +136,16 @@ void reconstruct_plan(const CellPlan& plan, int depth, const LatticePoint& origi
     }
     for (int c = 0; c < 3; ++c) (*out)[v][c] = int32_t(std::clamp<int64_t>(reference[v][c] + d[c], 0, lattice_max));
   }
+}
+
+void mark_predicted(const CellPlan& plan, std::vector<uint8_t>* predicted) {
+  if (!plan.nonzero) return;
+  if (plan.split) {
+    for (const CellPlan& child : plan.children) mark_predicted(child, predicted);
+    return;
+  }
+  if (plan.mode == CellMode::predicted)
+    for (uint32_t v : plan.vertices) (*predicted)[v] = 1;
 }
 
 }  // namespace d3dmc::enc

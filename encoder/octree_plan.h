@@ -38,7 +38,7 @@ struct CellPlan {
   bool nonzero = false;
   bool split = false;
   CellMode mode = CellMode::direct;
-  std::vector<Values> values;      // per vertex (direct), one (mean) or eight (trilinear)
+  std::vector<Values> values;      // per vertex (direct), one (mean), eight (trilinear), none (predicted)
   std::vector<CellPlan> children;  // eight when split
 };
 
@@ -69,10 +69,14 @@ Motion trilinear_motion(const Motion corner[8], const int64_t u[3], int s);
 void fit_trilinear(const std::vector<LatticePoint>& reference, const std::vector<Motion>& motion,
                    const uint32_t* vertices, size_t count, const LatticePoint& origin, int s, double corners[8][3]);
 
-// The reconstruction a conforming decoder makes of a plan (8.4.4-8.4.6 mirrored).
+// The reconstruction a conforming decoder makes of a plan (8.4.4-8.4.6 mirrored); the vertices
+// of predicted cells are left for code_predicted_vertices (8.4.7).
 void reconstruct_plan(const CellPlan& plan, int depth, const LatticePoint& origin, const OctreeGeometry& geometry,
                       const Quantizer& quantizer, const std::vector<LatticePoint>& reference, int position_bits,
                       std::vector<LatticePoint>* out);
+
+// Sets predicted[ v ] for every vertex of a predicted cell of the plan.
+void mark_predicted(const CellPlan& plan, std::vector<uint8_t>* predicted);
 
 // What a P-mesh plan is made from, for plan overrides.
 struct PlanInputs {

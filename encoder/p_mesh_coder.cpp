@@ -1,6 +1,7 @@
 #include "p_mesh_coder.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <cmath>
 #include <sstream>
 
@@ -10,6 +11,7 @@
 #include "octree_plan.h"
 #include "rate_model.h"
 #include "rd_planner.h"
+#include "spatial_prediction.h"
 #include "trace_format.h"
 
 namespace d3dmc::enc {
@@ -34,9 +36,17 @@ void collect_values(const CellPlan& plan, std::vector<int64_t> histogram[3]) {
 class TreeWriter {
  public:
   TreeWriter(CabacEncoder& cabac, ContextTable& contexts, Tracer& trace, const Quantizer& quantizer, int max_depth,
-             const Binarization& binarization, PMeshCoded* stats)
+             const Binarization& binarization, const Binarization& residual_binarization, bool spatial,
+             PMeshCoded* stats)
       : cabac_(cabac), contexts_(contexts), trace_(trace), quantizer_(quantizer), max_depth_(max_depth),
-        binarization_(binarization), stats_(*stats) {}
+        binarization_(binarization), residual_binarization_(residual_binarization), spatial_(spatial),
+        stats_(*stats) {}
+
+  // 7.3.8 predicted_vertices( ).
+  void predicted(const PredictedVertices& p) {
+    for (size_t i = 0; i < p.vertices.size(); ++i)
+      vector(SyntaxElement::mv_residual, p.residuals[i], trace_.on() ? "[" + std::to_string(p.vertices[i]) + "]" : "");
+  }
 
   void cell(const CellPlan& plan, int depth) {
     if (plan.vertices.empty()) return;
@@ -56,9 +66,12 @@ class TreeWriter {
     ++stats_.mode_cells[int(plan.mode)];
     const uint64_t position = cabac_.bin_count();
     ContextState* mode_ctx = &contexts_[kCtxCellMode];
-    stats_.bits_modes += bin_bits(mode_ctx[0], plan.mode != CellMode::direct);
-    if (plan.mode != CellMode::direct) stats_.bits_modes += bin_bits(mode_ctx[1], plan.mode == CellMode::trilinear);
-    encode_cell_mode_bins(cabac_, mode_ctx, int(plan.mode));
+    ContextState* bin2_ctx = spatial_ ? &contexts_[kCtxCellModeBin2] : nullptr;
+    const int mode = int(plan.mode);
+    stats_.bits_modes += bin_bits(mode_ctx[0], mode > 0);
+    if (mode > 0) stats_.bits_modes += bin_bits(mode_ctx[1], mode > 1);
+    if (mode > 1 && bin2_ctx) stats_.bits_modes += bin_bits(*bin2_ctx, mode > 2);
+    encode_cell_mode_bins(cabac_, mode_ctx, bin2_ctx, mode);
     trace_.element(position, SyntaxElement::cell_mode, int(plan.mode));
     switch (plan.mode) {
       case CellMode::direct:
@@ -70,6 +83,7 @@ class TreeWriter {
         for (int k = 0; k < 8; ++k)
           vector(SyntaxElement::corner_mv, plan.values[k], trace_.on() ? "[" + std::to_string(k) + "]" : "");
         break;
+      case CellMode::predicted: break;  // residuals after the octree
     }
   }
 
@@ -82,9 +96,11 @@ class TreeWriter {
   }
 
   void vector(SyntaxElement se, const Values& q, const std::string& indices) {
+    const bool residual = se == SyntaxElement::mv_residual;
+    const Binarization& binarization_ = residual ? residual_binarization_ : this->binarization_;
     for (int c = 0; c < 3; ++c) {
       if (quantizer_.range[c] == 0) continue;
-      ContextState* prefix = &contexts_[kCtxMvPrefix + kMvPrefixContextsPerComponent * c];
+      ContextState* prefix = &contexts_[(residual ? kCtxResidualPrefix : kCtxMvPrefix) + kMvPrefixContextsPerComponent * c];
       const int64_t magnitude = std::abs(q[c]);
       for (int64_t i = 0; i < std::min<int64_t>(magnitude + 1, binarization_.unary_cutoff); ++i)
         stats_.bits_vectors += bin_bits(prefix[i], i < magnitude);
@@ -107,6 +123,8 @@ class TreeWriter {
   const Quantizer& quantizer_;
   const int max_depth_;
   const Binarization binarization_;
+  const Binarization residual_binarization_;
+  const bool spatial_;
   PMeshCoded& stats_;
 };
 
@@ -119,19 +137,26 @@ RdModes rd_modes(Mode mode) {
   }
 }
 
-}  // namespace
-
-PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& reference, const std::vector<LatticePoint>& current,
-                         const PMeshParams& params, ContextTable& contexts, uint64_t payload_bit_base, bool trace) {
-  const size_t count = reference.size();
-  std::vector<Motion> motion(count);
-  for (size_t v = 0; v < count; ++v)
-    for (int c = 0; c < 3; ++c) motion[v][c] = int64_t(current[v][c]) - reference[v][c];
-
-  const OctreeGeometry geometry(reference);
+// A plan for one prediction reference, and what it was chosen with.
+struct Planned {
+  std::vector<Motion> motion;
   CellPlan plan;
   Quantizer quantizer;
-  int max_depth = 0, quant_bits = params.mv_quant_bits;
+  int max_depth = 0;
+  int quant_bits = 0;
+  double cost = 0;  // J of the RD search (RDO modes)
+};
+
+Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<LatticePoint>& current,
+                  const PMeshParams& params, const ContextTable& contexts) {
+  const size_t count = reference.size();
+  Planned out;
+  out.motion.resize(count);
+  for (size_t v = 0; v < count; ++v)
+    for (int c = 0; c < 3; ++c) out.motion[v][c] = int64_t(current[v][c]) - reference[v][c];
+  const std::vector<Motion>& motion = out.motion;
+  const OctreeGeometry geometry(reference);
+  int quant_bits = params.mv_quant_bits;
   const StreamOverrides* overrides = params.overrides;
   if (overrides && overrides->mv_quant_bits) {
     const int forced = overrides->mv_quant_bits(params.mesh_index);
@@ -139,35 +164,108 @@ PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& reference, const std::
   }
   if (overrides && overrides->plan) {
     if (quant_bits == 0) quant_bits = 8;
-    quantizer = Quantizer(motion, quant_bits);
-    max_depth = geometry.root_log2;
-    plan = overrides->plan(PlanInputs{params.mesh_index, reference, motion, quantizer, geometry, max_depth});
+    out.quantizer = Quantizer(motion, quant_bits);
+    out.max_depth = geometry.root_log2;
+    out.plan = overrides->plan(PlanInputs{params.mesh_index, reference, motion, out.quantizer, geometry, out.max_depth});
   } else if (params.mode == Mode::fixed) {
     if (quant_bits == 0) quant_bits = 8;
-    quantizer = Quantizer(motion, quant_bits);
-    max_depth = geometry.root_log2;
+    out.quantizer = Quantizer(motion, quant_bits);
+    out.max_depth = geometry.root_log2;
     double threshold = params.threshold_lattice;
     if (threshold <= 0) {
-      const int64_t widest = std::max({quantizer.range[0], quantizer.range[1], quantizer.range[2]});
-      threshold = double(widest) / double(quantizer.levels);
+      const int64_t widest = std::max({out.quantizer.range[0], out.quantizer.range[1], out.quantizer.range[2]});
+      threshold = double(widest) / double(out.quantizer.levels);
     }
-    plan = plan_fixed(reference, motion, quantizer, geometry, max_depth, threshold);
+    out.plan = plan_fixed(reference, motion, out.quantizer, geometry, out.max_depth, threshold);
   } else {
     RdParams rd;
     rd.modes = rd_modes(params.mode);
     rd.lambda = params.lambda_lattice;
     rd.threads = params.threads;
+    std::vector<Motion> residuals;
+    if (params.neighbourhood) {
+      residuals = open_loop_residuals(*params.neighbourhood, motion);
+      rd.predicted_residuals = &residuals;
+    }
     if (quant_bits == 0 && params.mode == Mode::direct) quant_bits = 8;
+    rd.max_quant_bits = params.max_quant_bits;
     if (quant_bits != 0) rd.min_quant_bits = rd.max_quant_bits = quant_bits;
     RdPlan best = rd_plan(reference, motion, geometry, contexts, rd);
-    plan = std::move(best.plan);
-    quantizer = best.quantizer;
-    max_depth = best.max_depth;
+    out.plan = std::move(best.plan);
+    out.quantizer = best.quantizer;
+    out.max_depth = best.max_depth;
     quant_bits = best.mv_quant_bits;
+    out.cost = best.cost;
   }
+  out.quant_bits = quant_bits;
+  return out;
+}
+
+// 8.4.1 mirrored: the reference extrapolated at constant velocity, clipped to the lattice.
+std::vector<LatticePoint> extrapolate(const std::vector<LatticePoint>& reference, const std::vector<LatticePoint>& before,
+                                      int position_bits) {
+  const int64_t lattice_max = (int64_t{1} << position_bits) - 1;
+  std::vector<LatticePoint> out(reference.size());
+  for (size_t v = 0; v < out.size(); ++v)
+    for (int c = 0; c < 3; ++c)
+      out[v][c] = int32_t(std::clamp<int64_t>(2 * int64_t(reference[v][c]) - before[v][c], 0, lattice_max));
+  return out;
+}
+
+// The sum over vertices and components of |motion| against reference, or of |open-loop
+// residual| when spatial prediction is on.
+double prediction_magnitude(const std::vector<LatticePoint>& reference, const std::vector<LatticePoint>& current,
+                            const Neighbourhood* neighbourhood) {
+  std::vector<Motion> motion(reference.size());
+  for (size_t v = 0; v < motion.size(); ++v)
+    for (int c = 0; c < 3; ++c) motion[v][c] = int64_t(current[v][c]) - reference[v][c];
+  if (neighbourhood) motion = open_loop_residuals(*neighbourhood, motion);
+  double sum = 0;
+  for (const Motion& m : motion) sum += double(std::abs(m[0]) + std::abs(m[1]) + std::abs(m[2]));
+  return sum;
+}
+
+}  // namespace
+
+PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& previous, const std::vector<LatticePoint>& current,
+                         const PMeshParams& params, ContextTable& contexts, uint64_t payload_bit_base, bool trace) {
+  const size_t count = previous.size();
+  // Temporal prediction: the reference whose motion (or, with spatial prediction, whose
+  // open-loop residuals) has the smaller sum of magnitudes; D3DMC_EXHAUSTIVE_TEMPORAL: the one
+  // whose RD search finds the lesser J (twice the search, for comparison).
+  const bool temporal_present = params.temporal_enabled && params.before_reference != nullptr;
+  const bool rdo = params.mode != Mode::fixed && !(params.overrides && params.overrides->plan);
+  std::vector<LatticePoint> extrapolated;
+  bool temporal = false;
+  Planned planned;
+  if (temporal_present && rdo) {
+    extrapolated = extrapolate(previous, *params.before_reference, params.position_bits);
+    if (std::getenv("D3DMC_EXHAUSTIVE_TEMPORAL")) {
+      planned = plan_mesh(previous, current, params, contexts);
+      Planned alternative = plan_mesh(extrapolated, current, params, contexts);
+      if (alternative.cost < planned.cost) {
+        planned = std::move(alternative);
+        temporal = true;
+      }
+    } else {
+      temporal = prediction_magnitude(extrapolated, current, params.neighbourhood) <
+                 prediction_magnitude(previous, current, params.neighbourhood);
+      planned = plan_mesh(temporal ? extrapolated : previous, current, params, contexts);
+    }
+  } else {
+    planned = plan_mesh(previous, current, params, contexts);
+  }
+  const std::vector<LatticePoint>& reference = temporal ? extrapolated : previous;
+  const std::vector<Motion>& motion = planned.motion;
+  const CellPlan& plan = planned.plan;
+  const Quantizer& quantizer = planned.quantizer;
+  const int max_depth = planned.max_depth, quant_bits = planned.quant_bits;
+  const OctreeGeometry geometry(reference);
+  const StreamOverrides* overrides = params.overrides;
 
   PMeshCoded out;
   out.mv_quant_bits = quant_bits;
+  out.temporal_prediction = temporal;
   out.reconstruction.resize(count);
   reconstruct_plan(plan, 0, geometry.root_origin, geometry, quantizer, reference, params.position_bits,
                    &out.reconstruction);
@@ -176,6 +274,40 @@ PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& reference, const std::
   collect_values(plan, histogram);
   const bool coded[3] = {quantizer.range[0] > 0, quantizer.range[1] > 0, quantizer.range[2] > 0};
   Binarization binarization = choose_binarization(histogram, coded);
+  // 8.4.7 mirrored: the predicted vertices, coded against the octree's reconstruction, with rates
+  // estimated under the binarization their open-loop residuals suggest.
+  PredictedVertices predicted;
+  Binarization residual_binarization;
+  if (params.neighbourhood) {
+    std::vector<uint8_t> marks(count, 0);
+    mark_predicted(plan, &marks);
+    std::vector<int64_t> residual_histogram[3];
+    for (int c = 0; c < 3; ++c) residual_histogram[c].assign(1, 0);
+    const std::vector<Motion> estimates = open_loop_residuals(*params.neighbourhood, motion);
+    for (size_t v = 0; v < count; ++v)
+      if (marks[v]) {
+        const double r[3] = {double(estimates[v][0]), double(estimates[v][1]), double(estimates[v][2])};
+        const Values q = quantizer.quantize(r);
+        for (int c = 0; c < 3; ++c) {
+          const size_t m = size_t(std::abs(q[c]));
+          if (residual_histogram[c].size() <= m) residual_histogram[c].resize(m + 1, 0);
+          ++residual_histogram[c][m];
+        }
+      }
+    const ValueRates rates(contexts, choose_binarization(residual_histogram, coded), quantizer.max_coded, coded,
+                           kCtxResidualPrefix);
+    const double lambda = rdo ? params.lambda_lattice : 0;
+    predicted = code_predicted_vertices(*params.neighbourhood, marks, reference, motion, quantizer, rates, lambda,
+                                        params.position_bits, &out.reconstruction);
+    for (int c = 0; c < 3; ++c) residual_histogram[c].assign(1, 0);
+    for (const Values& q : predicted.residuals)
+      for (int c = 0; c < 3; ++c) {
+        const size_t m = size_t(std::abs(q[c]));
+        if (residual_histogram[c].size() <= m) residual_histogram[c].resize(m + 1, 0);
+        ++residual_histogram[c][m];
+      }
+    residual_binarization = choose_binarization(residual_histogram, coded);
+  }
   if (overrides && overrides->binarization) {
     Binarization forced = binarization;
     if (overrides->binarization(params.mesh_index, &forced.unary_cutoff, &forced.eg_order)) binarization = forced;
@@ -191,17 +323,24 @@ PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& reference, const std::
     tracer.element(position, se, int64_t(value), indices);
   };
   header_element(SyntaxElement::mesh_time_delta_minus1, params.time_delta - 1);
+  if (temporal_present) header_element(SyntaxElement::temporal_prediction_flag, temporal);
   header_element(SyntaxElement::mv_quant_bits, uint64_t(quant_bits));
   for (int c = 0; c < 3; ++c) header_element(SyntaxElement::mv_range, uint64_t(quantizer.range[c]), "[" + std::to_string(c) + "]");
   header_element(SyntaxElement::octree_max_depth, uint64_t(max_depth));
   header_element(SyntaxElement::mv_unary_cutoff, uint64_t(binarization.unary_cutoff));
   header_element(SyntaxElement::mv_eg_order, uint64_t(binarization.eg_order));
+  if (params.neighbourhood) {
+    header_element(SyntaxElement::residual_unary_cutoff, uint64_t(residual_binarization.unary_cutoff));
+    header_element(SyntaxElement::residual_eg_order, uint64_t(residual_binarization.eg_order));
+  }
   while (!writer.byte_aligned()) header_element(SyntaxElement::cabac_alignment_zero_bit, 0);
   out.bits_header = double(writer.position());
 
   CabacEncoder cabac(&writer);
-  TreeWriter tree(cabac, contexts, tracer, quantizer, max_depth, binarization, &out);
+  TreeWriter tree(cabac, contexts, tracer, quantizer, max_depth, binarization, residual_binarization,
+                  params.neighbourhood != nullptr, &out);
   tree.cell(plan, 0);
+  tree.predicted(predicted);
   const uint64_t position = cabac.bin_count();
   cabac.encode_terminate(1);
   tracer.element(position, SyntaxElement::end_of_mesh_flag, 1);

@@ -9,6 +9,7 @@
 #include "canonical.h"
 #include "contexts.h"
 #include "encoder.h"
+#include "neighbourhood.h"
 #include "octree_plan.h"
 
 namespace d3dmc::enc {
@@ -23,6 +24,11 @@ struct PMeshParams {
   uint32_t time_delta = 1;       // ticks since the previous mesh, >= 1
   uint32_t mesh_index = 0;
   const StreamOverrides* overrides = nullptr;
+  const Neighbourhood* neighbourhood = nullptr;  // spatial prediction enabled: the GOM's
+  bool temporal_enabled = false;                 // temporal_prediction_enabled_flag
+  int max_quant_bits = kMaxQuantBits;            // of the stream's version
+  // The mesh before the reference, when the reference is a P-mesh (temporal prediction).
+  const std::vector<LatticePoint>* before_reference = nullptr;
 };
 
 struct PMeshCoded {
@@ -32,7 +38,8 @@ struct PMeshCoded {
   int mv_quant_bits = 0;
   uint32_t leaf_cells = 0;
   uint32_t zero_cells = 0;
-  uint32_t mode_cells[3] = {0, 0, 0};
+  uint32_t mode_cells[4] = {0, 0, 0, 0};  // by CellMode
+  bool temporal_prediction = false;        // temporal_prediction_flag
   // The payload's bits by what they code: the CABAC part split in proportion to each bin's
   // cost at its context state when coded.
   double bits_header = 0;

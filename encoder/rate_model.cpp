@@ -41,11 +41,12 @@ double bin_bits(const ContextState& state, int bin) {
   return bin == state.val_mps ? kStateBits.mps[state.p_state_idx] : kStateBits.lps[state.p_state_idx];
 }
 
-ValueRates::ValueRates(const ContextTable& contexts, const Binarization& b, int64_t max_magnitude, const bool coded[3]) {
+ValueRates::ValueRates(const ContextTable& contexts, const Binarization& b, int64_t max_magnitude, const bool coded[3],
+                       int prefix_offset) {
   for (int c = 0; c < 3; ++c) {
     coded_[c] = coded[c];
     table_[c].resize(size_t(max_magnitude) + 1);
-    const ContextState* prefix = &contexts[kCtxMvPrefix + kMvPrefixContextsPerComponent * c];
+    const ContextState* prefix = &contexts[prefix_offset + kMvPrefixContextsPerComponent * c];
     double ones = 0;  // bits of the first m prefix ones
     for (int64_t m = 0; m <= max_magnitude; ++m) {
       double bits;

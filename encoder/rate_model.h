@@ -22,7 +22,9 @@ struct Binarization {
 // Bits of every coded value magnitude for each component, at frozen context states.
 class ValueRates {
  public:
-  ValueRates(const ContextTable& contexts, const Binarization& binarization, int64_t max_magnitude, const bool coded[3]);
+  // prefix_offset: kCtxMvPrefix for motion values, kCtxResidualPrefix for mv_residual.
+  ValueRates(const ContextTable& contexts, const Binarization& binarization, int64_t max_magnitude, const bool coded[3],
+             int prefix_offset = kCtxMvPrefix);
   double bits(int c, int32_t q) const {
     if (!coded_[c]) return 0;
     return table_[c][size_t(q < 0 ? -q : q)];

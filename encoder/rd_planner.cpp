@@ -8,7 +8,7 @@ namespace d3dmc::enc {
 
 namespace {
 
-enum Choice : uint8_t { kZero, kDirect, kMean, kTrilinear, kSplit };
+enum Choice : uint8_t { kZero, kDirect, kMean, kTrilinear, kPredicted, kSplit };
 
 struct Node {
   uint32_t begin, end;  // range of the vertex order
@@ -43,23 +43,31 @@ class Search {
   RdPlan run() {
     const int count = params_.max_quant_bits - params_.min_quant_bits + 1;
     std::vector<Evaluation> results{size_t(count)};
-    const int threads = std::max(1, std::min(params_.threads, count));
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t)
-      pool.emplace_back([&, t] {
-        for (int i = t; i < count; i += threads) results[size_t(i)] = evaluate(params_.min_quant_bits + i);
-      });
-    for (int i = 0; i < count; i += threads) results[size_t(i)] = evaluate(params_.min_quant_bits + i);
-    for (std::thread& t : pool) t.join();
-    size_t best = 0;
-    for (size_t i = 1; i < results.size(); ++i)
-      if (results[i].cost < results[best].cost) best = i;
+    std::vector<uint8_t> done(size_t(count), 0);
+    // Up to 7 quantizations are all tried; more (version 1.1) every other one, then the two
+    // beside the best of those: J is unimodal in the quantization in practice.
+    std::vector<int> first;
+    for (int i = 0; i < count; i += count > 7 ? 2 : 1) first.push_back(i);
+    if (first.back() != count - 1) first.push_back(count - 1);
+    evaluate_all(first, &results, &done);
+    auto best_index = [&] {
+      size_t best = SIZE_MAX;
+      for (size_t i = 0; i < results.size(); ++i)
+        if (done[i] && (best == SIZE_MAX || results[i].cost < results[best].cost)) best = i;
+      return best;
+    };
+    std::vector<int> second;
+    for (int i : {int(best_index()) - 1, int(best_index()) + 1})
+      if (i >= 0 && i < count && !done[size_t(i)]) second.push_back(i);
+    evaluate_all(second, &results, &done);
+    const size_t best = best_index();
     Evaluation& e = results[best];
     RdPlan out;
     out.mv_quant_bits = params_.min_quant_bits + int(best);
     out.quantizer = Quantizer(motion_, out.mv_quant_bits);
     out.max_depth = max_depth_;
     out.binarization = e.binarization;
+    out.residual_binarization = e.residual_binarization;
     out.cost = e.cost;
     out.distortion = e.distortion;
     out.plan = build_plan(0, e.choice, out.quantizer);
@@ -71,8 +79,24 @@ class Search {
     double cost = 0;
     double distortion = 0;
     Binarization binarization;
+    Binarization residual_binarization;
     std::vector<uint8_t> choice;
   };
+
+  // Evaluates the quantizations min_quant_bits + indices[ j ], on up to params_.threads threads.
+  void evaluate_all(const std::vector<int>& indices, std::vector<Evaluation>* results, std::vector<uint8_t>* done) const {
+    const int n = int(indices.size());
+    const int threads = std::max(1, std::min(params_.threads, n));
+    auto work = [&](int t) {
+      for (int j = t; j < n; j += threads)
+        (*results)[size_t(indices[size_t(j)])] = evaluate(params_.min_quant_bits + indices[size_t(j)]);
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+    work(0);
+    for (std::thread& t : pool) t.join();
+    for (int i : indices) (*done)[size_t(i)] = 1;
+  }
 
   bool trilinear_considered(uint32_t count) const {
     if (params_.modes == RdModes::direct_only) return false;
@@ -120,18 +144,24 @@ class Search {
     return index;
   }
 
+  bool spatial() const { return params_.predicted_residuals != nullptr; }
+
+  // 9.2.2: TU with cMax 2, or 3 with spatial prediction enabled.
   double mode_bits(Choice choice) const {
     const ContextState* ctx = &contexts_[kCtxCellMode];
+    const ContextState& bin2 = contexts_[kCtxCellModeBin2];
     switch (choice) {
       case kDirect: return bin_bits(ctx[0], 0);
       case kMean: return bin_bits(ctx[0], 1) + bin_bits(ctx[1], 0);
-      default: return bin_bits(ctx[0], 1) + bin_bits(ctx[1], 1);
+      case kTrilinear: return bin_bits(ctx[0], 1) + bin_bits(ctx[1], 1) + (spatial() ? bin_bits(bin2, 0) : 0);
+      default: return bin_bits(ctx[0], 1) + bin_bits(ctx[1], 1) + bin_bits(bin2, 1);
     }
   }
 
   Evaluation evaluate(int quant_bits) const {
     const Quantizer quantizer(motion_, quant_bits);
     const bool coded[3] = {quantizer.range[0] > 0, quantizer.range[1] > 0, quantizer.range[2] > 0};
+    const bool* coded_components = coded;
     const double lambda = params_.lambda;
     const size_t count = order_.size();
 
@@ -158,6 +188,34 @@ class Search {
       direct_cost[i + 1] = direct_cost[i] + dist + lambda * vector_bits(direct[i]);
     }
 
+    // Predicted coding of every vertex, estimated from the open-loop residuals.
+    std::vector<double> predicted_cost, predicted_distortion;
+    if (spatial()) {
+      const std::vector<Motion>& residuals = *params_.predicted_residuals;
+      std::vector<Values> coded(count);
+      for (int c = 0; c < 3; ++c) histogram[c].assign(size_t(quantizer.max_coded) + 1, 0);
+      for (size_t i = 0; i < count; ++i) {
+        const Motion& r = residuals[order_[i]];
+        const double rr[3] = {double(r[0]), double(r[1]), double(r[2])};
+        coded[i] = quantizer.quantize(rr);
+        for (int c = 0; c < 3; ++c) ++histogram[c][size_t(std::abs(coded[i][c]))];
+      }
+      e.residual_binarization = choose_binarization(histogram, coded_components);
+      const ValueRates residual_rates(contexts_, e.residual_binarization, quantizer.max_coded, coded_components,
+                                      kCtxResidualPrefix);
+      predicted_cost.assign(count + 1, 0);
+      predicted_distortion.assign(count + 1, 0);
+      for (size_t i = 0; i < count; ++i) {
+        const Motion q = quantizer.dequantize(coded[i]);
+        const Motion& r = residuals[order_[i]];
+        const double dist = norm(double(q[0] - r[0]), double(q[1] - r[1]), double(q[2] - r[2]));
+        const double bits = residual_rates.bits(0, coded[i][0]) + residual_rates.bits(1, coded[i][1]) +
+                            residual_rates.bits(2, coded[i][2]);
+        predicted_distortion[i + 1] = predicted_distortion[i] + dist;
+        predicted_cost[i + 1] = predicted_cost[i] + dist + lambda * bits;
+      }
+    }
+
     // Bottom-up: children follow their parent in nodes_, so a reverse sweep sees them first.
     std::vector<double> best(nodes_.size()), best_distortion(nodes_.size()), mean_distortion(nodes_.size());
     e.choice.assign(nodes_.size(), kZero);
@@ -181,6 +239,11 @@ class Search {
       if (params_.modes != RdModes::trilinear_only) {
         const double d = direct_distortion[node.end] - direct_distortion[node.begin];
         consider(kDirect, direct_cost[node.end] - direct_cost[node.begin] + lambda * (leaf_bits + mode_bits(kDirect)), d);
+      }
+      if (spatial() && params_.modes == RdModes::all) {
+        const double d = predicted_distortion[node.end] - predicted_distortion[node.begin];
+        consider(kPredicted,
+                 predicted_cost[node.end] - predicted_cost[node.begin] + lambda * (leaf_bits + mode_bits(kPredicted)), d);
       }
       if (params_.modes == RdModes::all) {
         // Mean replacement codes the same vectors whatever the cell's size: a cell whose one
@@ -269,8 +332,13 @@ class Search {
         plan.mode = CellMode::trilinear;
         for (int k = 0; k < 8; ++k) plan.values.push_back(quantizer.quantize(fits_[size_t(node.fit)].data[k]));
         break;
+      case kPredicted:
+        // The residuals are coded after the octree (8.4.7), in code_predicted_vertices.
+        plan.mode = CellMode::predicted;
+        plan.nonzero = true;
+        break;
     }
-    if (choice[n] != kZero && choice[n] != kSplit)
+    if (choice[n] != kZero && choice[n] != kSplit && choice[n] != kPredicted)
       for (const Values& q : plan.values) plan.nonzero |= q != Values{0, 0, 0};
     return plan;
   }

@@ -25,6 +25,9 @@ struct RdParams {
   int min_quant_bits = kMinQuantBits;
   int max_quant_bits = kMaxQuantBits;
   int threads = 1;     // the result does not depend on it
+  // Spatial prediction enabled: each vertex's estimated residual (open_loop_residuals), and
+  // predicted cells are considered (with RdModes::all).
+  const std::vector<Motion>* predicted_residuals = nullptr;
 };
 
 struct RdPlan {
@@ -33,6 +36,7 @@ struct RdPlan {
   int mv_quant_bits = 0;
   int max_depth = 0;
   Binarization binarization;  // the one the rates were estimated with
+  Binarization residual_binarization;  // likewise for mv_residual
   double cost = 0;            // J, lattice units
   double distortion = 0;      // D: the sum over vertices of the Euclidean error, lattice units
 };

@@ -65,7 +65,7 @@ void print_report(std::FILE* out, const EncodeResult& result, const EncoderConfi
                  share(double(t.mode_cells[0]), double(t.leaf_cells)), share(double(t.mode_cells[1]), double(t.leaf_cells)),
                  share(double(t.mode_cells[2]), double(t.leaf_cells)));
   std::fprintf(out, "  quantization (P-meshes):");
-  for (int b = kMinQuantBits; b <= kMaxQuantBits; ++b)
+  for (int b = kMinQuantBits; b <= kMaxQuantBitsV1_1; ++b)
     if (t.quant_bits_meshes[b]) std::fprintf(out, " %d bits x%llu", b, (unsigned long long)t.quant_bits_meshes[b]);
   std::fprintf(out, "\n  distortion: d_m %.6g", t.mean_error);
   if (result.quality_measured)

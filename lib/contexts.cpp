@@ -2,12 +2,15 @@
 
 namespace d3dmc {
 
-// The mv prefix row covers all three components: ctxIdx = 10 + 16 * c + binIdx.
+// The mv prefix row covers all three components: ctxIdx = 10 + 16 * c + binIdx; the
+// mv_residual prefix row likewise: ctxIdx = 59 + 16 * c + binIdx.
 const ContextSet kContextSets[kContextSetCount] = {
     {"cell_nonzero_flag", kCtxCellNonzero, kDepthContexts, {0, 1}},
     {"split_flag", kCtxSplit, kDepthContexts, {0, 0}},
     {"cell_mode", kCtxCellMode, kCellModeContexts, {0, 0}},
     {"mv_prefix", kCtxMvPrefix, 3 * kMvPrefixContextsPerComponent, {0, 0}},
+    {"cell_mode_bin2", kCtxCellModeBin2, 1, {0, 0}},
+    {"mv_residual_prefix", kCtxResidualPrefix, 3 * kMvPrefixContextsPerComponent, {0, 0}},
 };
 
 ContextTable initial_contexts() {

@@ -27,9 +27,12 @@ inline constexpr int kCtxCellNonzero = 0;
 inline constexpr int kCtxSplit = kCtxCellNonzero + kDepthContexts;
 inline constexpr int kCtxCellMode = kCtxSplit + kDepthContexts;
 inline constexpr int kCtxMvPrefix = kCtxCellMode + kCellModeContexts;  // + 16 * c + binIdx
-inline constexpr int kContextCount = kCtxMvPrefix + 3 * kMvPrefixContextsPerComponent;
+// Version 1.1 (spatial prediction): the third cell_mode bin and the mv_residual prefixes.
+inline constexpr int kCtxCellModeBin2 = kCtxMvPrefix + 3 * kMvPrefixContextsPerComponent;
+inline constexpr int kCtxResidualPrefix = kCtxCellModeBin2 + 1;  // + 16 * c + binIdx
+inline constexpr int kContextCount = kCtxResidualPrefix + 3 * kMvPrefixContextsPerComponent;
 
-inline constexpr int kContextSetCount = 4;
+inline constexpr int kContextSetCount = 6;
 extern const ContextSet kContextSets[kContextSetCount];
 
 using ContextTable = std::array<ContextState, kContextCount>;

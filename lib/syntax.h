@@ -64,7 +64,9 @@ enum class CellMode : uint8_t { direct = 0, mean = 1, trilinear = 2, predicted =
 const char* cell_mode_name(CellMode mode);
 
 inline constexpr int kMinQuantBits = 5;
-inline constexpr int kMaxQuantBits = 11;
+inline constexpr int kMaxQuantBits = 11;        // in version 1.0 streams
+inline constexpr int kMaxQuantBitsV1_1 = 15;    // in version 1.1 streams (7.4.5)
+inline constexpr int max_quant_bits(int version_minor) { return version_minor >= 1 ? kMaxQuantBitsV1_1 : kMaxQuantBits; }
 inline constexpr int kMaxPositionBits = 24;
 inline constexpr int kMaxUnaryCutoff = 16;
 inline constexpr int kMaxEgOrder = 12;

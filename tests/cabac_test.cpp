@@ -202,14 +202,14 @@ TEST(Binarization, CellModeRoundTrips) {
     ContextState enc_ctx[2] = {}, dec_ctx[2] = {};
     enc::BitWriter writer;
     enc::CabacEncoder encoder(&writer);
-    enc::encode_cell_mode_bins(encoder, enc_ctx, mode);
+    enc::encode_cell_mode_bins(encoder, enc_ctx, nullptr, mode);
     EXPECT_EQ(encoder.bin_count(), mode == 0 ? 1u : 2u);
     encoder.encode_terminate(1);
     while (!writer.byte_aligned()) writer.write_bit(0);
     dec::BitReader reader(writer.bytes().data(), writer.bytes().size());
     dec::CabacDecoder decoder;
     ASSERT_TRUE(decoder.init(&reader));
-    EXPECT_EQ(dec::decode_cell_mode_bins(decoder, dec_ctx), mode);
+    EXPECT_EQ(dec::decode_cell_mode_bins(decoder, dec_ctx, nullptr), mode);
   }
 }
 

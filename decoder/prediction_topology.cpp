@@ -1,0 +1,57 @@
+#include "prediction_topology.h"
+
+#include <algorithm>
+
+namespace d3dmc::dec {
+
+PredictionTopology build_prediction_topology(uint32_t vertex_count, const std::vector<Triangle>& faces) {
+  PredictionTopology t;
+  // Neighbours( v ): the vertices other than v that share a face with v.
+  std::vector<uint32_t> degree(size_t(vertex_count) + 1, 0);
+  for (const Triangle& f : faces)
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 3; ++j)
+        if (f[j] != f[k]) ++degree[f[k]];
+  t.first.assign(size_t(vertex_count) + 1, 0);
+  for (uint32_t v = 0; v < vertex_count; ++v) t.first[v + 1] = t.first[v] + degree[v];
+  t.neighbours.resize(t.first[vertex_count]);
+  std::vector<uint32_t> fill(t.first.begin(), t.first.end() - 1);
+  for (const Triangle& f : faces)
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < 3; ++j)
+        if (f[j] != f[k]) t.neighbours[fill[f[k]]++] = f[j];
+  // Sort and remove repeats (an edge shared by two faces is listed twice), compacting in place.
+  uint32_t out = 0;
+  for (uint32_t v = 0; v < vertex_count; ++v) {
+    const auto begin = t.neighbours.begin() + t.first[v], end = t.neighbours.begin() + t.first[v + 1];
+    std::sort(begin, end);
+    const auto last = std::unique(begin, end);
+    t.first[v] = out;
+    for (auto it = begin; it != last; ++it) t.neighbours[out++] = *it;
+  }
+  t.first[vertex_count] = out;
+  t.neighbours.resize(out);
+  // PredictionOrder: for each vertex s in increasing order not yet visited, a breadth-first
+  // traversal from s that visits each vertex's neighbours in increasing order.
+  t.order.reserve(vertex_count);
+  std::vector<uint8_t> visited(vertex_count, 0);
+  for (uint32_t s = 0; s < vertex_count; ++s) {
+    if (visited[s]) continue;
+    visited[s] = 1;
+    size_t head = t.order.size();
+    t.order.push_back(s);
+    while (head < t.order.size()) {
+      const uint32_t u = t.order[head++];
+      for (uint32_t k = t.first[u]; k < t.first[u + 1]; ++k) {
+        const uint32_t w = t.neighbours[k];
+        if (!visited[w]) {
+          visited[w] = 1;
+          t.order.push_back(w);
+        }
+      }
+    }
+  }
+  return t;
+}
+
+}  // namespace d3dmc::dec

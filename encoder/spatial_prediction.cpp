@@ -1,0 +1,82 @@
+#include "spatial_prediction.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace d3dmc::enc {
+
+std::vector<Motion> open_loop_residuals(const Neighbourhood& n, const std::vector<Motion>& motion) {
+  std::vector<Motion> residual(motion.size());
+  for (uint32_t v = 0; v < motion.size(); ++v) {
+    int64_t sum[3] = {0, 0, 0}, count = 0;
+    for (uint32_t k = n.first[v]; k < n.first[v + 1]; ++k) {
+      const uint32_t u = n.neighbours[k];
+      if (n.rank[u] > n.rank[v]) continue;
+      ++count;
+      for (int c = 0; c < 3; ++c) sum[c] += motion[u][c];
+    }
+    for (int c = 0; c < 3; ++c) residual[v][c] = motion[v][c] - rounded_mean(sum[c], count);
+  }
+  return residual;
+}
+
+PredictedVertices code_predicted_vertices(const Neighbourhood& n, const std::vector<uint8_t>& predicted,
+                                          const std::vector<LatticePoint>& reference,
+                                          const std::vector<Motion>& motion, const Quantizer& quantizer,
+                                          const ValueRates& rates, double lambda, int position_bits,
+                                          std::vector<LatticePoint>* recon) {
+  const int64_t lattice_max = (int64_t{1} << position_bits) - 1;
+  std::vector<uint8_t> known(predicted.size());
+  for (size_t v = 0; v < known.size(); ++v) known[v] = !predicted[v];
+  PredictedVertices out;
+  for (const uint32_t v : n.order) {
+    if (known[v]) continue;
+    int64_t sum[3] = {0, 0, 0}, count = 0;
+    for (uint32_t k = n.first[v]; k < n.first[v + 1]; ++k) {
+      const uint32_t u = n.neighbours[k];
+      if (!known[u]) continue;
+      ++count;
+      for (int c = 0; c < 3; ++c) sum[c] += int64_t((*recon)[u][c]) - reference[u][c];
+    }
+    int64_t prediction[3];
+    int32_t candidates[3][2];
+    int choices[3];
+    for (int c = 0; c < 3; ++c) {
+      prediction[c] = rounded_mean(sum[c], count);
+      const int32_t q = quantizer.quantize(double(motion[v][c] - prediction[c]), c);
+      candidates[c][0] = q;
+      candidates[c][1] = q > 0 ? q - 1 : q < 0 ? q + 1 : q;
+      choices[c] = q != 0 ? 2 : 1;
+    }
+    // The combination of candidates with the least J (at most 8).
+    double best_cost = INFINITY;
+    Values best{0, 0, 0};
+    LatticePoint best_point{};
+    for (int a = 0; a < choices[0]; ++a)
+      for (int b = 0; b < choices[1]; ++b)
+        for (int e = 0; e < choices[2]; ++e) {
+          const Values q{candidates[0][a], candidates[1][b], candidates[2][e]};
+          LatticePoint p;
+          double error2 = 0;
+          for (int c = 0; c < 3; ++c) {
+            const int64_t d = prediction[c] + (quantizer.range[c] > 0 ? quantizer.dequantize(q[c], c) : 0);
+            p[c] = int32_t(std::clamp<int64_t>(reference[v][c] + d, 0, lattice_max));
+            const double err = double(p[c] - reference[v][c] - motion[v][c]);
+            error2 += err * err;
+          }
+          const double cost = std::sqrt(error2) + lambda * (rates.bits(0, q[0]) + rates.bits(1, q[1]) + rates.bits(2, q[2]));
+          if (cost < best_cost) {
+            best_cost = cost;
+            best = q;
+            best_point = p;
+          }
+        }
+    (*recon)[v] = best_point;
+    known[v] = 1;
+    out.vertices.push_back(v);
+    out.residuals.push_back(best);
+  }
+  return out;
+}
+
+}  // namespace d3dmc::enc

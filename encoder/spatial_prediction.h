@@ -1,0 +1,41 @@
+// Spatial prediction in the encoder (clause 8.4.7 mirrored): the motion of each vertex of a
+// predicted cell is the rounded mean of the decoded motion of its already decoded neighbours
+// plus a coded residual.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "neighbourhood.h"
+#include "octree_plan.h"
+#include "rate_model.h"
+
+namespace d3dmc::enc {
+
+// 8.4.7: Sign( sum ) * ( ( Abs( sum ) + ( n >> 1 ) ) / n ), 0 without neighbours.
+inline int64_t rounded_mean(int64_t sum, int64_t n) {
+  if (n == 0) return 0;
+  const int64_t magnitude = ((sum < 0 ? -sum : sum) + (n >> 1)) / n;
+  return sum < 0 ? -magnitude : magnitude;
+}
+
+// The RD search's estimate of each vertex's residual: its motion minus the rounded mean of the
+// motion of its neighbours earlier in the prediction order (those a decoder always has).
+std::vector<Motion> open_loop_residuals(const Neighbourhood& neighbourhood, const std::vector<Motion>& motion);
+
+struct PredictedVertices {
+  std::vector<uint32_t> vertices;  // in prediction order
+  std::vector<Values> residuals;   // mv_residual, as coded
+};
+
+// Codes the vertices marked in predicted, in prediction order, against recon, which holds the
+// decoder's reconstruction of every other vertex and receives theirs. Each residual is the
+// rounded quantization or one step nearer zero per component, whichever has the least
+// distortion + lambda * rate (rates: at the states the mesh starts with).
+PredictedVertices code_predicted_vertices(const Neighbourhood& neighbourhood, const std::vector<uint8_t>& predicted,
+                                          const std::vector<LatticePoint>& reference,
+                                          const std::vector<Motion>& motion, const Quantizer& quantizer,
+                                          const ValueRates& rates, double lambda, int position_bits,
+                                          std::vector<LatticePoint>* recon);
+
+}  // namespace d3dmc::enc
