@@ -50,7 +50,11 @@ std::vector<std::string> required_points() {
            "position_bits:1", "position_bits:24", "lattice:coordinate_0", "lattice:coordinate_max",
            "mesh:single_vertex", "mesh:no_faces", "mesh:large",
            "time:delta_1", "time:delta_large", "gom:restart", "gom:contexts_carried_10",
-           "stream:start_later", "frame_hash:present", "frame_hash:absent"})
+           "stream:start_later", "frame_hash:present", "frame_hash:absent",
+           // version 1.1 tools
+           "version:1.0", "version:1.1", "tools:spatial_on", "tools:spatial_off", "tools:temporal_on",
+           "tools:temporal_off", "temporal:flag_0", "temporal:flag_1", "temporal:clip", "cell:predicted:d0",
+           "cell:predicted:d1", "cell:predicted:d2", "predicted:no_neighbour", "predicted:six_neighbours"})
     out.push_back(p);
   return out;
 }

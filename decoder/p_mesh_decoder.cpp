@@ -248,7 +248,7 @@ class OctreeDecoder {
     }
   }
 
-  // 7.3.8 predicted_vertices( ) and 8.4.7: every vertex of a predicted cell, in PredictionOrder;
+  // 7.3.10 predicted_vertices( ) and 8.4.7: every vertex of a predicted cell, in PredictionOrder;
   // its motion is the rounded mean of the decoded motion of its neighbours decoded before it
   // plus the dequantized mv_residual.
   void predicted_vertices() {

@@ -28,7 +28,7 @@ const char* mode_name(Mode mode);
 bool parse_mode(const std::string& name, Mode* mode);
 
 // The coding tools beyond the paper (stream version 1.1), each switched for a whole stream. All
-// off is the paper's configuration, written as a version 1.0 stream.
+// off is the paper's configuration, written as a version 1.0 stream; all on is the default.
 struct CodingTools {
   bool spatial_prediction = false;   // cell_mode predicted: motion predicted from decoded mesh neighbours
   bool temporal_prediction = false;  // per P-mesh: the reference extrapolated at constant velocity
@@ -55,7 +55,7 @@ std::string tools_text(const CodingTools& tools);  // "paper", "all" or the name
 
 struct EncoderConfig {
   Mode mode = Mode::rdo;
-  CodingTools tools = CodingTools::paper();
+  CodingTools tools = CodingTools::all();  // the best; paper() for a version 1.0 stream
   int position_bits = 14;         // lattice resolution, 1..24
   int mv_quant_bits = 0;          // motion vector quantization 5..11; 0: direct and fixed use 8,
                                   // the RDO modes search 5..11 for the least J

@@ -42,7 +42,7 @@ class TreeWriter {
         binarization_(binarization), residual_binarization_(residual_binarization), spatial_(spatial),
         stats_(*stats) {}
 
-  // 7.3.8 predicted_vertices( ).
+  // 7.3.10 predicted_vertices( ).
   void predicted(const PredictedVertices& p) {
     for (size_t i = 0; i < p.vertices.size(); ++i)
       vector(SyntaxElement::mv_residual, p.residuals[i], trace_.on() ? "[" + std::to_string(p.vertices[i]) + "]" : "");

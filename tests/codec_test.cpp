@@ -267,7 +267,10 @@ TEST(Codec, FrameHashMismatchIsReportedAndFailsVerify) {
 TEST(Codec, BadEncoderInputIsRejectedWithAClearMessage) {
   EXPECT_THROW(enc::encode_sequence({}, enc::EncoderConfig{}), enc::EncodeError);
   enc::EncoderConfig bad_bits;
-  bad_bits.mv_quant_bits = 12;
+  bad_bits.mv_quant_bits = 16;  // version 1.1 allows 5..15
+  EXPECT_THROW(enc::encode_sequence(sample(2), bad_bits), enc::EncodeError);
+  bad_bits.mv_quant_bits = 12;  // version 1.0 allows 5..11
+  bad_bits.tools = enc::CodingTools::paper();
   EXPECT_THROW(enc::encode_sequence(sample(2), bad_bits), enc::EncodeError);
   enc::EncoderConfig bad_times;
   bad_times.mesh_times = {0, 0};

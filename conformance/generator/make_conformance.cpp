@@ -60,12 +60,20 @@ std::string describe_config(const enc::EncoderConfig& c, const std::string& inpu
     << "\nposition_bits: " << c.position_bits << "\ngom_length: " << c.gom_length
     << "\npreserve_order: " << (c.preserve_order ? "yes" : "no") << "\ntime_scale: " << c.time_scale
     << "\nframe_hash: " << (c.frame_hash ? "yes" : "no") << "\ndraco_speed: " << c.draco_speed << "\n";
+  if (c.tools.any()) s << "tools: " << enc::tools_text(c.tools) << "\n";
   if (!c.mesh_times.empty()) {
     s << "mesh_times:";
     for (uint32_t t : c.mesh_times) s << " " << t;
     s << "\n";
   }
   return s.str();
+}
+
+// The configuration of the version 1.0 streams: every coding tool off.
+enc::EncoderConfig paper_config() {
+  enc::EncoderConfig c;
+  c.tools = enc::CodingTools::paper();
+  return c;
 }
 
 // Encodes, and insists that the decoder's output is the encoder's reconstruction.
@@ -180,7 +188,7 @@ Case modes_case() {
     }
     return false;
   };
-  enc::EncoderConfig config;
+  enc::EncoderConfig config = paper_config();
   config.position_bits = 24;
   config.overrides = &overrides;
   return encoded_case("MODES_A_1",
@@ -214,7 +222,7 @@ Case binarization_case() {
     *k = choices[mesh % 6][1];
     return true;
   };
-  enc::EncoderConfig config;
+  enc::EncoderConfig config = paper_config();
   config.overrides = &overrides;
   config.mode = enc::Mode::direct;
   return encoded_case("BINAR_A_1",
@@ -296,7 +304,7 @@ Case reject_case(const std::string& name, const std::string& error, const std::s
 }
 
 std::vector<Case> reject_cases() {
-  enc::EncoderConfig config;
+  enc::EncoderConfig config = paper_config();
   const std::vector<uint8_t> base = encode(sample(4), config, "reject base");
   const std::vector<UnitSpan> units = units_of(base);
   const UnitSpan& p = first_unit(units, UnitType::p_mesh);
@@ -399,7 +407,7 @@ std::vector<Case> reject_cases() {
       plan.values[0] = {int32_t(in.quantizer.max_coded + 1), 0, 0};
       return plan;
     };
-    enc::EncoderConfig bad;
+    enc::EncoderConfig bad = paper_config();
     bad.overrides = &overrides;
     bad.measure_quality = false;
     out.push_back(reject_case("RANGE_C_1", "out_of_range",
@@ -410,27 +418,69 @@ std::vector<Case> reject_cases() {
   return out;
 }
 
-std::vector<Case> stream_cases() {
+// Version 1.1 streams: the coding tools beyond the paper.
+std::vector<Case> tool_cases() {
   std::vector<Case> out;
   const std::string fox = "samples/fox-walk";
   enc::EncoderConfig c;
+  c.tools = enc::CodingTools::all();
+  out.push_back(encoded_case("TOOLS_A_1",
+                             "Every version 1.1 tool, as the reference encoder chooses them: spatial prediction "
+                             "(predicted cells, mv_residual after the octree in the GOM's prediction order) and "
+                             "temporal prediction (temporal_prediction_flag per P-mesh from the third mesh on), "
+                             "full RDO with the quantization searched over 5..15.",
+                             sample(22), c, fox + " frames 0-21"));
+  c.tools = enc::CodingTools::paper();
+  c.tools.spatial_prediction = true;
+  c.gom_length = 4;
+  c.lambda = 2e-6;
+  out.push_back(encoded_case("TOOLS_B_1",
+                             "Spatial prediction alone, in groups of 4 meshes: the neighbourhoods and the prediction "
+                             "order are derived again at each I-mesh; a fine lambda, so most cells are predicted.",
+                             sample(12), c, fox + " frames 0-11"));
+  c = {};
+  c.tools = enc::CodingTools::paper();
+  c.tools.temporal_prediction = true;
+  out.push_back(encoded_case("TOOLS_C_1",
+                             "Temporal prediction alone: P-meshes coded against the reference extrapolated at "
+                             "constant velocity, clipped to the lattice, where the encoder finds it smaller.",
+                             sample(10), c, fox + " frames 0-9"));
+  {
+    enc::StreamOverrides overrides;
+    overrides.mv_quant_bits = [](uint32_t mesh) { return 12 + int(mesh % 4); };
+    enc::EncoderConfig q;
+    q.tools = enc::CodingTools::all();
+    q.overrides = &overrides;
+    q.lambda = 1e-6;
+    out.push_back(encoded_case("TOOLS_D_1",
+                               "The version 1.1 quantizers: mv_quant_bits 12 to 15 (P-mesh n uses 12 + n % 4), with "
+                               "every tool on.",
+                               sample(6), q, fox + " frames 0-5", "overrides: mv_quant_bits 12 + (mesh % 4)\n"));
+  }
+  return out;
+}
+
+std::vector<Case> stream_cases() {
+  std::vector<Case> out;
+  const std::string fox = "samples/fox-walk";
+  enc::EncoderConfig c = paper_config();
   out.push_back(encoded_case("BASIC_A_1",
                              "The reference encoder's default (full RDO, all cell modes, the quantization searched per mesh) "
                              "on a real sequence: one GOM of 22 meshes, so contexts carry over 21 P-meshes; an "
                              "edgebreaker I-mesh with its vertex permutation (intra_order_mode 1); frame hashes.",
                              sample(22), c, fox + " frames 0-21"));
-  c = {};
+  c = paper_config();
   c.mode = enc::Mode::direct;
   c.mv_quant_bits = 8;
   out.push_back(encoded_case("DIRECT_A_1", "Direct mode: every P-mesh is a single direct cell (octree_max_depth 0), as "
                              "MPEG-4 AFX-IC codes it.", sample(6), c, fox + " frames 0-5"));
-  c = {};
+  c = paper_config();
   c.mode = enc::Mode::fixed;
   c.mv_quant_bits = 8;
   out.push_back(encoded_case("FIXED_A_1", "The fixed octree coder (Zhang & Owen): trilinear cells only, split while "
                              "their mean error exceeds one quantization step.", sample(6), c, fox + " frames 0-5"));
   for (int b = kMinQuantBits; b <= kMaxQuantBits; b += 3) {
-    c = {};
+    c = paper_config();
     c.mv_quant_bits = b;
     out.push_back(encoded_case("QUANT_" + std::string(1, char('A' + (b - kMinQuantBits) / 3)) + "_1",
                                "Full RDO at mv_quant_bits " + std::to_string(b) + " for every P-mesh.", sample(4), c,
@@ -446,11 +496,11 @@ std::vector<Case> stream_cases() {
       for (auto& p : frames[f].positions)
         if (p[0] > 0) p[1] += 0.5 * double(f - 1);
     }
-    c = {};
+    c = paper_config();
     out.push_back(encoded_case("ZERO_A_1", "Zero motion: a P-mesh identical to its reference (one all-zero root cell), "
                                "then P-meshes where half the cells are all-zero.", frames, c, fox + " frame 0, moved"));
   }
-  c = {};
+  c = paper_config();
   c.gom_length = 4;
   out.push_back(encoded_case("GOM_A_1", "Groups of 4 meshes: I-meshes at 0, 4, 8, with contexts re-initialized at each.",
                              sample(12), c, fox + " frames 0-11"));
@@ -461,46 +511,47 @@ std::vector<Case> stream_cases() {
     later.decode_args = "--start 5";
     out.push_back(later);
   }
-  c = {};
+  c = paper_config();
   c.preserve_order = false;
   out.push_back(encoded_case("ORDER_A_1", "An edgebreaker I-mesh output in Draco's vertex order (intra_order_mode 2): "
                              "no vertex permutation.", sample(4), c, fox + " frames 0-3"));
   {
     enc::StreamOverrides deltas;
     deltas.permutation_mode = IntraOrderMode::edgebreaker_delta_permuted;
-    c = {};
+    c = paper_config();
     c.overrides = &deltas;
     out.push_back(encoded_case("ORDER_C_1", "An edgebreaker I-mesh whose vertex permutation is coded as differences "
                                "(intra_order_mode 3, vertex_permutation_delta in se(v)).", sample(4), c,
                                fox + " frames 0-3", "overrides: permutation coded as differences\n"));
   }
-  c = {};
+  c = paper_config();
   out.push_back(encoded_case("ORDER_B_1", "A non-manifold mesh with an unreferenced vertex, which edgebreaker would "
                              "change: the order-preserving I-mesh is Draco sequential (intra_order_mode 0).",
                              non_manifold_sequence(4), c, "synthetic: two fans sharing one vertex, 8 vertices"));
-  c = {};
+  c = paper_config();
   out.push_back(encoded_case("SMALL_A_1", "The smallest mesh: one vertex and no faces.", single_vertex_sequence(4), c,
                              "synthetic: one vertex moving"));
-  c = {};
+  c = paper_config();
   c.preserve_order = false;
   out.push_back(encoded_case("LARGE_A_1", "A large mesh: 65536 vertices and 130050 faces (a 256 x 256 grid with a "
                              "travelling wave), in Draco's order.", grid_sequence(256, 3), c, "synthetic: 256 x 256 grid"));
-  c = {};
+  c = paper_config();
   c.position_bits = 24;
   out.push_back(encoded_case("LATTICE_A_1", "The finest lattice, position_bits 24, with coordinates 0 and 2^24 - 1.",
                              cube_sequence(4, 1000.0), c, "synthetic: cube"));
-  c = {};
+  c = paper_config();
   c.position_bits = 1;
   out.push_back(encoded_case("LATTICE_B_1", "The coarsest lattice, position_bits 1: coordinates 0 and 1.",
                              cube_sequence(4, 1.0), c, "synthetic: cube"));
-  c = {};
+  c = paper_config();
   c.time_scale = 1000;
   c.mesh_times = {0, 1, 3, 100003, 100004, 4000000000u};
   out.push_back(encoded_case("TIME_A_1", "Uneven mesh times at 1000 ticks per second, with deltas of 1, 2, 100000 and "
                              "nearly 2^32 ticks.", sample(6), c, fox + " frames 0-5"));
-  c = {};
+  c = paper_config();
   c.frame_hash = false;
   out.push_back(encoded_case("HASH_A_1", "No frame_hash units.", sample(4), c, fox + " frames 0-3"));
+  for (Case& t : tool_cases()) out.push_back(std::move(t));
   return out;
 }
 
