@@ -28,7 +28,8 @@ SequenceTotals totals(const EncodeResult& result, const EncoderConfig& config) {
     t.bits_vectors += m.bits_vectors;
     t.leaf_cells += m.leaf_cells;
     t.zero_cells += m.zero_cells;
-    for (int k = 0; k < 3; ++k) t.mode_cells[k] += m.mode_cells[k];
+    for (int k = 0; k < 4; ++k) t.mode_cells[k] += m.mode_cells[k];
+    t.temporal_meshes += m.temporal_prediction;
     if (!m.intra) ++t.quant_bits_meshes[m.mv_quant_bits];
   }
   // The stream header and end_of_stream belong to no mesh.
@@ -47,9 +48,10 @@ void print_report(std::FILE* out, const EncodeResult& result, const EncoderConfi
         std::fprintf(out, "mesh %5u  I  %8llu bytes  order %s (%llu bytes)  d_m %.6g\n", m.mesh_index,
                      (unsigned long long)m.bytes, intra_order_mode_name(m.order_mode), (unsigned long long)m.order_bytes, m.mean_error);
       else
-        std::fprintf(out, "mesh %5u  P  %8llu bytes  q %2d  cells %u (zero %u, direct %u, mean %u, trilinear %u)  d_m %.6g\n",
-                     m.mesh_index, (unsigned long long)m.bytes, m.mv_quant_bits, m.leaf_cells, m.zero_cells,
-                     m.mode_cells[0], m.mode_cells[1], m.mode_cells[2], m.mean_error);
+        std::fprintf(out, "mesh %5u  P%s %8llu bytes  q %2d  cells %u (zero %u, direct %u, mean %u, trilinear %u, predicted %u)  d_m %.6g\n",
+                     m.mesh_index, m.temporal_prediction ? "t" : " ", (unsigned long long)m.bytes, m.mv_quant_bits,
+                     m.leaf_cells, m.zero_cells, m.mode_cells[0], m.mode_cells[1], m.mode_cells[2], m.mode_cells[3],
+                     m.mean_error);
     }
   const SequenceTotals t = totals(result, config);
   const double bits = 8.0 * double(t.bytes);
@@ -60,10 +62,14 @@ void print_report(std::FILE* out, const EncodeResult& result, const EncoderConfi
                share(t.bits_intra, bits), share(t.bits_header, bits), share(t.bits_structure, bits),
                share(t.bits_modes, bits), share(t.bits_vectors, bits));
   if (t.leaf_cells > 0)
-    std::fprintf(out, "  cells: %llu (zero %.1f%%, direct %.1f%%, mean %.1f%%, trilinear %.1f%%)\n",
+    std::fprintf(out, "  cells: %llu (zero %.1f%%, direct %.1f%%, mean %.1f%%, trilinear %.1f%%, predicted %.1f%%)\n",
                  (unsigned long long)t.leaf_cells, share(double(t.zero_cells), double(t.leaf_cells)),
                  share(double(t.mode_cells[0]), double(t.leaf_cells)), share(double(t.mode_cells[1]), double(t.leaf_cells)),
-                 share(double(t.mode_cells[2]), double(t.leaf_cells)));
+                 share(double(t.mode_cells[2]), double(t.leaf_cells)), share(double(t.mode_cells[3]), double(t.leaf_cells)));
+  std::fprintf(out, "  tools: %s", tools_text(config.tools).c_str());
+  if (config.tools.temporal_prediction)
+    std::fprintf(out, " (temporal prediction in %llu P-meshes)", (unsigned long long)t.temporal_meshes);
+  std::fprintf(out, "\n");
   std::fprintf(out, "  quantization (P-meshes):");
   for (int b = kMinQuantBits; b <= kMaxQuantBitsV1_1; ++b)
     if (t.quant_bits_meshes[b]) std::fprintf(out, " %d bits x%llu", b, (unsigned long long)t.quant_bits_meshes[b]);
@@ -76,14 +82,16 @@ void print_report(std::FILE* out, const EncodeResult& result, const EncoderConfi
 
 void write_json(std::ostream& out, const EncodeResult& result, const EncoderConfig& config, double seconds) {
   const SequenceTotals t = totals(result, config);
-  out << "{\n  \"mode\": \"" << mode_name(config.mode) << "\",\n  \"lambda\": " << json_number(config.lambda)
+  out << "{\n  \"mode\": \"" << mode_name(config.mode) << "\",\n  \"tools\": \"" << tools_text(config.tools)
+      << "\",\n  \"lambda\": " << json_number(config.lambda)
       << ",\n  \"frames\": " << result.meshes.size() << ",\n  \"vertices\": " << result.reconstruction[0].positions.size()
       << ",\n  \"bytes\": " << t.bytes << ",\n  \"bpvf\": " << json_number(t.bpvf) << ",\n  \"kbps\": " << json_number(t.kbps)
       << ",\n  \"encode_seconds\": " << json_number(seconds) << ",\n  \"bits\": {\"intra\": " << json_number(t.bits_intra)
       << ", \"header\": " << json_number(t.bits_header) << ", \"structure\": " << json_number(t.bits_structure)
       << ", \"modes\": " << json_number(t.bits_modes) << ", \"vectors\": " << json_number(t.bits_vectors) << "},\n"
       << "  \"cells\": {\"leaf\": " << t.leaf_cells << ", \"zero\": " << t.zero_cells << ", \"direct\": " << t.mode_cells[0]
-      << ", \"mean\": " << t.mode_cells[1] << ", \"trilinear\": " << t.mode_cells[2] << "},\n"
+      << ", \"mean\": " << t.mode_cells[1] << ", \"trilinear\": " << t.mode_cells[2]
+      << ", \"predicted\": " << t.mode_cells[3] << "},\n"
       << "  \"distortion\": {\"d_m\": " << json_number(t.mean_error);
   if (result.quality_measured)
     out << ", \"area_distance\": " << json_number(result.quality.area_normalized)
@@ -96,6 +104,7 @@ void write_json(std::ostream& out, const EncodeResult& result, const EncoderConf
     out << "    {\"index\": " << m.mesh_index << ", \"type\": \"" << (m.intra ? "I" : "P") << "\", \"bytes\": " << m.bytes
         << ", \"mv_quant_bits\": " << m.mv_quant_bits << ", \"cells\": " << m.leaf_cells << ", \"zero\": " << m.zero_cells
         << ", \"direct\": " << m.mode_cells[0] << ", \"mean\": " << m.mode_cells[1] << ", \"trilinear\": " << m.mode_cells[2]
+        << ", \"predicted\": " << m.mode_cells[3] << ", \"temporal_prediction\": " << (m.temporal_prediction ? "true" : "false")
         << ", \"bits_intra\": " << json_number(m.bits_intra) << ", \"bits_header\": " << json_number(m.bits_header)
         << ", \"bits_structure\": " << json_number(m.bits_structure) << ", \"bits_modes\": " << json_number(m.bits_modes)
         << ", \"bits_vectors\": " << json_number(m.bits_vectors) << ", \"order_bytes\": " << m.order_bytes
@@ -107,13 +116,14 @@ void write_json(std::ostream& out, const EncodeResult& result, const EncoderConf
 
 void write_csv(std::ostream& out, const EncodeResult& result) {
   out << "index,type,bytes,mv_quant_bits,cells,zero,direct,mean,trilinear,bits_intra,bits_header,bits_structure,"
-         "bits_modes,bits_vectors,order_bytes,d_m,max_error\n";
+         "bits_modes,bits_vectors,order_bytes,d_m,max_error,predicted,temporal_prediction\n";
   for (const MeshStats& m : result.meshes)
     out << m.mesh_index << "," << (m.intra ? "I" : "P") << "," << m.bytes << "," << m.mv_quant_bits << "," << m.leaf_cells
         << "," << m.zero_cells << "," << m.mode_cells[0] << "," << m.mode_cells[1] << "," << m.mode_cells[2] << ","
         << json_number(m.bits_intra) << "," << json_number(m.bits_header) << "," << json_number(m.bits_structure) << ","
         << json_number(m.bits_modes) << "," << json_number(m.bits_vectors) << "," << m.order_bytes << ","
-        << json_number(m.mean_error) << "," << json_number(m.max_error) << "\n";
+        << json_number(m.mean_error) << "," << json_number(m.max_error) << "," << m.mode_cells[3] << ","
+        << (m.temporal_prediction ? 1 : 0) << "\n";
 }
 
 }  // namespace d3dmc::enc

@@ -1,0 +1,156 @@
+// The coding tools of version 1.1: every tool set decodes to the encoder's reconstruction on
+// every sequence, the paper configuration is a version 1.0 stream, the encoder's mirror of the
+// prediction order equals the decoder's, and each tool pays for itself on the sample.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "decoder.h"
+#include "encoder.h"
+#include "neighbourhood.h"
+#include "prediction_topology.h"
+#include "test_sequences.h"
+
+using namespace d3dmc;
+
+namespace {
+
+std::vector<dec::DecodedFrame> decode(const std::vector<uint8_t>& stream) {
+  std::vector<dec::DecodedFrame> frames;
+  dec::DecoderOptions options;
+  options.verify = true;
+  dec::decode_stream(stream.data(), stream.size(), options, [&](const dec::DecodedFrame& f) { frames.push_back(f); });
+  return frames;
+}
+
+enc::CodingTools tools(const std::string& text) {
+  enc::CodingTools t;
+  std::string error;
+  EXPECT_TRUE(enc::parse_tools(text, &t, &error)) << error;
+  return t;
+}
+
+class ToolsOnEverySequence : public testing::TestWithParam<test::NamedSequence> {};
+
+TEST_P(ToolsOnEverySequence, EveryToolSetDecodesToTheReconstruction) {
+  const std::vector<meshio::Mesh> frames = test::load_frames(GetParam().folder, 6);
+  for (const char* set : {"paper", "spatial", "temporal", "all"})
+    for (double lambda : {0.0, 3e-6, 3e-4}) {
+      enc::EncoderConfig config;
+      config.tools = tools(set);
+      config.lambda = lambda;
+      config.measure_quality = false;
+      SCOPED_TRACE(std::string(set) + " lambda " + std::to_string(lambda));
+      const enc::EncodeResult result = enc::encode_sequence(frames, config);
+      const std::vector<dec::DecodedFrame> decoded = decode(result.stream);
+      ASSERT_EQ(decoded.size(), result.reconstruction.size());
+      for (size_t i = 0; i < decoded.size(); ++i)
+        ASSERT_EQ(decoded[i].frame.positions, result.reconstruction[i].positions) << "frame " << i;
+    }
+}
+
+TEST_P(ToolsOnEverySequence, EncoderAndDecoderDeriveTheSamePredictionOrder) {
+  const std::vector<meshio::Mesh> frames = test::load_frames(GetParam().folder, 1);
+  const uint32_t count = uint32_t(frames[0].positions.size());
+  const enc::Neighbourhood e = enc::build_neighbourhood(count, frames[0].faces);
+  const dec::PredictionTopology d = dec::build_prediction_topology(count, frames[0].faces);
+  EXPECT_EQ(e.first, d.first);
+  EXPECT_EQ(e.neighbours, d.neighbours);
+  ASSERT_EQ(e.order, d.order);
+  ASSERT_EQ(e.order.size(), count);
+  for (uint32_t i = 0; i < count; ++i) ASSERT_EQ(e.rank[e.order[i]], i);
+}
+
+INSTANTIATE_TEST_SUITE_P(Tools, ToolsOnEverySequence, testing::ValuesIn(test::test_sequences()),
+                         [](const testing::TestParamInfo<test::NamedSequence>& info) { return info.param.name; });
+
+std::vector<meshio::Mesh> sample(size_t n) { return test::load_frames(std::string(D3DMC_SAMPLE_DIR) + "/fox-walk", n); }
+
+TEST(Tools, ThePaperConfigurationIsAVersion10Stream) {
+  enc::EncoderConfig config;
+  config.measure_quality = false;
+  config.tools = enc::CodingTools::paper();
+  EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 0);
+  config.tools = enc::CodingTools::all();
+  EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 1);
+}
+
+TEST(Tools, ToolListsParseAndBadOnesAreNamed) {
+  EXPECT_EQ(tools("all"), enc::CodingTools::all());
+  EXPECT_EQ(tools("paper"), enc::CodingTools::paper());
+  enc::CodingTools t = tools("all,-temporal");
+  EXPECT_TRUE(t.spatial_prediction);
+  EXPECT_FALSE(t.temporal_prediction);
+  EXPECT_EQ(enc::tools_text(t), "spatial");
+  std::string error;
+  EXPECT_FALSE(enc::parse_tools("spatial,bogus", &t, &error));
+  EXPECT_NE(error.find("bogus"), std::string::npos);
+  EXPECT_FALSE(enc::parse_tools("spatial,all", &t, &error));
+  EXPECT_FALSE(enc::parse_tools("", &t, &error));
+}
+
+struct RdPoint {
+  double bits, error;
+};
+
+std::vector<RdPoint> curve(const std::vector<meshio::Mesh>& frames, const enc::CodingTools& set) {
+  std::vector<RdPoint> points;
+  for (double lambda = 2e-6; lambda < 1e-3; lambda *= 2.5) {
+    enc::EncoderConfig config;
+    config.tools = set;
+    config.lambda = lambda;
+    config.frame_hash = false;
+    const enc::EncodeResult r = enc::encode_sequence(frames, config);
+    points.push_back({8.0 * double(r.stream.size()), r.quality.mean_distance});
+  }
+  return points;
+}
+
+// The rate of a curve at a distortion, interpolated in log-rate between measured points.
+double rate_at(std::vector<RdPoint> points, double error) {
+  std::sort(points.begin(), points.end(), [](const RdPoint& a, const RdPoint& b) { return a.error < b.error; });
+  double best = 1e300;
+  for (size_t i = 0; i + 1 < points.size(); ++i)
+    for (size_t j = i + 1; j < points.size(); ++j)
+      if (points[i].error <= error && error <= points[j].error && points[j].error > points[i].error) {
+        const double t = (error - points[i].error) / (points[j].error - points[i].error);
+        best = std::min(best, std::exp(std::log(points[i].bits) * (1 - t) + std::log(points[j].bits) * t));
+      }
+  return best;
+}
+
+TEST(Tools, EachToolPaysForItselfOnTheSample) {
+  const std::vector<meshio::Mesh> frames = sample(12);
+  const std::vector<RdPoint> paper = curve(frames, enc::CodingTools::paper());
+  const std::vector<RdPoint> all = curve(frames, enc::CodingTools::all());
+  int compared = 0;
+  double log_ratio = 0;
+  for (const RdPoint& p : paper) {
+    const double r = rate_at(all, p.error);
+    if (r >= 1e300) continue;  // outside the other curve's range
+    ++compared;
+    log_ratio += std::log(r / p.bits);
+    EXPECT_LE(r, p.bits * 1.02) << "all tools need more rate than the paper's configuration at d_m " << p.error;
+  }
+  ASSERT_GE(compared, 3);
+  // On average over the shared range, all tools save at least 5 % of the paper's rate.
+  EXPECT_LT(std::exp(log_ratio / compared), 0.95);
+  for (const enc::ToolInfo& t : enc::coding_tool_table()) {
+    enc::CodingTools without = enc::CodingTools::all();
+    without.*t.flag = false;
+    const std::vector<RdPoint> partial = curve(frames, without);
+    double sum = 0;
+    int n = 0;
+    for (const RdPoint& p : partial) {
+      const double r = rate_at(all, p.error);
+      if (r >= 1e300) continue;
+      sum += std::log(r / p.bits);
+      ++n;
+    }
+    ASSERT_GE(n, 3) << t.name;
+    EXPECT_LT(std::exp(sum / n), 1.0) << "switching " << t.name << " on does not lower the rate";
+  }
+}
+
+}  // namespace
