@@ -137,6 +137,12 @@ RdModes rd_modes(Mode mode) {
   }
 }
 
+// Squared-error distortion: at the same operating point of a uniform quantizer at high rate,
+// dD/dR of the squared error is about 9.5 lambda^2 when that of the Euclidean error is lambda.
+double rd_lambda(const PMeshParams& params) {
+  return params.squared_error ? 9.5 * params.lambda_lattice * params.lambda_lattice : params.lambda_lattice;
+}
+
 // A plan for one prediction reference, and what it was chosen with.
 struct Planned {
   std::vector<Motion> motion;
@@ -180,7 +186,8 @@ Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<
   } else {
     RdParams rd;
     rd.modes = rd_modes(params.mode);
-    rd.lambda = params.lambda_lattice;
+    rd.lambda = rd_lambda(params);
+    rd.squared_error = params.squared_error;
     rd.threads = params.threads;
     std::vector<Motion> residuals;
     if (params.neighbourhood) {
@@ -296,9 +303,9 @@ PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& previous, const std::v
       }
     const ValueRates rates(contexts, choose_binarization(residual_histogram, coded), quantizer.max_coded, coded,
                            kCtxResidualPrefix);
-    const double lambda = rdo ? params.lambda_lattice : 0;
+    const double lambda = rdo ? rd_lambda(params) : 0;
     predicted = code_predicted_vertices(*params.neighbourhood, marks, reference, motion, quantizer, rates, lambda,
-                                        params.position_bits, &out.reconstruction);
+                                        params.squared_error, params.position_bits, &out.reconstruction);
     for (int c = 0; c < 3; ++c) residual_histogram[c].assign(1, 0);
     for (const Values& q : predicted.residuals)
       for (int c = 0; c < 3; ++c) {

@@ -27,6 +27,7 @@ struct PMeshParams {
   const Neighbourhood* neighbourhood = nullptr;  // spatial prediction enabled: the GOM's
   bool temporal_enabled = false;                 // temporal_prediction_enabled_flag
   int max_quant_bits = kMaxQuantBits;            // of the stream's version
+  bool squared_error = false;                    // RDO distortion: squared rather than Euclidean error
   // The mesh before the reference, when the reference is a P-mesh (temporal prediction).
   const std::vector<LatticePoint>* before_reference = nullptr;
 };

@@ -21,7 +21,7 @@ struct Node {
   double mean[3];
 };
 
-inline double norm(double x, double y, double z) { return std::sqrt(x * x + y * y + z * z); }
+inline double euclidean(double x, double y, double z) { return std::sqrt(x * x + y * y + z * z); }
 
 class Search {
  public:
@@ -36,7 +36,7 @@ class Search {
     zero_prefix_.assign(order_.size() + 1, 0);
     for (size_t i = 0; i < order_.size(); ++i) {
       const Motion& d = motion_[order_[i]];
-      zero_prefix_[i + 1] = zero_prefix_[i] + norm(double(d[0]), double(d[1]), double(d[2]));
+      zero_prefix_[i + 1] = zero_prefix_[i] + error_measure(double(d[0]), double(d[1]), double(d[2]));
     }
   }
 
@@ -96,6 +96,11 @@ class Search {
     work(0);
     for (std::thread& t : pool) t.join();
     for (int i : indices) (*done)[size_t(i)] = 1;
+  }
+
+  // A vertex's distortion: its Euclidean error, or its square (RdParams::squared_error).
+  double error_measure(double x, double y, double z) const {
+    return params_.squared_error ? x * x + y * y + z * z : euclidean(x, y, z);
   }
 
   bool trilinear_considered(uint32_t count) const {
@@ -183,7 +188,7 @@ class Search {
     for (size_t i = 0; i < count; ++i) {
       const Motion r = quantizer.dequantize(direct[i]);
       const Motion& d = motion_[order_[i]];
-      const double dist = norm(double(r[0] - d[0]), double(r[1] - d[1]), double(r[2] - d[2]));
+      const double dist = error_measure(double(r[0] - d[0]), double(r[1] - d[1]), double(r[2] - d[2]));
       direct_distortion[i + 1] = direct_distortion[i] + dist;
       direct_cost[i + 1] = direct_cost[i] + dist + lambda * vector_bits(direct[i]);
     }
@@ -208,7 +213,7 @@ class Search {
       for (size_t i = 0; i < count; ++i) {
         const Motion q = quantizer.dequantize(coded[i]);
         const Motion& r = residuals[order_[i]];
-        const double dist = norm(double(q[0] - r[0]), double(q[1] - r[1]), double(q[2] - r[2]));
+        const double dist = error_measure(double(q[0] - r[0]), double(q[1] - r[1]), double(q[2] - r[2]));
         const double bits = residual_rates.bits(0, coded[i][0]) + residual_rates.bits(1, coded[i][1]) +
                             residual_rates.bits(2, coded[i][2]);
         predicted_distortion[i + 1] = predicted_distortion[i] + dist;
@@ -257,7 +262,7 @@ class Search {
           d = 0;
           for (uint32_t i = node.begin; i < node.end; ++i) {
             const Motion& m = motion_[order_[i]];
-            d += norm(double(r[0] - m[0]), double(r[1] - m[1]), double(r[2] - m[2]));
+            d += error_measure(double(r[0] - m[0]), double(r[1] - m[1]), double(r[2] - m[2]));
           }
         }
         mean_distortion[n] = d;
@@ -279,7 +284,7 @@ class Search {
                                 reference_[v][2] - node.origin[2]};
           const Motion r = trilinear_motion(corner, u, s);
           const Motion& m = motion_[v];
-          d += norm(double(r[0] - m[0]), double(r[1] - m[1]), double(r[2] - m[2]));
+          d += error_measure(double(r[0] - m[0]), double(r[1] - m[1]), double(r[2] - m[2]));
         }
         consider(kTrilinear, d + lambda * bits, d);
       }

@@ -25,6 +25,7 @@ struct RdParams {
   int min_quant_bits = kMinQuantBits;
   int max_quant_bits = kMaxQuantBits;
   int threads = 1;     // the result does not depend on it
+  bool squared_error = false;  // D sums squared errors (lambda in lattice units squared per bit)
   // Spatial prediction enabled: each vertex's estimated residual (open_loop_residuals), and
   // predicted cells are considered (with RdModes::all).
   const std::vector<Motion>* predicted_residuals = nullptr;

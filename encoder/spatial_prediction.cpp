@@ -23,7 +23,8 @@ std::vector<Motion> open_loop_residuals(const Neighbourhood& n, const std::vecto
 PredictedVertices code_predicted_vertices(const Neighbourhood& n, const std::vector<uint8_t>& predicted,
                                           const std::vector<LatticePoint>& reference,
                                           const std::vector<Motion>& motion, const Quantizer& quantizer,
-                                          const ValueRates& rates, double lambda, int position_bits,
+                                          const ValueRates& rates, double lambda, bool squared_error,
+                                          int position_bits,
                                           std::vector<LatticePoint>* recon) {
   const int64_t lattice_max = (int64_t{1} << position_bits) - 1;
   std::vector<uint8_t> known(predicted.size());
@@ -64,7 +65,7 @@ PredictedVertices code_predicted_vertices(const Neighbourhood& n, const std::vec
             const double err = double(p[c] - reference[v][c] - motion[v][c]);
             error2 += err * err;
           }
-          const double cost = std::sqrt(error2) + lambda * (rates.bits(0, q[0]) + rates.bits(1, q[1]) + rates.bits(2, q[2]));
+          const double cost = (squared_error ? error2 : std::sqrt(error2)) + lambda * (rates.bits(0, q[0]) + rates.bits(1, q[1]) + rates.bits(2, q[2]));
           if (cost < best_cost) {
             best_cost = cost;
             best = q;

@@ -35,7 +35,8 @@ struct PredictedVertices {
 PredictedVertices code_predicted_vertices(const Neighbourhood& neighbourhood, const std::vector<uint8_t>& predicted,
                                           const std::vector<LatticePoint>& reference,
                                           const std::vector<Motion>& motion, const Quantizer& quantizer,
-                                          const ValueRates& rates, double lambda, int position_bits,
+                                          const ValueRates& rates, double lambda, bool squared_error,
+                                          int position_bits,
                                           std::vector<LatticePoint>* recon);
 
 }  // namespace d3dmc::enc
