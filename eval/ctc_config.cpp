@@ -254,11 +254,14 @@ class Parser {
   }
 
   void read_general(const Section& section, Ctc* ctc) {
-    check_keys(section, {"title", "fps", "anchor", "bd_metrics", "data_root"});
+    check_keys(section, {"title", "fps", "anchor", "bd_metrics", "data_root", "famc_root"});
     const auto& e = section.entries;
     if (e.count("title")) ctc->title = e.at("title").value;
     if (e.count("fps")) ctc->fps = number(e.at("fps"), "fps", 1e-3, 1e6, false);
     if (e.count("data_root")) ctc->data_root = e.at("data_root").value;
+    // Like data_root, relative to the file's folder.
+    if (e.count("famc_root"))
+      ctc->famc_root = (fs::path(base_dir_) / e.at("famc_root").value).lexically_normal().string();
     const Entry& anchor = required(section, "anchor");
     ctc->anchor = anchor.value;
     anchor_line_ = anchor.line;
@@ -293,7 +296,10 @@ class Parser {
     if (!spec) fail(codec_entry.line, "unknown codec '" + codec_entry.value + "' (d3dmc, draco-static, draco-keyframe, meshopt, zlib)");
     c.codec = spec->codec;
     std::set<std::string> allowed = {"codec", "label", "knob", "points"};
-    if (c.codec == Codec::d3dmc) allowed.insert("mode");
+    if (c.codec == Codec::d3dmc) {
+      allowed.insert("mode");
+      allowed.insert("tools");
+    }
     for (const ParamSpec& p : spec->params) allowed.insert(p.name);
     check_keys(section, allowed);
     c.label = section.entries.count("label") ? section.entries.at("label").value : c.name;
@@ -304,6 +310,14 @@ class Parser {
       if (!enc::parse_mode(mode.value, &parsed))
         fail(mode.line, "unknown d3dmc mode '" + mode.value + "' (direct, fixed, rdo-ti, rdo-ti-direct, rdo)");
       c.mode = mode.value;
+      const auto tools = section.entries.find("tools");
+      if (tools != section.entries.end()) {
+        enc::CodingTools parsed_tools;
+        std::string error;
+        if (!enc::parse_tools(tools->second.value, &parsed_tools, &error))
+          fail(tools->second.line, "'tools = " + tools->second.value + "': " + error);
+        c.tools = tools->second.value;
+      }
     }
 
     const Entry& knob = required(section, "knob");
@@ -365,5 +379,7 @@ void set_data_root(Ctc* ctc, const std::string& data_root) {
   ctc->data_root = data_root;
   resolve_sequence_paths(ctc, data_root);
 }
+
+void set_famc_root(Ctc* ctc, const std::string& famc_root) { ctc->famc_root = famc_root; }
 
 }  // namespace d3dmc::eval

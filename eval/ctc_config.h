@@ -45,6 +45,8 @@ struct CtcConfig {
   std::string label;  // legend text; the name when not given
   Codec codec = Codec::d3dmc;
   std::string mode;   // d3dmc only: direct, fixed, rdo-ti, rdo-ti-direct or rdo
+  std::string tools;  // d3dmc only: the coding tools as written ("all,-temporal"); empty: the
+                      // encoder's default. Checked with enc::parse_tools.
   std::map<std::string, double> params;  // the fixed parameters given
   std::string knob;
   std::vector<std::string> point_text;   // the knob values as written
@@ -68,6 +70,8 @@ struct Ctc {
   std::vector<std::string> bd_metrics;  // CSV column names: d_m, D_A, hausdorff, kg, rmse
   std::string base_dir;   // the CTC file's folder
   std::string data_root;  // where relative sequence paths start
+  std::string famc_root;  // the folder of the FAMC anchors (famc-<sequence>.csv), resolved like
+                          // data_root; empty when the CTC names none
   std::vector<CtcSequence> sequences;
   std::vector<CtcConfig> configs;
 
@@ -88,6 +92,8 @@ Ctc read_ctc(const std::string& path);
 
 // Resolves relative sequence paths against another data root (a command-line override).
 void set_data_root(Ctc* ctc, const std::string& data_root);
+// Points the FAMC anchors at another folder (a command-line override), as given.
+void set_famc_root(Ctc* ctc, const std::string& famc_root);
 
 // The metrics a BD computation may name (CSV column names).
 const std::vector<std::string>& bd_metric_names();

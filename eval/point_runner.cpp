@@ -20,6 +20,7 @@ double seconds_since(Clock::time_point start) {
 }
 
 struct Coded {
+  std::string tools;  // d3dmc: the coding tools used, as enc::tools_text writes them
   uint64_t bytes = 0;
   std::vector<metrics::Positions> reconstruction;
   double encode_s = 0, decode_s = 0;
@@ -42,6 +43,9 @@ Coded run_d3dmc(const LoadedSequence& sequence, const CtcConfig& config, double 
   ec.fixed_threshold = config.param("threshold", 0);
   ec.gom_length = int(config.param("gom", 0));
   ec.draco_speed = int(config.param("draco_speed", ec.draco_speed));
+  std::string tools_error;
+  if (!config.tools.empty() && !enc::parse_tools(config.tools, &ec.tools, &tools_error))
+    throw std::runtime_error("tools = " + config.tools + ": " + tools_error);
   if (config.knob == "lambda") ec.lambda = knob_value;
   else if (config.knob == "qbits") ec.mv_quant_bits = int(knob_value);
   else if (config.knob == "threshold") ec.fixed_threshold = knob_value;
@@ -52,6 +56,7 @@ Coded run_d3dmc(const LoadedSequence& sequence, const CtcConfig& config, double 
     for (size_t n = 0; n < sequence.frames.size(); ++n) ec.mesh_times.push_back(uint32_t(n * 1000));
 
   Coded out;
+  out.tools = enc::tools_text(ec.tools);
   const Clock::time_point encode_start = Clock::now();
   const enc::EncodeResult result = enc::encode_sequence(sequence.frames, ec);
   out.encode_s = seconds_since(encode_start);
@@ -182,6 +187,7 @@ PointResult run_point(const LoadedSequence& sequence, const CtcConfig& config, s
   PointResult r;
   r.sequence = sequence.name;
   r.config = config.name;
+  r.tools = coded.tools;
   r.point = config.point_name(point_index);
   r.frames = sequence.frames.size();
   r.vertices = sequence.frames[0].positions.size();

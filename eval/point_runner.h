@@ -24,6 +24,7 @@ LoadedSequence load_sequence(const CtcSequence& sequence, double fps);
 
 struct PointResult {
   std::string sequence, config, point;
+  std::string tools;   // d3dmc: the coding tools used ("paper", "all", "spatial", ...); baselines: empty
   size_t frames = 0, vertices = 0;
   uint64_t bytes = 0;  // the whole stream: first mesh, connectivity and headers included
   double bpvf = 0, kbps = 0;

@@ -29,9 +29,10 @@ std::vector<std::string> split_commas(const std::string& line) {
 }  // namespace
 
 const std::vector<std::string>& results_csv_columns() {
-  static const std::vector<std::string> columns = {"sequence", "config", "point", "frames", "vertices",
-                                                   "bytes",    "bpvf",   "kbps",  "d_m",    "D_A",
-                                                   "hausdorff", "kg",    "rmse",  "encode_s", "decode_s"};
+  static const std::vector<std::string> columns = {"sequence", "config", "tools",  "point",     "frames",
+                                                   "vertices", "bytes",  "bpvf",   "kbps",      "d_m",
+                                                   "D_A",      "hausdorff", "kg",  "rmse",      "encode_s",
+                                                   "decode_s"};
   return columns;
 }
 
@@ -40,10 +41,10 @@ void write_results_csv(std::ostream& out, const std::vector<PointResult>& rows) 
   for (size_t i = 0; i < columns.size(); ++i) out << (i ? "," : "") << columns[i];
   out << "\n";
   for (const PointResult& r : rows)
-    out << r.sequence << ',' << r.config << ',' << r.point << ',' << r.frames << ',' << r.vertices << ',' << r.bytes << ','
-        << number(r.bpvf) << ',' << number(r.kbps) << ',' << number(r.d_m) << ',' << number(r.d_a) << ','
-        << number(r.hausdorff) << ',' << number(r.kg) << ',' << number(r.rmse) << ',' << number(r.encode_s, "%.4f")
-        << ',' << number(r.decode_s, "%.4f") << "\n";
+    out << r.sequence << ',' << r.config << ',' << r.tools << ',' << r.point << ',' << r.frames << ',' << r.vertices
+        << ',' << r.bytes << ',' << number(r.bpvf) << ',' << number(r.kbps) << ',' << number(r.d_m) << ','
+        << number(r.d_a) << ',' << number(r.hausdorff) << ',' << number(r.kg) << ',' << number(r.rmse) << ','
+        << number(r.encode_s, "%.4f") << ',' << number(r.decode_s, "%.4f") << "\n";
 }
 
 void write_results_csv(const std::string& path, const std::vector<PointResult>& rows) {
@@ -60,24 +61,32 @@ std::vector<PointResult> read_results_csv(std::istream& in, const std::string& s
     throw std::runtime_error(source + ":" + std::to_string(line_number) + ": " + message);
   };
   if (!std::getline(in, line)) fail("empty file");
-  if (split_commas(line) != results_csv_columns()) fail("the header is not the sweep's");
+  // The sweep's header, or the one before the tools column (then every tools field is empty).
+  std::vector<std::string> header = results_csv_columns();
+  const bool has_tools = split_commas(line) == header;
+  header.erase(header.begin() + 2);
+  if (!has_tools && split_commas(line) != header) fail("the header is not the sweep's");
+  const size_t shift = has_tools ? 1 : 0;  // the columns after config move by one
+  const size_t width = header.size() + shift;
   std::vector<PointResult> rows;
   while (std::getline(in, line)) {
     ++line_number;
     if (line.empty()) continue;
     const std::vector<std::string> f = split_commas(line);
-    if (f.size() != results_csv_columns().size()) fail("expected " + std::to_string(results_csv_columns().size()) + " fields");
-    auto real = [&](size_t i) {
+    if (f.size() != width) fail("expected " + std::to_string(width) + " fields");
+    auto real = [&](size_t column) {
+      const size_t i = column + shift;
       char* end = nullptr;
       errno = 0;
       const double v = std::strtod(f[i].c_str(), &end);
-      if (f[i].empty() || errno != 0 || *end != '\0') fail("'" + f[i] + "' in column " + results_csv_columns()[i] + " is not a number");
+      if (f[i].empty() || errno != 0 || *end != '\0') fail("'" + f[i] + "' in column " + header[column] + " is not a number");
       return v;
     };
     PointResult r;
     r.sequence = f[0];
     r.config = f[1];
-    r.point = f[2];
+    if (has_tools) r.tools = f[2];
+    r.point = f[2 + shift];
     r.frames = size_t(real(3));
     r.vertices = size_t(real(4));
     r.bytes = uint64_t(real(5));

@@ -1,5 +1,6 @@
 // The evaluation tools: Bjøntegaard deltas on curves with known answers, the CTC parser on good
-// and broken input, the baselines' round trips and one tiny sweep on the bundled sample.
+// and broken input (the coding tools too), the tool set in the CSV, the baselines' round trips
+// and one tiny sweep on the bundled sample.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include "bjontegaard.h"
 #include "connectivity_check.h"
 #include "ctc_config.h"
+#include "encoder.h"
 #include "pchip.h"
 #include "results_csv.h"
 #include "svg_plot.h"
@@ -410,6 +412,68 @@ TEST(Sweep, AMissingSequenceFailsNamingIt) {
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("/no/such/folder"), std::string::npos) << e.what();
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The CTC's tools parameter and the CSV's tools column
+
+TEST(CtcTools, AreParsedAndCheckedWithTheLine) {
+  const std::string base = "[ctc]\nanchor = a\n[sequence s]\npath = s\n[config a]\ncodec = d3dmc\nmode = rdo\n";
+  const Ctc ctc = parse_ctc(base + "tools = all,-temporal\nknob = lambda\npoints = 1e-4\n"
+                                   "[config b]\ncodec = d3dmc\nmode = direct\nknob = qbits\npoints = 8\n",
+                            "test.ctc", "");
+  EXPECT_EQ(ctc.configs[0].tools, "all,-temporal");
+  EXPECT_EQ(ctc.configs[1].tools, "");  // the encoder's default
+  EXPECT_EQ(ctc_error(base + "tools = all,-bogus\nknob = lambda\npoints = 1e-4\n"),
+            "test.ctc:8: 'tools = all,-bogus': unknown coding tool 'bogus' (paper, all, " +
+                [] {
+                  std::string names;
+                  for (const enc::ToolInfo& t : enc::coding_tool_table()) names += (names.empty() ? "" : ", ") + std::string(t.name);
+                  return names;
+                }() + ")");
+  EXPECT_EQ(ctc_error(base + "tools = spatial,all\nknob = lambda\npoints = 1e-4\n").rfind("test.ctc:8: 'tools = spatial,all': ", 0), 0u);
+  EXPECT_EQ(ctc_error("[ctc]\nanchor = z\n[sequence s]\npath = s\n[config z]\ncodec = zlib\ntools = all\nknob = qbits\npoints = 8\n"),
+            "test.ctc:7: unknown key 'tools' in [config z]");
+}
+
+TEST(CtcTools, ThePointRunsThemAndTheCsvRecordsThem) {
+  CtcSequence s;
+  s.name = "fox";
+  s.path = sample_folder();
+  s.max_frames = 3;
+  const LoadedSequence sequence = load_sequence(s, 30);
+  const Ctc ctc = parse_ctc("[ctc]\nanchor = all\n[sequence fox]\npath = x\n"
+                            "[config all]\ncodec = d3dmc\nmode = rdo\ntools = all\nknob = lambda\npoints = 1e-4\n"
+                            "[config paper]\ncodec = d3dmc\nmode = rdo\ntools = paper\nknob = lambda\npoints = 1e-4\n"
+                            "[config zlib]\ncodec = zlib\nknob = qbits\npoints = 10\n",
+                            "t.ctc", "");
+  std::vector<PointResult> rows;
+  for (const CtcConfig& c : ctc.configs) rows.push_back(run_point(sequence, c, 0, 30));
+  EXPECT_EQ(rows[0].tools, "all");
+  EXPECT_EQ(rows[1].tools, "paper");
+  EXPECT_EQ(rows[2].tools, "");
+  // The tool flags are in the stream's header, so the streams differ.
+  EXPECT_NE(rows[0].bytes, 0u);
+
+  std::stringstream csv;
+  write_results_csv(csv, rows);
+  EXPECT_EQ(csv.str().rfind("sequence,config,tools,point,", 0), 0u);
+  const std::vector<PointResult> back = read_results_csv(csv, "memory");
+  ASSERT_EQ(back.size(), 3u);
+  for (size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(back[i].tools, rows[i].tools);
+    EXPECT_EQ(back[i].point, rows[i].point);
+    EXPECT_EQ(back[i].bytes, rows[i].bytes);
+  }
+  // A CSV from before the tools column still reads.
+  std::istringstream old("sequence,config,point,frames,vertices,bytes,bpvf,kbps,d_m,D_A,hausdorff,kg,rmse,encode_s,decode_s\n"
+                         "fox,rdo,lambda=1e-4,3,290,500,4.6,1.2,0.1,1e-4,0.2,0.3,0.1,0.01,0.002\n");
+  const std::vector<PointResult> legacy = read_results_csv(old, "old.csv");
+  ASSERT_EQ(legacy.size(), 1u);
+  EXPECT_EQ(legacy[0].tools, "");
+  EXPECT_EQ(legacy[0].point, "lambda=1e-4");
+  EXPECT_EQ(legacy[0].bytes, 500u);
+  EXPECT_DOUBLE_EQ(legacy[0].decode_s, 0.002);
 }
 
 // ---------------------------------------------------------------------------------------------
