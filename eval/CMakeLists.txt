@@ -21,7 +21,10 @@ add_library(d3dmc_eval STATIC
   bd_table.cpp
   svg_plot.cpp
   rd_plots.cpp
-  results_page.cpp)
+  results_page.cpp
+  famc_anchors.cpp
+  proposal.cpp
+  proposal_page.cpp)
 target_include_directories(d3dmc_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(d3dmc_eval
   PUBLIC d3dmc_encoder d3dmc_decoder d3dmc_metrics d3dmc_meshio
@@ -32,3 +35,6 @@ target_link_libraries(d3dmc-sweep PRIVATE d3dmc_eval)
 
 add_executable(d3dmc-report d3dmc_report.cpp)
 target_link_libraries(d3dmc-report PRIVATE d3dmc_eval)
+
+add_executable(d3dmc-proposal d3dmc_proposal.cpp)
+target_link_libraries(d3dmc-proposal PRIVATE d3dmc_eval)

@@ -62,6 +62,20 @@ BdResult delta(const std::vector<RdPoint>& anchor, const std::vector<RdPoint>& t
 
 }  // namespace
 
+std::optional<Pchip> rate_over_distortion(const std::vector<RdPoint>& curve) {
+  const Curve c = log_curve(curve, true);
+  if (c.x.size() < 2) return std::nullopt;
+  return Pchip(c.x, c.y);
+}
+
+double rate_at_distortion(const std::vector<RdPoint>& curve, double distortion) {
+  const std::optional<Pchip> f = rate_over_distortion(curve);
+  if (!f || !(distortion > 0)) return std::nan("");
+  const double x = std::log10(distortion);
+  if (x < f->x_min() || x > f->x_max()) return std::nan("");
+  return std::pow(10.0, (*f)(x));
+}
+
 BdResult bd_rate(const std::vector<RdPoint>& anchor, const std::vector<RdPoint>& test) {
   return delta(anchor, test, true);
 }

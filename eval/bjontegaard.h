@@ -8,8 +8,11 @@
 // takes the place of PSNR.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "pchip.h"
 
 namespace d3dmc::eval {
 
@@ -31,6 +34,14 @@ BdResult bd_rate(const std::vector<RdPoint>& anchor, const std::vector<RdPoint>&
 
 // Distortion of test against anchor at equal rate: -50 means half the error.
 BdResult bd_distortion(const std::vector<RdPoint>& anchor, const std::vector<RdPoint>& test);
+
+// The interpolant BD-rate integrates: log10 rate over log10 distortion through the usable
+// points (as bd_rate takes them); none when fewer than two are usable.
+std::optional<Pchip> rate_over_distortion(const std::vector<RdPoint>& curve);
+
+// The rate of a curve at a distortion, read off that interpolant; NaN outside the curve's
+// distortion range or without an interpolant.
+double rate_at_distortion(const std::vector<RdPoint>& curve, double distortion);
 
 // The method, for reports.
 const char* bd_method_description();

@@ -1,7 +1,6 @@
 // d3dmc-report: BD tables, RD plots and the results page from a sweep's CSV.
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <set>
@@ -15,7 +14,6 @@
 
 namespace {
 
-namespace fs = std::filesystem;
 using namespace d3dmc::eval;
 
 const char* kUsage =
@@ -33,6 +31,7 @@ const char* kUsage =
     "  --wall-seconds S       wall time of the whole command\n"
     "  --sweep-seconds S      wall time of the sweep\n"
     "  --build-seconds S      wall time of the build\n"
+    "  --proposal-link FILE   the proposal page, linked from the page (relative to it)\n"
     "Exit status: 0 done, 1 an input error, 2 usage.\n";
 
 [[noreturn]] void usage_error(const std::string& message) {
@@ -45,12 +44,6 @@ double seconds_value(const std::string& option, const std::string& text) {
   const double v = std::strtod(text.c_str(), &end);
   if (text.empty() || *end != '\0' || !(v >= 0)) usage_error(option + " needs a number of seconds, not " + text);
   return v;
-}
-
-// A link from the page's folder to path.
-std::string link_from(const fs::path& page, const fs::path& path) {
-  const fs::path base = fs::absolute(page).parent_path();
-  return fs::absolute(path).lexically_normal().lexically_relative(base.lexically_normal()).generic_string();
 }
 
 }  // namespace
@@ -85,6 +78,7 @@ int main(int argc, char** argv) {
     else if (arg == "--wall-seconds") info.wall_seconds = seconds_value(arg, value());
     else if (arg == "--sweep-seconds") info.sweep_seconds = seconds_value(arg, value());
     else if (arg == "--build-seconds") info.build_seconds = seconds_value(arg, value());
+    else if (arg == "--proposal-link") info.proposal_link = value();
     else if (!arg.empty() && arg[0] == '-') usage_error("unknown option " + arg);
     else if (ctc_path.empty()) ctc_path = arg;
     else if (csv_path.empty()) csv_path = arg;
@@ -109,8 +103,8 @@ int main(int argc, char** argv) {
     if (!page_path.empty()) {
       if (info.ctc_path.empty()) info.ctc_path = ctc_path;
       if (info.sweep_command.empty()) info.sweep_command = "d3dmc-sweep " + info.ctc_path;
-      info.csv_link = link_from(page_path, csv_path);
-      info.plots_link = link_from(page_path, plots_dir);
+      info.csv_link = link_from_page(page_path, csv_path);
+      info.plots_link = link_from_page(page_path, plots_dir);
       std::ofstream out(page_path);
       out << render_results_page(ctc, rows, table, plots, info);
       if (!out) throw std::runtime_error("cannot write " + page_path);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <sstream>
 
 #include "results_csv.h"
@@ -35,6 +36,7 @@ std::string rate_text(double vertex_frames_per_second) {
 
 std::string params_text(const CtcConfig& c) {
   std::string out = c.codec == Codec::d3dmc ? "mode " + c.mode : "";
+  if (!c.tools.empty()) out += ", tools " + c.tools;
   for (const auto& [key, value] : c.params) {
     char text[64];
     std::snprintf(text, sizeof text, "%s %g", key.c_str(), value);
@@ -75,6 +77,12 @@ void bd_section(std::ostringstream& page, const Ctc& ctc, const std::vector<BdEn
 
 }  // namespace
 
+std::string link_from_page(const std::string& page, const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path base = fs::absolute(page).parent_path();
+  return fs::absolute(path).lexically_normal().lexically_relative(base.lexically_normal()).generic_string();
+}
+
 std::string render_results_page(const Ctc& ctc, const std::vector<PointResult>& rows, const std::vector<BdEntry>& table,
                                 const std::vector<RdPlotFile>& plots, const PageInfo& info) {
   const CtcConfig* anchor = ctc.find_config(ctc.anchor);
@@ -104,6 +112,10 @@ std::string render_results_page(const Ctc& ctc, const std::vector<PointResult>& 
     }
     page << "\n";
   }
+
+  if (!info.proposal_link.empty())
+    page << "\nThe coding tools beyond the paper, tool by tool, and the best configuration against the FAMC anchors: ["
+         << info.proposal_link << "](" << info.proposal_link << ").\n";
 
   page << "\n## How this page was produced\n\n";
   page << "- Command: `" << info.command << "` (from the repository root). It builds what is missing, runs `"

@@ -23,7 +23,11 @@ struct PageInfo {
   double wall_seconds = 0;   // the whole command
   double sweep_seconds = 0;  // the sweep alone
   double build_seconds = 0;  // the build step
+  std::string proposal_link; // the proposal page (docs/proposal.md), relative to the page; empty: none
 };
+
+// A link from the page's folder to path.
+std::string link_from_page(const std::string& page, const std::string& path);
 
 std::string render_results_page(const Ctc& ctc, const std::vector<PointResult>& rows, const std::vector<BdEntry>& table,
                                 const std::vector<RdPlotFile>& plots, const PageInfo& info);

@@ -101,10 +101,15 @@ std::vector<PointResult> run_sweep(const Ctc& ctc, const std::vector<LoadedSeque
         const double vertex_frames = double(sequences[s].frames.size()) * double(sequences[s].frames[0].positions.size());
         jobs.push_back({s, c, p, vertex_frames * codec_weight(ctc.configs[c])});
       }
-  // The longest first, so that no thread is left with a long point at the end.
+  // The longest first, so that no thread is left with a long point at the end. Of equal costs,
+  // the configurations take turns point by point, so that configurations compared by their
+  // times run at about the same moments, under the same load.
   std::vector<size_t> order(jobs.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return jobs[a].cost > jobs[b].cost; });
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    if (jobs[a].cost != jobs[b].cost) return jobs[a].cost > jobs[b].cost;
+    return jobs[a].point < jobs[b].point;
+  });
   const double total_cost = std::accumulate(jobs.begin(), jobs.end(), 0.0, [](double sum, const Job& j) { return sum + j.cost; });
 
   std::vector<PointResult> results(jobs.size());

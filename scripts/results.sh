@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Produce docs/results.md: build what is missing, run the RD sweep of eval/ctc/main.ctc (every
 # d3dmc coder and baseline on the real sequences), compute the BD-rates, draw the RD plots
-# (docs/results/*.svg) and write the page. A few minutes on two cores.
+# (docs/results/*.svg) and write the page; then docs/proposal.md, the coding tools one by one
+# and against FAMC (scripts/proposal.sh). A few minutes on two cores.
 #   scripts/results.sh
-# D3DMC_SHARED_DATA=DIR points at the real sequences when they are not in ../shared/data.
+# D3DMC_SHARED_DATA=DIR points at the real sequences when they are not in ../shared/data, and
+# D3DMC_SHARED_ANCHORS=DIR at the FAMC anchors when they are not in ../shared/anchors.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -33,10 +35,12 @@ machine="$(nproc) cores ($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | s
 if [ -r /etc/os-release ]; then machine="$machine, $(. /etc/os-release && echo "$PRETTY_NAME")"; fi
 machine="$machine, g++ $(g++ -dumpfullversion), CMake Release build"
 build/eval/d3dmc-report "$ctc" "$csv" "${data_root[@]}" --plots "$out" --page "$page" \
-  --command scripts/results.sh --ctc-name "$ctc" \
+  --command scripts/results.sh --ctc-name "$ctc" --proposal-link proposal.md \
   --sweep-command "build/eval/d3dmc-sweep $ctc -o $csv" \
   --machine "$machine" --date "$(date -u +%Y-%m-%d)" \
   --build-seconds "$(seconds_between "$start" "$built")" \
   --sweep-seconds "$(seconds_between "$built" "$swept")" \
   --wall-seconds "$(seconds_between "$start" "$(now)")"
 echo "== wrote $page, $csv and the plots in $out/ in $(seconds_between "$start" "$(now)") s"
+
+scripts/proposal.sh --no-build
