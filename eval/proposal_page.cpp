@@ -356,8 +356,10 @@ std::string render_proposal_page(const Ctc& proposal, const std::vector<PointRes
     page << "- Machine: " << info.machine << ". One RD point per core at a time; every encoder and decoder runs "
             "single-threaded, so the times are those of one core, with another point running on the other.\n";
   page << "- Wall time: " << duration_text(info.wall_seconds) << " for the whole command";
-  if (info.build_seconds > 0 || info.sweep_seconds > 0)
+  if (info.build_seconds >= 0.05 && info.sweep_seconds > 0)
     page << " (build " << duration_text(info.build_seconds) << ", sweep " << duration_text(info.sweep_seconds) << ")";
+  else if (info.sweep_seconds > 0)
+    page << " (sweep " << duration_text(info.sweep_seconds) << ")";
   page << ".\n";
   if (!info.date.empty()) page << "- Date: " << info.date << ".\n";
   page << "- Every stream was decoded by the normative decoder, whose output had to equal the encoder's "

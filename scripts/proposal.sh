@@ -2,7 +2,7 @@
 # Produce docs/proposal.md: build what is missing, then run d3dmc-proposal on eval/ctc/tools.ctc.
 # Every coding tool of the encoder's tool table is switched off from all tools and on from the
 # paper (BD-rates on KG and D_A, encode and decode time ratios), and all tools are compared with
-# the FAMC anchors. About a minute on two cores.
+# the FAMC anchors. One to two minutes on two cores.
 #   scripts/proposal.sh [--no-build]
 # D3DMC_SHARED_DATA=DIR points at the real sequences when they are not in ../shared/data, and
 # D3DMC_SHARED_ANCHORS=DIR at the FAMC anchors when they are not in ../shared/anchors.
@@ -33,6 +33,7 @@ if [ -n "${D3DMC_SHARED_ANCHORS:-}" ]; then roots+=(--famc-root "$D3DMC_SHARED_A
 machine="$(nproc) cores ($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'))"
 if [ -r /etc/os-release ]; then machine="$machine, $(. /etc/os-release && echo "$PRETTY_NAME")"; fi
 machine="$machine, g++ $(g++ -dumpfullversion), CMake Release build"
+machine="$machine, load average $(cut -d' ' -f1 /proc/loadavg) when it started"
 build/eval/d3dmc-proposal "$ctc" -o "$csv" "${roots[@]}" --page "$page" --plots "$out" \
   --command scripts/proposal.sh --ctc-name "$ctc" \
   --machine "$machine" --date "$(date -u +%Y-%m-%d)" \

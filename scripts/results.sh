@@ -34,6 +34,7 @@ rm -f "$out"/*.svg
 machine="$(nproc) cores ($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//'))"
 if [ -r /etc/os-release ]; then machine="$machine, $(. /etc/os-release && echo "$PRETTY_NAME")"; fi
 machine="$machine, g++ $(g++ -dumpfullversion), CMake Release build"
+machine="$machine, load average $(cut -d' ' -f1 /proc/loadavg) when it started"
 build/eval/d3dmc-report "$ctc" "$csv" "${data_root[@]}" --plots "$out" --page "$page" \
   --command scripts/results.sh --ctc-name "$ctc" --proposal-link proposal.md \
   --sweep-command "build/eval/d3dmc-sweep $ctc -o $csv" \
