@@ -19,6 +19,25 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// A stream that decodes faster than this is decoded again until the decodes add up to it, and
+// its decode time is their mean: a single decode of a few milliseconds is mostly timer and
+// scheduling noise.
+constexpr double kMinDecodeSeconds = 0.05;
+
+// The mean time of decode() over the first decode (first_seconds) and as many more as needed.
+template <class Decode>
+double mean_decode_seconds(double first_seconds, Decode&& decode) {
+  double total = first_seconds;
+  int runs = 1;
+  while (total < kMinDecodeSeconds && runs < 1000) {
+    const Clock::time_point start = Clock::now();
+    decode();
+    total += seconds_since(start);
+    ++runs;
+  }
+  return total / runs;
+}
+
 struct Coded {
   std::string tools;  // d3dmc: the coding tools used, as enc::tools_text writes them
   uint64_t bytes = 0;
@@ -69,7 +88,9 @@ Coded run_d3dmc(const LoadedSequence& sequence, const CtcConfig& config, double 
   const Clock::time_point decode_start = Clock::now();
   const dec::SequenceHeader header = dec::decode_stream(result.stream.data(), result.stream.size(), options,
                                                         [&](const dec::DecodedFrame& f) { decoded.push_back(f.frame); });
-  out.decode_s = seconds_since(decode_start);
+  out.decode_s = mean_decode_seconds(seconds_since(decode_start), [&]() {
+    dec::decode_stream(result.stream.data(), result.stream.size(), options, [](const dec::DecodedFrame&) {});
+  });
 
   if (decoded.size() != result.reconstruction.size())
     throw std::runtime_error("the decoder output " + std::to_string(decoded.size()) + " frames, the encoder " +
@@ -127,15 +148,19 @@ Coded run_baseline(const LoadedSequence& sequence, const CtcConfig& config, doub
   out.encode_s = seconds_since(encode_start);
   out.bytes = stream.size();
 
+  auto decode = [&]() {
+    switch (config.codec) {
+      case Codec::draco_static: return decode_draco_static(stream);
+      case Codec::draco_keyframe: return decode_draco_keyframe(stream);
+      case Codec::meshopt: return decode_meshopt(stream);
+      case Codec::zlib_delta: return decode_zlib_delta(stream);
+      case Codec::d3dmc: break;
+    }
+    throw std::logic_error("d3dmc is not a baseline");
+  };
   const Clock::time_point decode_start = Clock::now();
-  switch (config.codec) {
-    case Codec::draco_static: decoded = decode_draco_static(stream); break;
-    case Codec::draco_keyframe: decoded = decode_draco_keyframe(stream); break;
-    case Codec::meshopt: decoded = decode_meshopt(stream); break;
-    case Codec::zlib_delta: decoded = decode_zlib_delta(stream); break;
-    case Codec::d3dmc: break;
-  }
-  out.decode_s = seconds_since(decode_start);
+  decoded = decode();
+  out.decode_s = mean_decode_seconds(seconds_since(decode_start), decode);
 
   const size_t vertex_count = sequence.frames[0].positions.size();
   if (decoded.frames.size() != sequence.frames.size())

@@ -289,27 +289,15 @@ std::string render_proposal_page(const Ctc& proposal, const std::vector<PointRes
         [&](const ToolTest& t) { return mean_bd_text(t, m); }, "mean");
   }
   for (const bool decode : {false, true}) {
-    page << "\n**" << (decode ? "Decode" : "Encode") << " time**, test over reference\n\n";
+    page << "\n**" << (decode ? "Decode" : "Encode") << " time**, test over reference"
+         << (decode ? " (a stream that decodes in less than 50 ms is timed as the mean of repeated decodes)" : "")
+         << "\n\n";
     per_sequence_table(
         page, r,
         [&](const ToolTest& t, size_t s) {
           return ratio_text(decode ? t.sequences[s].decode_ratio : t.sequences[s].encode_ratio);
         },
         [&](const ToolTest& t) { return ratio_text(mean_ratio(t, decode)); }, "geometric mean");
-    // Short totals are mostly noise: say which.
-    std::vector<std::string> short_list;
-    for (const std::string& sequence : r.sequences) {
-      double seconds = 0;
-      for (const PointResult& p : rows)
-        if (p.sequence == sequence && p.config == kAllToolsConfig) seconds += decode ? p.decode_s : p.encode_s;
-      if (seconds < 0.5) short_list.push_back(sequence + " (" + fixed_text(seconds, "%.2f") + " s)");
-    }
-    std::string short_ones;
-    for (size_t i = 0; i < short_list.size(); ++i)
-      short_ones += (i == 0 ? "" : i + 1 == short_list.size() ? " and " : ", ") + short_list[i];
-    if (!short_ones.empty())
-      page << "\nThe all-tools configuration " << (decode ? "decodes" : "encodes") << " " << short_ones
-           << " in less than half a second over all its points, so those ratios are mostly timer and machine noise.\n";
   }
 
   page << "\n## Against FAMC\n\nThe all-tools configuration against the FAMC anchors (MPEG-4 FAMC reference "
