@@ -11,11 +11,15 @@ namespace d3dmc::eval {
 
 namespace {
 
+// Which tools of the table a list switches on, one character per row ("10": the first only).
+// Read off the table's flags, so that it needs nothing but the table.
 std::string canonical_tools(const std::string& text) {
   enc::CodingTools tools;
   std::string error;
   if (!enc::parse_tools(text, &tools, &error)) throw std::logic_error("tool list " + text + ": " + error);
-  return enc::tools_text(tools);
+  std::string key;
+  for (const enc::ToolInfo& t : enc::coding_tool_table()) key += tools.*t.flag ? '1' : '0';
+  return key;
 }
 
 // Adds a configuration running these tools unless one already does; returns its name.

@@ -130,7 +130,16 @@ std::string tools_of(const CtcConfig& c) {
   if (c.tools.empty()) return "the encoder's default";
   enc::CodingTools tools;
   std::string error;
-  return enc::parse_tools(c.tools, &tools, &error) ? enc::tools_text(tools) : c.tools;
+  if (!enc::parse_tools(c.tools, &tools, &error)) return c.tools;
+  std::string on;
+  size_t count = 0;
+  for (const enc::ToolInfo& t : enc::coding_tool_table())
+    if (tools.*t.flag) {
+      on += (on.empty() ? "" : ", ") + std::string(t.name);
+      ++count;
+    }
+  if (count == 0) return "paper (none)";
+  return count == enc::coding_tool_table().size() ? "all (" + on + ")" : on;
 }
 
 }  // namespace
