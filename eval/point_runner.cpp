@@ -19,7 +19,27 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// A stream that decodes faster than this is decoded again until the decodes add up to it, and
+// its decode time is their mean: a single decode of a few milliseconds is mostly timer and
+// scheduling noise.
+constexpr double kMinDecodeSeconds = 0.05;
+
+// The mean time of decode() over the first decode (first_seconds) and as many more as needed.
+template <class Decode>
+double mean_decode_seconds(double first_seconds, Decode&& decode) {
+  double total = first_seconds;
+  int runs = 1;
+  while (total < kMinDecodeSeconds && runs < 1000) {
+    const Clock::time_point start = Clock::now();
+    decode();
+    total += seconds_since(start);
+    ++runs;
+  }
+  return total / runs;
+}
+
 struct Coded {
+  std::string tools;  // d3dmc: the coding tools used, as enc::tools_text writes them
   uint64_t bytes = 0;
   std::vector<metrics::Positions> reconstruction;
   double encode_s = 0, decode_s = 0;
@@ -42,6 +62,9 @@ Coded run_d3dmc(const LoadedSequence& sequence, const CtcConfig& config, double 
   ec.fixed_threshold = config.param("threshold", 0);
   ec.gom_length = int(config.param("gom", 0));
   ec.draco_speed = int(config.param("draco_speed", ec.draco_speed));
+  std::string tools_error;
+  if (!config.tools.empty() && !enc::parse_tools(config.tools, &ec.tools, &tools_error))
+    throw std::runtime_error("tools = " + config.tools + ": " + tools_error);
   if (config.knob == "lambda") ec.lambda = knob_value;
   else if (config.knob == "qbits") ec.mv_quant_bits = int(knob_value);
   else if (config.knob == "threshold") ec.fixed_threshold = knob_value;
@@ -52,6 +75,7 @@ Coded run_d3dmc(const LoadedSequence& sequence, const CtcConfig& config, double 
     for (size_t n = 0; n < sequence.frames.size(); ++n) ec.mesh_times.push_back(uint32_t(n * 1000));
 
   Coded out;
+  out.tools = enc::tools_text(ec.tools);
   const Clock::time_point encode_start = Clock::now();
   const enc::EncodeResult result = enc::encode_sequence(sequence.frames, ec);
   out.encode_s = seconds_since(encode_start);
@@ -64,7 +88,9 @@ Coded run_d3dmc(const LoadedSequence& sequence, const CtcConfig& config, double 
   const Clock::time_point decode_start = Clock::now();
   const dec::SequenceHeader header = dec::decode_stream(result.stream.data(), result.stream.size(), options,
                                                         [&](const dec::DecodedFrame& f) { decoded.push_back(f.frame); });
-  out.decode_s = seconds_since(decode_start);
+  out.decode_s = mean_decode_seconds(seconds_since(decode_start), [&]() {
+    dec::decode_stream(result.stream.data(), result.stream.size(), options, [](const dec::DecodedFrame&) {});
+  });
 
   if (decoded.size() != result.reconstruction.size())
     throw std::runtime_error("the decoder output " + std::to_string(decoded.size()) + " frames, the encoder " +
@@ -122,15 +148,19 @@ Coded run_baseline(const LoadedSequence& sequence, const CtcConfig& config, doub
   out.encode_s = seconds_since(encode_start);
   out.bytes = stream.size();
 
+  auto decode = [&]() {
+    switch (config.codec) {
+      case Codec::draco_static: return decode_draco_static(stream);
+      case Codec::draco_keyframe: return decode_draco_keyframe(stream);
+      case Codec::meshopt: return decode_meshopt(stream);
+      case Codec::zlib_delta: return decode_zlib_delta(stream);
+      case Codec::d3dmc: break;
+    }
+    throw std::logic_error("d3dmc is not a baseline");
+  };
   const Clock::time_point decode_start = Clock::now();
-  switch (config.codec) {
-    case Codec::draco_static: decoded = decode_draco_static(stream); break;
-    case Codec::draco_keyframe: decoded = decode_draco_keyframe(stream); break;
-    case Codec::meshopt: decoded = decode_meshopt(stream); break;
-    case Codec::zlib_delta: decoded = decode_zlib_delta(stream); break;
-    case Codec::d3dmc: break;
-  }
-  out.decode_s = seconds_since(decode_start);
+  decoded = decode();
+  out.decode_s = mean_decode_seconds(seconds_since(decode_start), decode);
 
   const size_t vertex_count = sequence.frames[0].positions.size();
   if (decoded.frames.size() != sequence.frames.size())
@@ -182,6 +212,7 @@ PointResult run_point(const LoadedSequence& sequence, const CtcConfig& config, s
   PointResult r;
   r.sequence = sequence.name;
   r.config = config.name;
+  r.tools = coded.tools;
   r.point = config.point_name(point_index);
   r.frames = sequence.frames.size();
   r.vertices = sequence.frames[0].positions.size();
