@@ -36,6 +36,8 @@ const char* kUsage =
     "                         5..11 per mesh; direct and fixed use 8)\n"
     "  --lambda X             RDO trade-off: J = D + X R, D the summed vertex error relative to the\n"
     "                         bounding box, R in bits (default 2e-5)\n"
+    "  --rd-error E           the RDO's distortion: squared (default; what KG and RMSE measure)\n"
+    "                         or euclidean (the paper's summed vertex distance)\n"
     "  --threads N            threads for the RD search (default: all cores; same stream)\n"
     "  --target-bpvf X        RDO: choose lambda for the most rate at or below X bits/vertex/frame\n"
     "  --target-kbps X        RDO: the same in kbit/s at the time scale\n"
@@ -145,6 +147,11 @@ int main(int argc, char** argv) {
       } else if (arg == "--qbits") config.mv_quant_bits = to_int(arg, value());
       else if (arg == "--lambda") config.lambda = to_double(arg, value());
       else if (arg == "--threads") config.threads = to_int(arg, value());
+      else if (arg == "--rd-error") {
+        const std::string e = value();
+        if (e != "squared" && e != "euclidean") throw std::runtime_error("--rd-error is squared or euclidean, not '" + e + "'");
+        config.squared_error = e == "squared";
+      }
       else if (arg == "--target-bpvf") set_target(enc::Target::bpvf, value());
       else if (arg == "--target-kbps") set_target(enc::Target::kbps, value());
       else if (arg == "--target-dm") set_target(enc::Target::mean_error, value());

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <sstream>
 #include <thread>
@@ -222,7 +221,7 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
       if (config.tools.spatial_prediction) params.neighbourhood = &neighbourhood;
       params.temporal_enabled = config.tools.temporal_prediction;
       params.max_quant_bits = max_quant_bits(version_minor);
-      params.squared_error = std::getenv("D3DMC_SSE") != nullptr;
+      params.squared_error = config.squared_error;
       if (meshes_in_gom >= 2) params.before_reference = &result.reconstruction[result.reconstruction.size() - 2].positions;
       PMeshCoded coded = encode_p_mesh(reference.positions, current, params, contexts, stream.next_payload_bit(), trace.on());
       stream.add_unit(UnitType::p_mesh, coded.payload, coded.trace);

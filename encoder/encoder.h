@@ -70,6 +70,8 @@ struct EncoderConfig {
   bool frame_hash = true;         // write a frame_hash unit after every mesh
   bool measure_quality = true;    // EncodeResult::quality: d_m, Hausdorff, D_A, KG against the input
   int draco_speed = 0;            // Draco encoder speed, 0 (smallest, decodes as fast) .. 10
+  bool squared_error = true;      // RDO: D sums squared vertex errors (what KG and RMSE measure);
+                                  // false: Euclidean errors, the paper's d_m-like criterion
   std::ostream* trace = nullptr;  // 7.5 trace of every syntax element written
   const StreamOverrides* overrides = nullptr;  // test-stream generation only
   // Called after every mesh with the meshes done and the stream bytes so far.

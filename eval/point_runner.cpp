@@ -62,6 +62,7 @@ Coded run_d3dmc(const LoadedSequence& sequence, const CtcConfig& config, double 
   ec.fixed_threshold = config.param("threshold", 0);
   ec.gom_length = int(config.param("gom", 0));
   ec.draco_speed = int(config.param("draco_speed", ec.draco_speed));
+  ec.squared_error = config.param("squared_error", ec.squared_error ? 1 : 0) != 0;
   std::string tools_error;
   if (!config.tools.empty() && !enc::parse_tools(config.tools, &ec.tools, &tools_error))
     throw std::runtime_error("tools = " + config.tools + ": " + tools_error);

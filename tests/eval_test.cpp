@@ -292,7 +292,7 @@ TEST(Ctc, TheBundledConditionsParse) {
   const Ctc ctc = read_ctc(std::string(D3DMC_SOURCE_DIR) + "/eval/ctc/main.ctc");
   EXPECT_EQ(ctc.anchor, "direct");
   EXPECT_EQ(ctc.sequences.size(), 3u);
-  EXPECT_EQ(ctc.configs.size(), 9u);
+  EXPECT_EQ(ctc.configs.size(), 10u);  // five paper coders, the coder with every tool, four baselines
   for (const CtcConfig& c : ctc.configs) EXPECT_GE(c.point_values.size(), 4u) << c.name;
 }
 
