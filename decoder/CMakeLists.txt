@@ -7,7 +7,8 @@ set(D3DMC_DECODER_SOURCES
   decode_error.cpp
   decoder.cpp
   i_mesh_decoder.cpp
-  p_mesh_decoder.cpp)
+  p_mesh_decoder.cpp
+  vertex_map_decoder.cpp)
 
 add_library(d3dmc_decoder STATIC ${D3DMC_DECODER_SOURCES})
 target_include_directories(d3dmc_decoder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

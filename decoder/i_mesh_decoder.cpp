@@ -6,6 +6,7 @@
 #include "draco/compression/decode.h"
 #include "coverage.h"
 #include "syntax.h"
+#include "vertex_map_decoder.h"
 
 namespace d3dmc::dec {
 
@@ -80,7 +81,13 @@ DracoMesh decode_draco(const uint8_t* data, size_t size, int position_bits, bool
     out.faces.resize(mesh.num_faces());
     for (uint32_t f = 0; f < mesh.num_faces(); ++f) {
       const draco::Mesh::Face& face = mesh.face(draco::FaceIndex(f));
-      for (int k = 0; k < 3; ++k) out.faces[f][k] = face[k].value();
+      for (int k = 0; k < 3; ++k) {
+        out.faces[f][k] = face[k].value();
+        if (out.faces[f][k] >= out.points.size())
+          fail(ErrorClass::intra_payload, "Draco face " + std::to_string(f) + " corner " + std::to_string(k) +
+                                              " refers to point " + std::to_string(out.faces[f][k]) + " of " +
+                                              std::to_string(out.points.size()));
+      }
     }
   }
   return out;
@@ -94,6 +101,11 @@ void decode_i_mesh(BitReader& reader, const SequenceHeader& sequence, Tracer& tr
   const uint32_t vertex_count = uint32_t(read_u(reader, trace, SyntaxElement::vertex_count));
   const uint32_t face_count = uint32_t(read_u(reader, trace, SyntaxElement::face_count));
   const auto order_mode = IntraOrderMode(read_u(reader, trace, SyntaxElement::intra_order_mode));
+  // 7.4.4: mode 4 exists from version 1.1 on.
+  if (int(order_mode) > max_intra_order_mode(sequence.version_minor))
+    fail(ErrorClass::out_of_range, "intra_order_mode = " + std::to_string(int(order_mode)) + " is outside [0, " +
+                                       std::to_string(max_intra_order_mode(sequence.version_minor)) +
+                                       "] in a version 1." + std::to_string(sequence.version_minor) + " stream");
   D3DMC_COVER("intra_order_mode:" + std::to_string(int(order_mode)));
   if (vertex_count == 1) D3DMC_COVER("mesh:single_vertex");
   if (face_count == 0) D3DMC_COVER("mesh:no_faces");
@@ -108,9 +120,17 @@ void decode_i_mesh(BitReader& reader, const SequenceHeader& sequence, Tracer& tr
     for (uint32_t i = 0; i < draco_size; ++i) bytes[i] = uint8_t(reader.read_bits(8));
     trace.element(position, SyntaxElement::draco_data, draco_size, "[0.." + std::to_string(draco_size) + ")");
     DracoMesh mesh = decode_draco(bytes.data(), bytes.size(), sequence.position_bits, face_count == 0);
-    if (mesh.points.size() != vertex_count)
+    const bool mapped = order_mode == IntraOrderMode::edgebreaker_mapped;
+    if (mapped) {
+      // 8.3.1: with a vertex map, several points may be one vertex; every point is a face corner.
+      if (mesh.points.size() < vertex_count || mesh.points.size() > 3 * uint64_t(face_count))
+        fail(ErrorClass::intra_payload, "Draco mesh has " + std::to_string(mesh.points.size()) +
+                                            " points, outside [vertex_count, 3 x face_count] = [" +
+                                            std::to_string(vertex_count) + ", " + std::to_string(3 * uint64_t(face_count)) + "]");
+    } else if (mesh.points.size() != vertex_count) {
       fail(ErrorClass::intra_payload, "Draco mesh has " + std::to_string(mesh.points.size()) +
                                           " points, vertex_count is " + std::to_string(vertex_count));
+    }
     if (mesh.faces.size() != face_count)
       fail(ErrorClass::intra_payload, "Draco mesh has " + std::to_string(mesh.faces.size()) +
                                           " faces, face_count is " + std::to_string(face_count));
@@ -142,6 +162,14 @@ void decode_i_mesh(BitReader& reader, const SequenceHeader& sequence, Tracer& tr
       for (uint32_t j = 0; j < vertex_count; ++j) frame->positions[permutation[j]] = mesh.points[j];
       for (Triangle& t : mesh.faces)
         for (uint32_t& v : t) v = permutation[v];
+    } else if (mapped) {
+      // 8.3.3: Draco point j is output vertex Map[ j ]; the points of one vertex share its position.
+      const std::vector<uint32_t> map = decode_vertex_map(reader, trace, mesh.points, mesh.faces, vertex_count);
+      if (mesh.points.size() > vertex_count) D3DMC_COVER("vertex_map:merged");
+      frame->positions.assign(vertex_count, LatticePoint{});
+      for (size_t j = 0; j < map.size(); ++j) frame->positions[map[j]] = mesh.points[j];
+      for (Triangle& t : mesh.faces)
+        for (uint32_t& v : t) v = map[v];
     } else {
       frame->positions = std::move(mesh.points);
     }

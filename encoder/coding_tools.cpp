@@ -11,6 +11,9 @@ const std::vector<ToolInfo>& coding_tool_table() {
        &CodingTools::spatial_prediction},
       {"temporal", "temporal prediction: a P-mesh may extrapolate its reference at constant velocity",
        &CodingTools::temporal_prediction},
+      {"order-map", "I-mesh order through edgebreaker by a CABAC-coded point-to-vertex map (intra_order_mode 4), "
+       "non-manifold meshes included; the smallest of the I-mesh codes is taken",
+       &CodingTools::order_map},
   };
   return table;
 }

@@ -13,6 +13,7 @@
 #include "p_mesh_coder.h"
 #include "stream_writer.h"
 #include "trace_format.h"
+#include "vertex_map_coder.h"
 
 namespace d3dmc::enc {
 
@@ -49,6 +50,8 @@ void validate(const std::vector<meshio::Mesh>& frames, const EncoderConfig& conf
   if (config.time_scale == 0) throw EncodeError("the time scale must be positive");
   if (config.draco_speed < 0 || config.draco_speed > 10) throw EncodeError("the Draco speed must be 0 to 10");
   if (config.gom_length < 0) throw EncodeError("the GOM length must not be negative");
+  if (config.overrides && config.overrides->permutation_mode == IntraOrderMode::edgebreaker_mapped && !config.tools.order_map)
+    throw EncodeError("intra_order_mode 4 (the vertex map) needs the order-map tool");
   if (frames.size() > uint64_t(info(SyntaxElement::frame_count).max)) throw EncodeError("too many frames");
   if (!config.mesh_times.empty()) {
     if (config.mesh_times.size() != frames.size())
@@ -108,6 +111,8 @@ std::vector<uint8_t> i_mesh_payload(const IntraCoded& intra, uint32_t mesh_index
       writer.write_se(delta);
       previous = intra.permutation[j];
     }
+  } else if (intra.mode == IntraOrderMode::edgebreaker_mapped) {
+    write_vertex_map(writer, trace, intra.draco_points, intra.draco_faces, vertex_count, intra.map);
   }
   while (!writer.byte_aligned()) element(SyntaxElement::alignment_zero_bit, 0);
   *order_bytes = (writer.position() - permutation_start) / 8;
@@ -181,7 +186,8 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
     if (new_gom) {
       const IntraCoded intra =
           encode_intra(points, input.faces, config.preserve_order, config.draco_speed,
-                       config.overrides ? config.overrides->permutation_mode : IntraOrderMode::sequential);
+                       config.overrides ? config.overrides->permutation_mode : IntraOrderMode::sequential,
+                       config.tools.order_map);
       const std::vector<uint8_t> payload =
           i_mesh_payload(intra, uint32_t(i), recon.mesh_time, uint32_t(intra.source_vertex.size()),
                          stream.next_payload_bit(), payload_trace, &stats.order_bytes);

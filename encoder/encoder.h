@@ -32,12 +32,14 @@ bool parse_mode(const std::string& name, Mode* mode);
 struct CodingTools {
   bool spatial_prediction = false;   // cell_mode predicted: motion predicted from decoded mesh neighbours
   bool temporal_prediction = false;  // per P-mesh: the reference extrapolated at constant velocity
+  bool order_map = false;            // I-mesh: the vertex order kept by a CABAC-coded point-to-vertex map
 
   static CodingTools paper() { return CodingTools{}; }
   static CodingTools all();
   bool any() const;                  // the stream needs version 1.1
   bool operator==(const CodingTools& o) const {
-    return spatial_prediction == o.spatial_prediction && temporal_prediction == o.temporal_prediction;
+    return spatial_prediction == o.spatial_prediction && temporal_prediction == o.temporal_prediction &&
+           order_map == o.order_map;
   }
 };
 

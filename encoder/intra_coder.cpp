@@ -6,6 +6,7 @@
 #include "draco/compression/decode.h"
 #include "draco/compression/encode.h"
 #include "encoder.h"
+#include "vertex_map_coder.h"
 
 namespace d3dmc::enc {
 
@@ -114,8 +115,24 @@ uint64_t permutation_delta_bits(const std::vector<uint32_t>& permutation) {
   return bits;
 }
 
+// Every input vertex is some Draco point's source, and the faces survived edgebreaker: the
+// point-to-vertex map of intra_order_mode 4 can restore the input.
+bool mappable(const std::vector<uint32_t>& sources, size_t vertex_count, size_t face_count, size_t draco_faces) {
+  if (draco_faces != face_count || sources.size() < vertex_count) return false;
+  std::vector<bool> seen(vertex_count, false);
+  size_t count = 0;
+  for (uint32_t v : sources)
+    if (v < vertex_count && !seen[v]) {
+      seen[v] = true;
+      ++count;
+    }
+  return count == vertex_count;
+}
+
+uint64_t bytes_of(uint64_t bits) { return (bits + 7) / 8; }
+
 IntraCoded encode_intra(const std::vector<LatticePoint>& points, const std::vector<Triangle>& faces,
-                        bool preserve_order, int draco_speed, IntraOrderMode permutation_mode) {
+                        bool preserve_order, int draco_speed, IntraOrderMode permutation_mode, bool vertex_map) {
   const std::unique_ptr<draco::Mesh> mesh = build_mesh(points, faces);
   IntraCoded out;
   if (!faces.empty()) {
@@ -132,20 +149,46 @@ IntraCoded encode_intra(const std::vector<LatticePoint>& points, const std::vect
       out.faces = std::move(decoded.faces);
       return out;
     }
-    if (consistent && is_permutation(sources, points.size())) {
-      out.mode = permutation_mode == IntraOrderMode::edgebreaker_permuted ||
-                         permutation_mode == IntraOrderMode::edgebreaker_delta_permuted
-                     ? permutation_mode
-                 : permutation_delta_bits(sources) < permutation_fixed_bits(sources)
-                     ? IntraOrderMode::edgebreaker_delta_permuted
-                     : IntraOrderMode::edgebreaker_permuted;
+    const bool permutation = consistent && is_permutation(sources, points.size());
+    const bool forced_map = permutation_mode == IntraOrderMode::edgebreaker_mapped;
+    const bool forced_permutation = permutation_mode == IntraOrderMode::edgebreaker_permuted ||
+                                    permutation_mode == IntraOrderMode::edgebreaker_delta_permuted;
+    // The codes of the order, in bits after draco_data (alignment bits not counted).
+    IntraOrderMode best = IntraOrderMode::sequential;
+    uint64_t best_bits = 0;
+    if (permutation) {
+      best = forced_permutation ? permutation_mode
+             : permutation_delta_bits(sources) < permutation_fixed_bits(sources) ? IntraOrderMode::edgebreaker_delta_permuted
+                                                                                 : IntraOrderMode::edgebreaker_permuted;
+      best_bits = best == IntraOrderMode::edgebreaker_permuted ? permutation_fixed_bits(sources) : permutation_delta_bits(sources);
+    }
+    if ((vertex_map || forced_map) && consistent && mappable(sources, points.size(), faces.size(), decoded.faces.size())) {
+      const uint64_t map_bits = vertex_map_bits(decoded.points, decoded.faces, uint32_t(points.size()), sources);
+      if (forced_map || (!forced_permutation && (best == IntraOrderMode::sequential || bytes_of(map_bits) < bytes_of(best_bits)))) {
+        best = IntraOrderMode::edgebreaker_mapped;
+        best_bits = map_bits;
+      }
+    }
+    // With the vertex map on, Draco sequential is taken only where it is smaller.
+    if (vertex_map && best != IntraOrderMode::sequential && !forced_map && !forced_permutation) {
+      const std::vector<uint8_t> sequential = encode_draco(*mesh, draco::MESH_SEQUENTIAL_ENCODING, draco_speed);
+      if (sequential.size() <= draco.size() + bytes_of(best_bits)) best = IntraOrderMode::sequential;
+    }
+    if (best != IntraOrderMode::sequential) {
+      out.mode = best;
       out.draco = std::move(draco);
-      out.permutation = sources;
       out.source_vertex.resize(points.size());
       std::iota(out.source_vertex.begin(), out.source_vertex.end(), 0u);
-      out.faces = std::move(decoded.faces);
+      out.faces = decoded.faces;
       for (Triangle& t : out.faces)
         for (uint32_t& v : t) v = sources[v];
+      if (best == IntraOrderMode::edgebreaker_mapped) {
+        out.map = std::move(sources);
+        out.draco_points = std::move(decoded.points);
+        out.draco_faces = std::move(decoded.faces);
+      } else {
+        out.permutation = std::move(sources);
+      }
       return out;
     }
   }

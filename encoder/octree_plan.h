@@ -91,8 +91,9 @@ struct StreamOverrides {
   std::function<int(uint32_t mesh_index)> mv_quant_bits;  // 5..11, or 0 for the encoder's choice
   std::function<bool(uint32_t mesh_index, int* unary_cutoff, int* eg_order)> binarization;  // true: use these
   std::function<CellPlan(const PlanInputs& inputs)> plan;  // vertices of each cell in increasing order
-  // The permutation code of order-preserving edgebreaker I-meshes (edgebreaker_permuted or
-  // edgebreaker_delta_permuted); sequential: the shorter.
+  // The permutation code of order-preserving edgebreaker I-meshes (edgebreaker_permuted,
+  // edgebreaker_delta_permuted, or edgebreaker_mapped with the order-map tool on); sequential:
+  // the shortest.
   IntraOrderMode permutation_mode = IntraOrderMode::sequential;
 };
 

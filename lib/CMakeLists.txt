@@ -3,6 +3,7 @@ add_library(d3dmc_syntax STATIC
   syntax.cpp
   cabac_tables.cpp
   contexts.cpp
+  vertex_map.cpp
   md5.cpp
   canonical.cpp
   trace_format.cpp)

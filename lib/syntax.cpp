@@ -50,6 +50,7 @@ const char* intra_order_mode_name(IntraOrderMode mode) {
     case IntraOrderMode::edgebreaker_permuted: return "edgebreaker+permutation";
     case IntraOrderMode::edgebreaker_native: return "edgebreaker";
     case IntraOrderMode::edgebreaker_delta_permuted: return "edgebreaker+permutation deltas";
+    case IntraOrderMode::edgebreaker_mapped: return "edgebreaker+vertex map";
   }
   return "?";
 }

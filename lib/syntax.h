@@ -55,7 +55,10 @@ enum class IntraOrderMode : uint8_t {
   edgebreaker_permuted = 1,  // Draco edgebreaker followed by vertex_permutation
   edgebreaker_native = 2,  // Draco edgebreaker; output in Draco's order
   edgebreaker_delta_permuted = 3,  // Draco edgebreaker followed by vertex_permutation_delta
+  edgebreaker_mapped = 4,  // 1.1: Draco edgebreaker followed by vertex_map_data( ), CABAC coded
 };
+// The largest intra_order_mode of a stream with this version_minor (7.4.4).
+inline constexpr int max_intra_order_mode(int version_minor) { return version_minor >= 1 ? 4 : 3; }
 
 const char* intra_order_mode_name(IntraOrderMode mode);
 

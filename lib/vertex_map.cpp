@@ -1,0 +1,84 @@
+#include "vertex_map.h"
+
+#include <algorithm>
+#include <numeric>
+
+namespace d3dmc {
+
+const ContextSet kMapContextSets[kMapContextSetCount] = {
+    {"vertex_map_reuse_flag", kMapCtxReuse, 1, {0, 0}},
+    {"vertex_map_candidate_idx", kMapCtxCandidate, kMapCandidateContexts, {0, 0}},
+    {"vertex_map_far_class", kMapCtxFarClass, kMapClassContexts, {0, 0}},
+    {"vertex_map_near_class", kMapCtxNearClass, kMapClassContexts, {0, 0}},
+};
+
+MapContextTable initial_map_contexts() {
+  MapContextTable table{};
+  for (const ContextSet& set : kMapContextSets)
+    for (int i = 0; i < set.count; ++i) table[size_t(set.offset + i)] = set.init;
+  return table;
+}
+
+VertexMapModel::VertexMapModel(const std::vector<LatticePoint>& points, const std::vector<Triangle>& faces,
+                               uint32_t vertex_count)
+    : map_(points.size(), 0), assigned_(vertex_count, false), stamp_(vertex_count, 0) {
+  const size_t n = points.size();
+  adjacency_start_.assign(n + 1, 0);
+  for (const Triangle& t : faces)
+    for (uint32_t p : t) adjacency_start_[p + 1] += 2;
+  for (size_t p = 0; p < n; ++p) adjacency_start_[p + 1] += adjacency_start_[p];
+  adjacency_.resize(adjacency_start_[n]);
+  std::vector<uint32_t> fill(adjacency_start_.begin(), adjacency_start_.end() - 1);
+  for (const Triangle& t : faces)
+    for (int c = 0; c < 3; ++c) {
+      adjacency_[fill[t[c]]++] = t[(c + 1) % 3];
+      adjacency_[fill[t[c]]++] = t[(c + 2) % 3];
+    }
+  // Points with equal positions form a group; a group's vertex list has room for one vertex per point.
+  std::vector<uint32_t> order(n);
+  std::iota(order.begin(), order.end(), 0u);
+  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
+    return points[a] != points[b] ? points[a] < points[b] : a < b;
+  });
+  group_of_.resize(n);
+  group_vertices_.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    if (i == 0 || points[order[i]] != points[order[i - 1]]) {
+      group_start_.push_back(uint32_t(i));
+      group_size_.push_back(0);
+    }
+    group_of_[order[i]] = uint32_t(group_start_.size() - 1);
+  }
+}
+
+const uint32_t* VertexMapModel::reuse_list(uint32_t j, uint32_t* count) const {
+  const uint32_t g = group_of_[j];
+  *count = group_size_[g];
+  return group_vertices_.data() + group_start_[g];
+}
+
+const std::vector<uint32_t>& VertexMapModel::candidates(uint32_t j) {
+  scratch_.clear();
+  for (uint32_t i = adjacency_start_[j]; i < adjacency_start_[j + 1]; ++i)
+    if (adjacency_[i] < j) scratch_.push_back(adjacency_[i]);
+  std::sort(scratch_.begin(), scratch_.end(), [](uint32_t a, uint32_t b) { return a > b; });
+  candidates_.clear();
+  for (uint32_t k : scratch_) {
+    const uint32_t v = map_[k];
+    if (stamp_[v] == j + 1) continue;
+    stamp_[v] = j + 1;
+    candidates_.push_back(v);
+  }
+  return candidates_;
+}
+
+void VertexMapModel::assign(uint32_t j, uint32_t vertex) {
+  map_[j] = vertex;
+  if (assigned_[vertex]) return;
+  assigned_[vertex] = true;
+  ++assigned_count_;
+  const uint32_t g = group_of_[j];
+  group_vertices_[group_start_[g] + group_size_[g]++] = vertex;
+}
+
+}  // namespace d3dmc
