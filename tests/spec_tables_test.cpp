@@ -18,6 +18,7 @@
 #include "cabac_tables.h"
 #include "contexts.h"
 #include "syntax.h"
+#include "vertex_map.h"
 
 namespace {
 
@@ -431,6 +432,36 @@ TEST(SpecTables, Table9_3MatchesTransIdx) {
     EXPECT_EQ(table[s][0], int(kTransIdxLps[s])) << "Table 9-3 transIdxLPS[ " << s << " ]";
     EXPECT_EQ(table[s][1], int(kTransIdxMps[s])) << "Table 9-3 transIdxMPS[ " << s << " ]";
   }
+}
+
+TEST(SpecTables, Table8_1MatchesTheVertexMapContextSets) {
+  ASSERT_SPEC_LOADED();
+  const std::vector<TableRow> rows =
+      find_table("| Context set | ctxIdx offset | Number of contexts | pStateIdx | valMPS |");
+  EXPECT_EQ(int(rows.size()), kMapContextSetCount)
+      << "Table 8-1 has " << rows.size() << " rows, kMapContextSets " << kMapContextSetCount;
+  const size_t n = std::min(rows.size(), size_t(kMapContextSetCount));
+  int next_offset = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const ContextSet& set = kMapContextSets[i];
+    const TableRow& row = rows[i];
+    const std::string context = row.where + ": Table 8-1 row " + std::to_string(i) + " (" + row.cells[0] + ")";
+    EXPECT_EQ(row.cells[0], set.syntax_element) << context << ": context set";
+    EXPECT_EQ(set.offset, next_offset) << context << ": the context sets leave a gap or overlap";
+    next_offset = set.offset + set.count;
+    const int64_t expected[4] = {set.offset, set.count, set.init.p_state_idx, set.init.val_mps};
+    const char* names[4] = {"ctxIdx offset", "number of contexts", "pStateIdx", "valMPS"};
+    for (int c = 0; c < 4; ++c) {
+      int64_t value = 0;
+      const std::string& cell = row.cells[size_t(c) + 1];
+      if (!parse_integer(cell, &value)) {
+        ADD_FAILURE() << context << ": " << names[c] << " \"" << cell << "\" is not a decimal integer";
+        continue;
+      }
+      EXPECT_EQ(value, expected[c]) << context << ": " << names[c] << " of " << set.syntax_element;
+    }
+  }
+  EXPECT_EQ(next_offset, kMapContextCount) << "the vertex map context sets do not cover all " << kMapContextCount;
 }
 
 }  // namespace
