@@ -18,11 +18,13 @@
 #include <vector>
 
 #include "bit_reader.h"
+#include "conformance_case.h"
 #include "decoder.h"
 #include "encoder.h"
 #include "fixed_planner.h"
 #include "octree_plan.h"
 #include "synthetic_meshes.h"
+#include "vertex_map_cases.h"
 
 namespace fs = std::filesystem;
 using namespace d3dmc;
@@ -32,16 +34,6 @@ using d3dmc::enc::PlanInputs;
 using d3dmc::enc::fit_trilinear;
 
 namespace {
-
-struct Case {
-  std::string name;         // <FEATURE>_<letter>_<rev>
-  bool reject = false;
-  std::string description;  // what it exercises
-  std::string config;       // how it was made
-  std::vector<uint8_t> stream;
-  std::string decode_args;     // e.g. "--start 5"
-  std::string expected_error;  // reject cases
-};
 
 std::string sample_dir;
 
@@ -620,6 +612,8 @@ int main(int argc, char** argv) {
   try {
     std::vector<Case> cases = stream_cases();
     for (Case& c : reject_cases()) cases.push_back(std::move(c));
+    const CaseBuilders builders{sample, encode, encoded_case, reject_case};
+    for (Case& c : vertex_map_cases(builders)) cases.push_back(std::move(c));
     const fs::path target = check ? fs::temp_directory_path() / ("d3dmc_conformance_check_" + std::to_string(::getpid())) : fs::path(suite);
     if (check) fs::remove_all(target);
     for (const Case& c : cases) {
