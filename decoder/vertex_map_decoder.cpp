@@ -94,10 +94,16 @@ class VertexMapParser {
     }
     D3DMC_COVER(delta < 0 ? "vertex_map:delta_negative" : delta > 0 ? "vertex_map:delta_positive" : "vertex_map:delta_zero");
     trace_.element(delta_start_, SyntaxElement::vertex_map_delta, delta, at(j));
-    const int64_t value = prediction + delta;
-    if (value < 0 || value >= int64_t(vertex_count_) || model_.assigned(uint32_t(value)))
-      fail(ErrorClass::out_of_range, "Map" + at(j) + " = " + std::to_string(value) +
-                                         " is not a vertex below vertex_count that no earlier point has");
+    // Map[ j ] = StepUnused( Pred, vertex_map_delta[ j ] ): counted among the vertices no earlier point has.
+    const int64_t value = model_.step_unused(uint32_t(prediction), delta);
+    if (value < 0 && delta == 0)
+      fail(ErrorClass::out_of_range, "Map" + at(j) + ": vertex_map_delta = 0 names vertex " + std::to_string(prediction) +
+                                         ", which an earlier point has");
+    if (value < 0)
+      fail(ErrorClass::out_of_range, "Map" + at(j) + ": vertex_map_delta = " + std::to_string(delta) + " from " +
+                                         std::to_string(prediction) + " counts past the " +
+                                         std::to_string(vertex_count_ - model_.assigned_count()) +
+                                         " vertices that no earlier point has");
     return uint32_t(value);
   }
 

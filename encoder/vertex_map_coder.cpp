@@ -56,15 +56,22 @@ void write_vertex_map(BitWriter& writer, Tracer& trace, const std::vector<Lattic
     if (v >= vertex_count) throw EncodeError("the vertex map has a vertex beyond vertex_count");
     const std::vector<uint32_t>& candidates = model.candidates(j);
     if (candidates.empty()) {
-      const int64_t delta = int64_t(v) - int64_t(model.previous(j));
+      const int64_t delta = model.unused_delta(model.previous(j), v);
       trace.element(cabac.bin_count(), SyntaxElement::vertex_map_delta, delta, at(j));
       write_class_value(cabac, contexts.data() + kMapCtxFarClass, uint64_t(std::llabs(delta)));
       if (delta != 0) cabac.encode_bypass(delta < 0);
     } else {
-      // The nearest candidate; every candidate is a vertex already assigned, so the difference is not 0.
+      // The nearest candidate, counted in unused vertices; every candidate is a vertex already
+      // assigned, so the difference is not 0.
       size_t idx = 0;
-      for (size_t i = 1; i < candidates.size(); ++i)
-        if (std::llabs(int64_t(v) - int64_t(candidates[i])) < std::llabs(int64_t(v) - int64_t(candidates[idx]))) idx = i;
+      int64_t best = std::llabs(model.unused_delta(candidates[0], v));
+      for (size_t i = 1; i < candidates.size(); ++i) {
+        const int64_t d = std::llabs(model.unused_delta(candidates[i], v));
+        if (d < best) {
+          best = d;
+          idx = i;
+        }
+      }
       if (candidates.size() > 1) {
         trace.element(cabac.bin_count(), SyntaxElement::vertex_map_candidate_idx, int64_t(idx), at(j));
         for (size_t i = 0; i < idx; ++i)
@@ -72,7 +79,7 @@ void write_vertex_map(BitWriter& writer, Tracer& trace, const std::vector<Lattic
         if (idx + 1 < candidates.size())
           cabac.encode_decision(contexts[kMapCtxCandidate + std::min<size_t>(idx, kMapCandidateContexts - 1)], 0);
       }
-      const int64_t delta = int64_t(v) - int64_t(candidates[idx]);
+      const int64_t delta = model.unused_delta(candidates[idx], v);
       trace.element(cabac.bin_count(), SyntaxElement::vertex_map_delta, delta, at(j));
       write_class_value(cabac, contexts.data() + kMapCtxNearClass, uint64_t(std::llabs(delta)) - 1);
       cabac.encode_bypass(delta < 0);

@@ -21,7 +21,11 @@ MapContextTable initial_map_contexts() {
 
 VertexMapModel::VertexMapModel(const std::vector<LatticePoint>& points, const std::vector<Triangle>& faces,
                                uint32_t vertex_count)
-    : map_(points.size(), 0), assigned_(vertex_count, false), stamp_(vertex_count, 0) {
+    : map_(points.size(), 0), assigned_(vertex_count, false), unused_tree_(size_t(vertex_count) + 1, 0),
+      stamp_(vertex_count, 0) {
+  // Every vertex unused: node i of the tree counts the lowbit( i ) vertices up to i.
+  for (uint32_t i = 1; i <= vertex_count; ++i) unused_tree_[i] = i & (~i + 1);
+  while ((int64_t{1} << (tree_top_ + 1)) <= int64_t(vertex_count)) ++tree_top_;
   const size_t n = points.size();
   adjacency_start_.assign(n + 1, 0);
   for (const Triangle& t : faces)
@@ -72,11 +76,46 @@ const std::vector<uint32_t>& VertexMapModel::candidates(uint32_t j) {
   return candidates_;
 }
 
+uint32_t VertexMapModel::unused_below(uint32_t vertex) const {
+  uint32_t count = 0;
+  for (uint32_t i = vertex; i > 0; i &= i - 1) count += unused_tree_[i];
+  return count;
+}
+
+int64_t VertexMapModel::kth_unused(uint64_t k) const {
+  if (k == 0 || k > uint64_t(assigned_.size()) - assigned_count_) return -1;
+  uint64_t at = 0;  // the tree position below which fewer than k vertices are unused
+  for (int b = tree_top_; b >= 0; --b) {
+    const uint64_t next = at + (uint64_t{1} << b);
+    if (next < unused_tree_.size() && unused_tree_[next] < k) {
+      at = next;
+      k -= unused_tree_[next];
+    }
+  }
+  return int64_t(at);  // vertex at (0-based) is the k-th
+}
+
+int64_t VertexMapModel::step_unused(uint32_t pred, int64_t delta) const {
+  if (delta == 0) return pred < assigned_.size() && !assigned_[pred] ? int64_t(pred) : -1;
+  // Unused vertices up to and including pred, then count on from there.
+  const uint64_t through = unused_below(pred) + (pred < assigned_.size() && !assigned_[pred] ? 1 : 0);
+  if (delta > 0) return kth_unused(through + uint64_t(delta));
+  const uint64_t before = unused_below(pred);
+  return uint64_t(-delta) > before ? -1 : kth_unused(before - uint64_t(-delta) + 1);
+}
+
+int64_t VertexMapModel::unused_delta(uint32_t pred, uint32_t vertex) const {
+  if (vertex == pred) return 0;
+  if (vertex > pred) return int64_t(unused_below(vertex + 1)) - int64_t(unused_below(pred + 1));
+  return -(int64_t(unused_below(pred)) - int64_t(unused_below(vertex)));
+}
+
 void VertexMapModel::assign(uint32_t j, uint32_t vertex) {
   map_[j] = vertex;
   if (assigned_[vertex]) return;
   assigned_[vertex] = true;
   ++assigned_count_;
+  for (uint32_t i = vertex + 1; i < unused_tree_.size(); i += i & (~i + 1)) --unused_tree_[i];
   const uint32_t g = group_of_[j];
   group_vertices_[group_start_[g] + group_size_[g]++] = vertex;
 }

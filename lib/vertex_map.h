@@ -29,7 +29,7 @@ extern const ContextSet kMapContextSets[kMapContextSetCount];
 using MapContextTable = std::array<ContextState, kMapContextCount>;
 MapContextTable initial_map_contexts();
 
-// The derivations of clause 8.3.3.1 over the Draco points, visited in order j = 0, 1, ...: call
+// The derivations of clauses 8.3.3.1 and 8.3.3.2 over the Draco points, visited in order j = 0, 1, ...: call
 // reuse_list( j ) and candidates( j ), then assign( j, Map[ j ] ), before moving to j + 1.
 // Face corners must be below points.size(); vertex indices below vertex_count.
 class VertexMapModel {
@@ -46,6 +46,12 @@ class VertexMapModel {
   void assign(uint32_t j, uint32_t vertex);
 
   bool assigned(uint32_t vertex) const { return assigned_[vertex]; }
+  // 8.3.3.2 StepUnused( pred, delta ): the delta-th vertex after pred (delta > 0) or before it
+  // (delta < 0) among the vertices no point has yet, pred itself when delta is 0; -1 when there
+  // are fewer than |delta| such vertices (or pred is taken, for delta 0).
+  int64_t step_unused(uint32_t pred, int64_t delta) const;
+  // The inverse, for a vertex no point has yet: the delta with step_unused( pred, delta ) = vertex.
+  int64_t unused_delta(uint32_t pred, uint32_t vertex) const;
   uint32_t assigned_count() const { return assigned_count_; }
   // Map[ j - 1 ], and 0 for j = 0.
   uint32_t previous(uint32_t j) const { return j == 0 ? 0 : map_[j - 1]; }
@@ -61,6 +67,11 @@ class VertexMapModel {
   std::vector<uint32_t> map_;
   std::vector<bool> assigned_;
   uint32_t assigned_count_ = 0;
+  // Binary indexed tree over the vertices, counting those no point has yet.
+  std::vector<uint32_t> unused_tree_;
+  int tree_top_ = 0;  // the largest power of two not above vertex_count
+  uint32_t unused_below(uint32_t vertex) const;  // unused vertices < vertex
+  int64_t kth_unused(uint64_t k) const;          // the k-th unused vertex (k from 1), or -1
   std::vector<uint32_t> stamp_;            // vertex -> 1 + the point whose candidates last listed it
   std::vector<uint32_t> scratch_;
   std::vector<uint32_t> candidates_;

@@ -217,43 +217,52 @@ void write_class(enc::CabacEncoder& cabac, MapContextTable& ctx, int offset, uin
   for (int b = n - 1; b >= 0; --b) cabac.encode_bypass(int(x >> b) & 1);
 }
 
-// vertex_map_data( ) for a target map that may break the rules, written as clause 8.3.3 parses
-// it, with the nearest candidate (the target must not equal a candidate); writing stops after
-// point `last` (the decoder is to reject it there).
-std::vector<uint8_t> map_bytes(const MappedIMesh& m, uint32_t vertex_count, const std::vector<uint32_t>& target,
-                               size_t last) {
+// A difference to code in place of the encoder's at one point.
+struct ForcedDelta {
+  uint32_t point = UINT32_MAX;
+  int64_t delta = 0;
+};
+
+// vertex_map_data( ) of a map as clause 8.3.3 parses it (the nearest candidate, differences
+// counted among the unused vertices), up to and including point `last`, with `forced` coded in
+// place of the difference at its point (the decoder is to reject the map there).
+std::vector<uint8_t> map_bytes(const MappedIMesh& m, uint32_t vertex_count, const std::vector<uint32_t>& map,
+                               size_t last, ForcedDelta forced = {}) {
   enc::BitWriter writer;
   enc::CabacEncoder cabac(&writer);
   MapContextTable ctx = initial_map_contexts();
   VertexMapModel model(m.intra.draco_points, m.intra.draco_faces, vertex_count);
-  for (uint32_t j = 0; j <= last && j < target.size(); ++j) {
-    const uint32_t v = target[j];
+  for (uint32_t j = 0; j <= last && j < map.size(); ++j) {
+    const uint32_t v = map[j];
     uint32_t reuse_count = 0;
     const uint32_t* reuse = model.reuse_list(j, &reuse_count);
     const uint32_t* found = std::find(reuse, reuse + reuse_count, v);
-    if (reuse_count > 0) cabac.encode_decision(ctx[kMapCtxReuse], found != reuse + reuse_count);
-    if (found != reuse + reuse_count) {
+    const bool reused = found != reuse + reuse_count && j != forced.point;
+    if (reuse_count > 0) cabac.encode_decision(ctx[kMapCtxReuse], reused);
+    if (reused) {
       const uint32_t idx = uint32_t(found - reuse);
       for (int b = permutation_bits(reuse_count) - 1; b >= 0; --b) cabac.encode_bypass(int(idx >> b) & 1);
     } else {
       const std::vector<uint32_t> cands = model.candidates(j);
+      auto delta = [&](uint32_t pred) { return j == forced.point ? forced.delta : model.unused_delta(pred, v); };
       if (cands.empty()) {
-        const int64_t d = int64_t(v) - int64_t(model.previous(j));
+        const int64_t d = delta(model.previous(j));
         write_class(cabac, ctx, kMapCtxFarClass, uint64_t(std::llabs(d)));
         if (d != 0) cabac.encode_bypass(d < 0);
       } else {
         size_t idx = 0;
         for (size_t i = 1; i < cands.size(); ++i)
-          if (std::llabs(int64_t(v) - cands[i]) < std::llabs(int64_t(v) - cands[idx])) idx = i;
+          if (std::llabs(delta(cands[i])) < std::llabs(delta(cands[idx]))) idx = i;
         for (size_t i = 0; i < idx; ++i) cabac.encode_decision(ctx[kMapCtxCandidate + std::min<size_t>(i, 3)], 1);
         if (idx + 1 < cands.size()) cabac.encode_decision(ctx[kMapCtxCandidate + std::min<size_t>(idx, 3)], 0);
-        const int64_t d = int64_t(v) - int64_t(cands[idx]);
-        EXPECT_NE(d, 0) << "the test's target repeats a candidate at point " << j;
+        const int64_t d = delta(cands[idx]);
+        EXPECT_NE(d, 0) << "a near difference of 0 at point " << j;
         write_class(cabac, ctx, kMapCtxNearClass, uint64_t(std::llabs(d)) - 1);
         cabac.encode_bypass(d < 0);
       }
     }
-    if (v < vertex_count) model.assign(j, v);
+    if (j == forced.point) break;
+    model.assign(j, v);
   }
   cabac.encode_terminate(1);
   while (!writer.byte_aligned()) writer.write_bit(0);
@@ -280,32 +289,48 @@ TEST(VertexMapRejection, TheUnchangedMapDecodes) {
   EXPECT_EQ(decode(same).size(), 1u);
 }
 
-TEST(VertexMapRejection, MapValueNotBelowVertexCount) {
+TEST(VertexMapRejection, FarDifferenceBeyondTheUnusedVertices) {
   const MappedIMesh m = mapped_i_mesh("fox-walk");
-  std::vector<uint32_t> target = m.intra.map;
-  target[0] = m.vertex_count;  // point 0 has no candidates: a far difference from 0
-  expect_rejected(with_i_mesh(m.stream, m.vertex_count, IntraOrderMode::edgebreaker_mapped, map_bytes(m, m.vertex_count, target, 0)),
-                  dec::ErrorClass::out_of_range, "Map[0] = " + std::to_string(m.vertex_count));
+  // Point 0 has no candidates: its difference counts from vertex 0, and all vertices are unused.
+  expect_rejected(with_i_mesh(m.stream, m.vertex_count, IntraOrderMode::edgebreaker_mapped,
+                              map_bytes(m, m.vertex_count, m.intra.map, 0, {0, int64_t(m.vertex_count)})),
+                  dec::ErrorClass::out_of_range, "Map[0]: vertex_map_delta = " + std::to_string(m.vertex_count));
 }
 
-TEST(VertexMapRejection, MapValueOfAnEarlierPoint) {
+TEST(VertexMapRejection, NearDifferenceBeyondTheUnusedVertices) {
   const MappedIMesh m = mapped_i_mesh("fox-walk");
-  // The first point j with a candidate list, given the vertex of an earlier point that is no candidate.
+  // The first point with candidates, sent below vertex 0: one step past the unused vertices below
+  // its nearest candidate (at most vertex_count of them).
   VertexMapModel model(m.intra.draco_points, m.intra.draco_faces, m.vertex_count);
   for (uint32_t j = 0; j < m.intra.map.size(); ++j) {
-    const std::vector<uint32_t> cands = model.candidates(j);
-    for (uint32_t k = 0; k < j && !cands.empty(); ++k)
-      if (std::find(cands.begin(), cands.end(), m.intra.map[k]) == cands.end()) {
-        std::vector<uint32_t> target = m.intra.map;
-        target[j] = m.intra.map[k];
-        expect_rejected(
-            with_i_mesh(m.stream, m.vertex_count, IntraOrderMode::edgebreaker_mapped, map_bytes(m, m.vertex_count, target, j)),
-            dec::ErrorClass::out_of_range, "Map[" + std::to_string(j) + "] = " + std::to_string(m.intra.map[k]));
-        return;
-      }
+    if (!model.candidates(j).empty()) {
+      const int64_t beyond = -int64_t(m.vertex_count) - 1;
+      expect_rejected(with_i_mesh(m.stream, m.vertex_count, IntraOrderMode::edgebreaker_mapped,
+                                  map_bytes(m, m.vertex_count, m.intra.map, j, {j, beyond})),
+                      dec::ErrorClass::out_of_range, "Map[" + std::to_string(j) + "]: vertex_map_delta = " + std::to_string(beyond));
+      return;
+    }
     model.assign(j, m.intra.map[j]);
   }
-  FAIL() << "no point to give an earlier vertex";
+  FAIL() << "no point with candidates";
+}
+
+TEST(VertexMapRejection, FarDifferenceOfZeroAfterPointZero) {
+  // A far difference of 0 names the previous point's vertex, which is taken.
+  const MappedIMesh m = mapped_i_mesh("faerie-md2");
+  VertexMapModel model(m.intra.draco_points, m.intra.draco_faces, m.vertex_count);
+  for (uint32_t j = 0; j < m.intra.map.size(); ++j) {
+    uint32_t reuse_count = 0;
+    model.reuse_list(j, &reuse_count);
+    if (j > 0 && reuse_count == 0 && model.candidates(j).empty()) {
+      expect_rejected(with_i_mesh(m.stream, m.vertex_count, IntraOrderMode::edgebreaker_mapped,
+                                  map_bytes(m, m.vertex_count, m.intra.map, j, {j, 0})),
+                      dec::ErrorClass::out_of_range, "Map[" + std::to_string(j) + "]: vertex_map_delta = 0");
+      return;
+    }
+    model.assign(j, m.intra.map[j]);
+  }
+  FAIL() << "no later point without candidates";
 }
 
 TEST(VertexMapRejection, VertexWithoutAPoint) {

@@ -140,7 +140,7 @@ std::vector<Case> vertex_map_cases(const CaseBuilders& build) {
     out.push_back(build.encoded_case(
         "MAP_C_1",
         "The vertex map of a mesh whose vertex order has nothing to do with its surface (a 40 x 40 grid with its "
-        "vertices shuffled): large differences, class Exp-Golomb classes of 8 and more.",
+        "vertices shuffled): large differences (counted in unused vertices), class Exp-Golomb classes of 8 and more.",
         grid, forced, "synthetic: 40 x 40 grid, vertices in a pseudo-random order", tools +
         "overrides: intra_order_mode 4\n"));
   }
@@ -155,8 +155,8 @@ std::vector<Case> vertex_map_cases(const CaseBuilders& build) {
                                     s, "intra_order_mode of the i_mesh unit set to 4, CRC recomputed"));
   }
   {
-    // The first bit of MAP_A_1's vertex map data whose inversion gives a Map value the map
-    // cannot have (a vertex of an earlier point, or none below vertex_count).
+    // The first bit of MAP_A_1's vertex map data whose inversion gives a difference that
+    // names no unused vertex.
     const std::vector<uint8_t>& base = map_a.stream;
     const IMeshUnit i = first_i_mesh(base);
     const size_t start = vertex_map_start(base, i);
@@ -168,8 +168,8 @@ std::vector<Case> vertex_map_cases(const CaseBuilders& build) {
       if (error != "out_of_range" || message.find("Map[") == std::string::npos) continue;
       out.push_back(build.reject_case(
           "MAPRANGE_A_1", "out_of_range",
-          "A vertex map (intra_order_mode 4) that gives a point a vertex it cannot have: a vertex of an earlier "
-          "point or one not below vertex_count (MAP_A_1 with one bit of its vertex map data inverted).",
+          "A vertex map (intra_order_mode 4) whose vertex_map_delta names no vertex that is still unused (no "
+          "earlier point has it) (MAP_A_1 with one bit of its vertex map data inverted).",
           s, "MAP_A_1 with payload bit " + std::to_string(bit) + " of its i_mesh unit inverted (bit " +
                  std::to_string(bit - 8 * start) + " of the vertex map data), CRC recomputed"));
       break;
