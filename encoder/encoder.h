@@ -83,7 +83,7 @@ struct MeshStats {
   bool intra = false;
   uint64_t bytes = 0;  // the mesh's units, frame_hash included
   IntraOrderMode order_mode = IntraOrderMode::sequential;
-  uint64_t order_bytes = 0;   // I-mesh: bytes spent on the vertex_permutation
+  uint64_t order_bytes = 0;   // I-mesh: bytes spent on the vertex_permutation or the vertex map
   int mv_quant_bits = 0;
   uint32_t leaf_cells = 0;    // coded leaf cells, all-zero ones included
   uint32_t zero_cells = 0;
@@ -92,7 +92,7 @@ struct MeshStats {
   double bits_modes = 0;      // P-mesh: cell_mode bins
   double bits_vectors = 0;    // P-mesh: motion value bins
   double bits_header = 0;     // unit framing, mesh headers, frame hash; I-mesh: all but Draco's payload
-  double bits_intra = 0;      // I-mesh: the Draco payload and the vertex permutation
+  double bits_intra = 0;      // I-mesh: the Draco payload and the vertex permutation or map
   double mean_error = 0;      // mean vertex distance to the input, input units
   double max_error = 0;
 };

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <sstream>
 #include <string>
 
 #include "bit_writer.h"
@@ -128,6 +129,23 @@ TEST(VertexMap, SequentialIsTakenWhereItIsSmaller) {
   expect_input_order(frames, forced);
   EXPECT_EQ(chosen.meshes[0].order_mode, IntraOrderMode::sequential);
   EXPECT_LE(chosen.meshes[0].bytes, forced.meshes[0].bytes);
+}
+
+TEST(VertexMap, EncoderAndDecoderTracesAgree) {
+  meshio::Mesh bow_tie;
+  bow_tie.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {-1, 0, 0}, {-1, -1, 0}, {0, -1, 0}};
+  bow_tie.faces = {{0, 1, 2}, {0, 2, 3}, {0, 4, 5}, {0, 5, 6}};
+  for (const std::vector<meshio::Mesh>& frames : {sample("faerie-md2", 2), std::vector<meshio::Mesh>(2, bow_tie)}) {
+    std::ostringstream encoder_trace, decoder_trace;
+    enc::EncoderConfig config = map_config();
+    config.trace = &encoder_trace;
+    const enc::EncodeResult result = encode_forced(frames, config, IntraOrderMode::edgebreaker_mapped);
+    dec::DecoderOptions options;
+    options.trace = &decoder_trace;
+    dec::decode_stream(result.stream.data(), result.stream.size(), options, [](const dec::DecodedFrame&) {});
+    EXPECT_NE(decoder_trace.str().find("vertex_map_reuse_flag"), std::string::npos);
+    EXPECT_EQ(encoder_trace.str(), decoder_trace.str());
+  }
 }
 
 TEST(VertexMap, TheToolIsNamedOrderMap) {
