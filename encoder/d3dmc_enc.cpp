@@ -42,7 +42,8 @@ const char* kUsage =
     "  --target-dm X          RDO: the least rate whose mean vertex distance d_m is at most X\n"
     "  --target-da X          RDO: the least rate whose normalized area distance D_A is at most X\n"
     "  --stats FILE           per-mesh and sequence statistics as JSON (.json) or CSV (.csv)\n"
-    "  --position-bits N      lattice resolution of the positions, 1..24 bits (default 14)\n"
+    "  --position-bits N      lattice resolution of the positions, 1..24 bits (default 14), or auto:\n"
+    "                         from lambda, coarser at low rates where the I-mesh weighs most\n"
     "  --threshold X          fixed mode: mean error allowed per cell, input units (default: one step)\n"
     "  --gom N                meshes per group of meshes (default: until connectivity changes)\n"
     "  --no-preserve-order    let the decoder output vertices in Draco's order (fewer bits)\n"
@@ -150,7 +151,12 @@ int main(int argc, char** argv) {
       else if (arg == "--target-dm") set_target(enc::Target::mean_error, value());
       else if (arg == "--target-da") set_target(enc::Target::area_distance, value());
       else if (arg == "--stats") stats_path = value();
-      else if (arg == "--position-bits") config.position_bits = to_int(arg, value());
+      else if (arg == "--position-bits") {
+        const std::string text = value();
+        config.position_bits = text == "auto" ? 0 : to_int(arg, text);
+        if (text != "auto" && config.position_bits < 1)
+          throw std::runtime_error("--position-bits needs 1..24 or auto, not '" + text + "'");
+      }
       else if (arg == "--threshold") config.fixed_threshold = to_double(arg, value());
       else if (arg == "--gom") config.gom_length = to_int(arg, value());
       else if (arg == "--no-preserve-order") config.preserve_order = false;
@@ -237,7 +243,8 @@ int main(int argc, char** argv) {
       const std::string bytes = text.str();
       write_atomically(stats_path, std::vector<uint8_t>(bytes.begin(), bytes.end()));
     }
-    std::printf("%s: %s, lambda %g, %.2f s\n", output.c_str(), enc::mode_name(config.mode), config.lambda, seconds);
+    std::printf("%s: %s, lambda %g, %d position bits, %.2f s\n", output.c_str(), enc::mode_name(config.mode),
+                config.lambda, result.position_bits, seconds);
     enc::print_report(stdout, result, config, !quiet);
     return 0;
   } catch (const std::exception& error) {

@@ -41,8 +41,8 @@ namespace {
 
 void validate(const std::vector<meshio::Mesh>& frames, const EncoderConfig& config) {
   if (frames.empty()) throw EncodeError("the sequence has no frames");
-  if (config.position_bits < 1 || config.position_bits > kMaxPositionBits)
-    throw EncodeError("position bits must be 1 to " + std::to_string(kMaxPositionBits));
+  if (config.position_bits < 0 || config.position_bits > kMaxPositionBits)
+    throw EncodeError("position bits must be 1 to " + std::to_string(kMaxPositionBits) + " (or 0: from lambda)");
   if (config.mv_quant_bits != 0 && (config.mv_quant_bits < kMinQuantBits || config.mv_quant_bits > kMaxQuantBits))
     throw EncodeError("motion vector quantization must be 5 to 11 bits (or 0: chosen by the encoder)");
   if (!(config.lambda >= 0) || !std::isfinite(config.lambda)) throw EncodeError("lambda must be a finite number >= 0");
@@ -121,9 +121,18 @@ std::vector<uint8_t> i_mesh_payload(const IntraCoded& intra, uint32_t mesh_index
 
 }  // namespace
 
+int position_bits_for(const EncoderConfig& config) {
+  if (config.position_bits > 0) return config.position_bits;
+  if (config.mode == Mode::direct || config.mode == Mode::fixed || !(config.lambda > 0)) return 14;
+  // Fitted to the RD curves of the shared sequences (horse, fox, faerie) under the KG error.
+  const double bits = 15.0 - 0.73 * std::log2(config.lambda / 2e-5);
+  return int(std::lround(std::clamp(bits, 6.0, 20.0)));
+}
+
 EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const EncoderConfig& config) {
   validate(frames, config);
-  const Lattice lattice = Lattice::fit(frames, config.position_bits);
+  const int position_bits = position_bits_for(config);
+  const Lattice lattice = Lattice::fit(frames, position_bits);
   auto mesh_time = [&](size_t i) { return config.mesh_times.empty() ? uint32_t(i) : config.mesh_times[i]; };
 
   Tracer trace(config.trace);
@@ -138,7 +147,7 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
       writer.write_bits(value, info(se).bits);
     };
     element(SyntaxElement::frame_count, frames.size());
-    element(SyntaxElement::position_bits, uint64_t(config.position_bits));
+    element(SyntaxElement::position_bits, uint64_t(position_bits));
     auto f64 = [&](SyntaxElement se, double value, const std::string& indices) {
       uint64_t bits;
       std::memcpy(&bits, &value, sizeof bits);
@@ -159,6 +168,7 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
   EncodeResult result;
   for (int c = 0; c < 3; ++c) result.lattice_origin[c] = lattice.origin[c];
   result.lattice_step = lattice.step;
+  result.position_bits = position_bits;
 
   const int threads = config.threads > 0 ? config.threads : std::max(1, int(std::thread::hardware_concurrency()));
   ContextTable contexts = initial_contexts();
@@ -212,8 +222,8 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
       params.mode = config.mode;
       params.mv_quant_bits = config.mv_quant_bits;
       params.threshold_lattice = config.fixed_threshold > 0 ? config.fixed_threshold / lattice.step : 0;
-      params.position_bits = config.position_bits;
-      params.lambda_lattice = config.lambda * double((int64_t{1} << config.position_bits) - 1);
+      params.position_bits = position_bits;
+      params.lambda_lattice = config.lambda * double((int64_t{1} << position_bits) - 1);
       params.threads = threads;
       params.time_delta = recon.mesh_time - reference.mesh_time;
       params.mesh_index = uint32_t(i);

@@ -58,7 +58,7 @@ std::string tools_text(const CodingTools& tools);  // "paper", "all" or the name
 struct EncoderConfig {
   Mode mode = Mode::rdo;
   CodingTools tools = CodingTools::paper();
-  int position_bits = 14;         // lattice resolution, 1..24
+  int position_bits = 14;         // lattice resolution, 1..24; 0: chosen from lambda (position_bits_for)
   int mv_quant_bits = 0;          // motion vector quantization 5..11; 0: direct and fixed use 8,
                                   // the RDO modes search 5..11 for the least J
   double lambda = 2e-5;           // RDO: J = D + lambda R, D the summed vertex error relative to the
@@ -103,6 +103,7 @@ struct EncodeResult {
   std::vector<MeshStats> meshes;
   double lattice_origin[3] = {0, 0, 0};
   double lattice_step = 1;
+  int position_bits = 0;             // of the lattice (position_bits_for)
   bool quality_measured = false;     // asked for, and the vertex count never changed
   metrics::SequenceMetrics quality;  // when measured: the reconstruction against the input
 };
@@ -114,6 +115,12 @@ class EncodeError : public std::runtime_error {
 };
 
 EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const EncoderConfig& config);
+
+// The lattice resolution an encode uses: config.position_bits, or where that is 0 (automatic),
+// one from the RD trade-off: for the RDO modes 15 - 0.73 log2( lambda / 2e-5 ), rounded, in
+// [ 6, 20 ] (a coarser lattice where the motion's error dominates, so that the I-mesh costs less),
+// and 14 for the direct and fixed coders, which have no lambda.
+int position_bits_for(const EncoderConfig& config);
 
 // A target the RDO encoder meets by its choice of lambda (the paper's RD point selection).
 struct Target {
