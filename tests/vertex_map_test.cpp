@@ -160,6 +160,17 @@ TEST(VertexMap, TheToolIsNamedOrderMap) {
   EXPECT_FALSE(tools == enc::CodingTools::all());
 }
 
+TEST(VertexMap, AnUnreferencedVertexKeepsDracoSequential) {
+  // Edgebreaker drops vertex 7, which no face uses: no map can bring it back.
+  meshio::Mesh m;
+  m.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {-1, 0, 0}, {-1, -1, 0}, {0, -1, 0}, {5, 5, 5}};
+  m.faces = {{0, 1, 2}, {0, 2, 3}, {0, 4, 5}, {0, 5, 6}};
+  const std::vector<meshio::Mesh> frames(2, m);
+  const enc::EncodeResult forced = encode_forced(frames, map_config(), IntraOrderMode::edgebreaker_mapped);
+  EXPECT_EQ(forced.meshes[0].order_mode, IntraOrderMode::sequential);
+  expect_input_order(frames, forced);
+}
+
 TEST(VertexMap, TheMapNeedsTheTool) {
   enc::EncoderConfig config;
   enc::StreamOverrides overrides;
