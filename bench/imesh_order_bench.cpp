@@ -85,7 +85,7 @@ void report(const std::string& folder, int position_bits) {
     const uint64_t bytes = unit_bytes(intra, bits);
     std::printf("  %-36s mode %d: %7llu bytes (order %6llu), %.3f x Draco's order\n", row.what, int(intra.mode),
                 (unsigned long long)bytes, (unsigned long long)((bits + 7) / 8), double(bytes) / double(native_bytes));
-    if (intra.mode == IntraOrderMode::edgebreaker_delta_permuted)
+    if (row.forced == IntraOrderMode::edgebreaker_delta_permuted)
       std::printf("  %-36s %.0f bytes\n", "  entropy of the differences", delta_entropy_bytes(intra.permutation));
   }
 }
