@@ -14,6 +14,7 @@
 #include "p_mesh_coder.h"
 #include "stream_writer.h"
 #include "trace_format.h"
+#include "vertex_map_coder.h"
 
 namespace d3dmc::enc {
 
@@ -41,8 +42,8 @@ namespace {
 
 void validate(const std::vector<meshio::Mesh>& frames, const EncoderConfig& config) {
   if (frames.empty()) throw EncodeError("the sequence has no frames");
-  if (config.position_bits < 1 || config.position_bits > kMaxPositionBits)
-    throw EncodeError("position bits must be 1 to " + std::to_string(kMaxPositionBits));
+  if (config.position_bits < 0 || config.position_bits > kMaxPositionBits)
+    throw EncodeError("position bits must be 1 to " + std::to_string(kMaxPositionBits) + " (or 0: from lambda)");
   const int max_bits = max_quant_bits(config.tools.any() ? 1 : 0);
   if (config.mv_quant_bits != 0 && (config.mv_quant_bits < kMinQuantBits || config.mv_quant_bits > max_bits))
     throw EncodeError("motion vector quantization must be 5 to " + std::to_string(max_bits) +
@@ -52,6 +53,8 @@ void validate(const std::vector<meshio::Mesh>& frames, const EncoderConfig& conf
   if (config.time_scale == 0) throw EncodeError("the time scale must be positive");
   if (config.draco_speed < 0 || config.draco_speed > 10) throw EncodeError("the Draco speed must be 0 to 10");
   if (config.gom_length < 0) throw EncodeError("the GOM length must not be negative");
+  if (config.overrides && config.overrides->permutation_mode == IntraOrderMode::edgebreaker_mapped && !config.tools.order_map)
+    throw EncodeError("intra_order_mode 4 (the vertex map) needs the order-map tool");
   if (frames.size() > uint64_t(info(SyntaxElement::frame_count).max)) throw EncodeError("too many frames");
   if (!config.mesh_times.empty()) {
     if (config.mesh_times.size() != frames.size())
@@ -111,6 +114,8 @@ std::vector<uint8_t> i_mesh_payload(const IntraCoded& intra, uint32_t mesh_index
       writer.write_se(delta);
       previous = intra.permutation[j];
     }
+  } else if (intra.mode == IntraOrderMode::edgebreaker_mapped) {
+    write_vertex_map(writer, trace, intra.draco_points, intra.draco_faces, vertex_count, intra.map);
   }
   while (!writer.byte_aligned()) element(SyntaxElement::alignment_zero_bit, 0);
   *order_bytes = (writer.position() - permutation_start) / 8;
@@ -119,9 +124,18 @@ std::vector<uint8_t> i_mesh_payload(const IntraCoded& intra, uint32_t mesh_index
 
 }  // namespace
 
+int position_bits_for(const EncoderConfig& config) {
+  if (config.position_bits > 0) return config.position_bits;
+  if (config.mode == Mode::direct || config.mode == Mode::fixed || !(config.lambda > 0)) return 14;
+  // Fitted to the RD curves of the shared sequences (horse, fox, faerie) under the KG error.
+  const double bits = 15.0 - 0.73 * std::log2(config.lambda / 2e-5);
+  return int(std::lround(std::clamp(bits, 6.0, 20.0)));
+}
+
 EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const EncoderConfig& config) {
   validate(frames, config);
-  const Lattice lattice = Lattice::fit(frames, config.position_bits);
+  const int position_bits = position_bits_for(config);
+  const Lattice lattice = Lattice::fit(frames, position_bits);
   auto mesh_time = [&](size_t i) { return config.mesh_times.empty() ? uint32_t(i) : config.mesh_times[i]; };
 
   Tracer trace(config.trace);
@@ -136,7 +150,7 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
       writer.write_bits(value, info(se).bits);
     };
     element(SyntaxElement::frame_count, frames.size());
-    element(SyntaxElement::position_bits, uint64_t(config.position_bits));
+    element(SyntaxElement::position_bits, uint64_t(position_bits));
     auto f64 = [&](SyntaxElement se, double value, const std::string& indices) {
       uint64_t bits;
       std::memcpy(&bits, &value, sizeof bits);
@@ -157,6 +171,7 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
   EncodeResult result;
   for (int c = 0; c < 3; ++c) result.lattice_origin[c] = lattice.origin[c];
   result.lattice_step = lattice.step;
+  result.position_bits = position_bits;
 
   const int threads = config.threads > 0 ? config.threads : std::max(1, int(std::thread::hardware_concurrency()));
   ContextTable contexts = initial_contexts();
@@ -185,7 +200,8 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
     if (new_gom) {
       const IntraCoded intra =
           encode_intra(points, input.faces, config.preserve_order, config.draco_speed,
-                       config.overrides ? config.overrides->permutation_mode : IntraOrderMode::sequential);
+                       config.overrides ? config.overrides->permutation_mode : IntraOrderMode::sequential,
+                       config.tools.order_map);
       const std::vector<uint8_t> payload =
           i_mesh_payload(intra, uint32_t(i), recon.mesh_time, uint32_t(intra.source_vertex.size()),
                          stream.next_payload_bit(), payload_trace, &stats.order_bytes);
@@ -212,8 +228,8 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
       params.mode = config.mode;
       params.mv_quant_bits = config.mv_quant_bits;
       params.threshold_lattice = config.fixed_threshold > 0 ? config.fixed_threshold / lattice.step : 0;
-      params.position_bits = config.position_bits;
-      params.lambda_lattice = config.lambda * double((int64_t{1} << config.position_bits) - 1);
+      params.position_bits = position_bits;
+      params.lambda_lattice = config.lambda * double((int64_t{1} << position_bits) - 1);
       params.threads = threads;
       params.time_delta = recon.mesh_time - reference.mesh_time;
       params.mesh_index = uint32_t(i);

@@ -32,12 +32,14 @@ bool parse_mode(const std::string& name, Mode* mode);
 struct CodingTools {
   bool spatial_prediction = false;   // cell_mode predicted: motion predicted from decoded mesh neighbours
   bool temporal_prediction = false;  // per P-mesh: the reference extrapolated at constant velocity
+  bool order_map = false;            // I-mesh: the vertex order kept by a CABAC-coded point-to-vertex map
 
   static CodingTools paper() { return CodingTools{}; }
   static CodingTools all();
   bool any() const;                  // the stream needs version 1.1
   bool operator==(const CodingTools& o) const {
-    return spatial_prediction == o.spatial_prediction && temporal_prediction == o.temporal_prediction;
+    return spatial_prediction == o.spatial_prediction && temporal_prediction == o.temporal_prediction &&
+           order_map == o.order_map;
   }
 };
 
@@ -56,7 +58,7 @@ std::string tools_text(const CodingTools& tools);  // "paper", "all" or the name
 struct EncoderConfig {
   Mode mode = Mode::rdo;
   CodingTools tools = CodingTools::all();  // the best; paper() for a version 1.0 stream
-  int position_bits = 14;         // lattice resolution, 1..24
+  int position_bits = 0;          // lattice resolution, 1..24; 0 (default): chosen from lambda (position_bits_for)
   int mv_quant_bits = 0;          // motion vector quantization 5..11; 0: direct and fixed use 8,
                                   // the RDO modes search 5..11 for the least J
   double lambda = 2e-5;           // RDO: J = D + lambda R, D the summed vertex error relative to the
@@ -83,7 +85,7 @@ struct MeshStats {
   bool intra = false;
   uint64_t bytes = 0;  // the mesh's units, frame_hash included
   IntraOrderMode order_mode = IntraOrderMode::sequential;
-  uint64_t order_bytes = 0;   // I-mesh: bytes spent on the vertex_permutation
+  uint64_t order_bytes = 0;   // I-mesh: bytes spent on the vertex_permutation or the vertex map
   int mv_quant_bits = 0;
   uint32_t leaf_cells = 0;    // coded leaf cells, all-zero ones included
   uint32_t zero_cells = 0;
@@ -93,7 +95,7 @@ struct MeshStats {
   double bits_modes = 0;      // P-mesh: cell_mode bins
   double bits_vectors = 0;    // P-mesh: motion value bins
   double bits_header = 0;     // unit framing, mesh headers, frame hash; I-mesh: all but Draco's payload
-  double bits_intra = 0;      // I-mesh: the Draco payload and the vertex permutation
+  double bits_intra = 0;      // I-mesh: the Draco payload and the vertex permutation or map
   double mean_error = 0;      // mean vertex distance to the input, input units
   double max_error = 0;
 };
@@ -104,6 +106,7 @@ struct EncodeResult {
   std::vector<MeshStats> meshes;
   double lattice_origin[3] = {0, 0, 0};
   double lattice_step = 1;
+  int position_bits = 0;             // of the lattice (position_bits_for)
   bool quality_measured = false;     // asked for, and the vertex count never changed
   metrics::SequenceMetrics quality;  // when measured: the reconstruction against the input
 };
@@ -115,6 +118,12 @@ class EncodeError : public std::runtime_error {
 };
 
 EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const EncoderConfig& config);
+
+// The lattice resolution an encode uses: config.position_bits, or where that is 0 (automatic),
+// one from the RD trade-off: for the RDO modes 15 - 0.73 log2( lambda / 2e-5 ), rounded, in
+// [ 6, 20 ] (a coarser lattice where the motion's error dominates, so that the I-mesh costs less),
+// and 14 for the direct and fixed coders, which have no lambda.
+int position_bits_for(const EncoderConfig& config);
 
 // A target the RDO encoder meets by its choice of lambda (the paper's RD point selection).
 struct Target {

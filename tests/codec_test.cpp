@@ -156,6 +156,7 @@ TEST(Codec, UnevenMeshTimesArePreserved) {
 TEST(Codec, OrderPreservingOutputKeepsTheInputOrderAndCostsBytes) {
   const std::vector<meshio::Mesh> frames = sample(3);
   enc::EncoderConfig keep, give_up;
+  keep.tools = give_up.tools = enc::CodingTools::paper();  // the 1.0 order codes
   give_up.preserve_order = false;
   const enc::EncodeResult kept = enc::encode_sequence(frames, keep);
   const enc::EncodeResult native = enc::encode_sequence(frames, give_up);
@@ -186,6 +187,7 @@ TEST(Codec, PermutationCodedAsDifferencesRestoresTheSameOrder) {
   fixed_length.permutation_mode = IntraOrderMode::edgebreaker_permuted;
   differences.permutation_mode = IntraOrderMode::edgebreaker_delta_permuted;
   enc::EncoderConfig a, b, chosen;
+  a.tools = b.tools = chosen.tools = enc::CodingTools::paper();  // the 1.0 order codes
   a.overrides = &fixed_length;
   b.overrides = &differences;
   const enc::EncodeResult ra = enc::encode_sequence(frames, a), rb = enc::encode_sequence(frames, b);

@@ -82,7 +82,8 @@ TEST(Tools, ToolListsParseAndBadOnesAreNamed) {
   enc::CodingTools t = tools("all,-temporal");
   EXPECT_TRUE(t.spatial_prediction);
   EXPECT_FALSE(t.temporal_prediction);
-  EXPECT_EQ(enc::tools_text(t), "spatial");
+  EXPECT_TRUE(t.order_map);
+  EXPECT_EQ(enc::tools_text(t), "spatial,order-map");
   std::string error;
   EXPECT_FALSE(enc::parse_tools("spatial,bogus", &t, &error));
   EXPECT_NE(error.find("bogus"), std::string::npos);
