@@ -56,7 +56,7 @@ std::vector<std::string> required_points() {
            "stream:start_later", "frame_hash:present", "frame_hash:absent",
            // version 1.1 tools
            "version:1.0", "version:1.1", "tools:spatial_on", "tools:spatial_off", "tools:temporal_on",
-           "tools:temporal_off", "temporal:flag_0", "temporal:flag_1", "temporal:clip", "cell:predicted:d0",
+           "tools:temporal_off", "temporal:weight_0", "temporal:weight_1", "temporal:weight_2", "temporal:weight_3", "temporal:clip", "cell:predicted:d0",
            "cell:predicted:d1", "cell:predicted:d2", "predicted:no_neighbour", "predicted:six_neighbours"})
     out.push_back(p);
   return out;

@@ -22,7 +22,7 @@ std::string range_message(const char* name, int64_t value, int64_t min, int64_t 
 // 7.3.5 p_mesh_header( ).
 struct PMeshHeader {
   uint64_t mesh_time_delta_minus1 = 0;
-  int temporal_prediction_flag = 0;
+  int temporal_prediction_weight = 0;
   int mv_quant_bits = 0;
   int64_t mv_range[3] = {0, 0, 0};
   int octree_max_depth = 0;
@@ -332,8 +332,8 @@ void decode_p_mesh(BitReader& reader, const SequenceHeader& sequence, ContextTab
   header.mesh_time_delta_minus1 = uint64_t(header_reader.read(SyntaxElement::mesh_time_delta_minus1,
                                                               info(SyntaxElement::mesh_time_delta_minus1).max));
   if (sequence.temporal_prediction_enabled && references.before_reference) {
-    header.temporal_prediction_flag = int(header_reader.read(SyntaxElement::temporal_prediction_flag, 1));
-    D3DMC_COVER(std::string("temporal:flag_") + (header.temporal_prediction_flag ? "1" : "0"));
+    header.temporal_prediction_weight = int(header_reader.read(SyntaxElement::temporal_prediction_weight, 3));
+    D3DMC_COVER("temporal:weight_" + std::to_string(header.temporal_prediction_weight));
   }
   header.mv_quant_bits = int(header_reader.read(SyntaxElement::mv_quant_bits, max_quant_bits(sequence.version_minor)));
   const int64_t max_range = (int64_t{1} << sequence.position_bits) - 1;
@@ -364,21 +364,24 @@ void decode_p_mesh(BitReader& reader, const SequenceHeader& sequence, ContextTab
   frame->mesh_index = reference.mesh_index + 1;
   frame->mesh_time = uint32_t(time);
   frame->faces = reference.faces;
-  // 8.4.1: with temporal prediction the motion is relative to the reference extrapolated at
-  // constant velocity, 2 * reference - before_reference, clipped to the lattice.
+  // 8.4.1: with temporal prediction the motion is relative to the reference extrapolated with
+  // W / 4 of the velocity since the frame before it, clipped to the lattice.
   std::vector<LatticePoint> extrapolated;
-  if (header.temporal_prediction_flag) {
+  if (header.temporal_prediction_weight != 0) {
     const std::vector<LatticePoint>& before = *references.before_reference;
+    const int64_t weight = kTemporalWeight[header.temporal_prediction_weight];
     const int32_t lattice_max = int32_t((int64_t{1} << sequence.position_bits) - 1);
     extrapolated.resize(reference.positions.size());
     for (size_t v = 0; v < extrapolated.size(); ++v)
       for (int c = 0; c < 3; ++c) {
-        const int64_t x = 2 * int64_t(reference.positions[v][c]) - before[v][c];
+        const int64_t p = reference.positions[v][c];
+        const int64_t x = p + ((weight * (p - before[v][c]) + 2) >> 2);
         if (x < 0 || x > lattice_max) D3DMC_COVER("temporal:clip");
         extrapolated[v][c] = int32_t(std::clamp<int64_t>(x, 0, lattice_max));
       }
   }
-  const std::vector<LatticePoint>& prediction_reference = header.temporal_prediction_flag ? extrapolated : reference.positions;
+  const std::vector<LatticePoint>& prediction_reference =
+      header.temporal_prediction_weight != 0 ? extrapolated : reference.positions;
   OctreeDecoder octree(header, sequence.position_bits, contexts, trace, prediction_reference, references.topology,
                        &frame->positions);
   octree.decode(reader);

@@ -208,19 +208,21 @@ Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<
   return out;
 }
 
-// 8.4.1 mirrored: the reference extrapolated at constant velocity, clipped to the lattice.
+// 8.4.1 mirrored: the reference extrapolated with weight / 4 of its velocity, clipped to the lattice.
 std::vector<LatticePoint> extrapolate(const std::vector<LatticePoint>& reference, const std::vector<LatticePoint>& before,
-                                      int position_bits) {
+                                      int64_t weight, int position_bits) {
   const int64_t lattice_max = (int64_t{1} << position_bits) - 1;
   std::vector<LatticePoint> out(reference.size());
   for (size_t v = 0; v < out.size(); ++v)
-    for (int c = 0; c < 3; ++c)
-      out[v][c] = int32_t(std::clamp<int64_t>(2 * int64_t(reference[v][c]) - before[v][c], 0, lattice_max));
+    for (int c = 0; c < 3; ++c) {
+      const int64_t p = reference[v][c];
+      out[v][c] = int32_t(std::clamp<int64_t>(p + ((weight * (p - before[v][c]) + 2) >> 2), 0, lattice_max));
+    }
   return out;
 }
 
-// The sum over vertices and components of |motion| against reference, or of |open-loop
-// residual| when spatial prediction is on.
+// An estimate of the bits of the motion against reference (of the open-loop residuals when
+// spatial prediction is on): the sum over vertices and components of log2( 1 + |value| ).
 double prediction_magnitude(const std::vector<LatticePoint>& reference, const std::vector<LatticePoint>& current,
                             const Neighbourhood* neighbourhood) {
   std::vector<Motion> motion(reference.size());
@@ -228,7 +230,8 @@ double prediction_magnitude(const std::vector<LatticePoint>& reference, const st
     for (int c = 0; c < 3; ++c) motion[v][c] = int64_t(current[v][c]) - reference[v][c];
   if (neighbourhood) motion = open_loop_residuals(*neighbourhood, motion);
   double sum = 0;
-  for (const Motion& m : motion) sum += double(std::abs(m[0]) + std::abs(m[1]) + std::abs(m[2]));
+  for (const Motion& m : motion)
+    for (int c = 0; c < 3; ++c) sum += std::log2(1.0 + double(std::abs(m[c])));
   return sum;
 }
 
@@ -237,31 +240,28 @@ double prediction_magnitude(const std::vector<LatticePoint>& reference, const st
 PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& previous, const std::vector<LatticePoint>& current,
                          const PMeshParams& params, ContextTable& contexts, uint64_t payload_bit_base, bool trace) {
   const size_t count = previous.size();
-  // Temporal prediction: the reference whose motion (or, with spatial prediction, whose
-  // open-loop residuals) has the smaller sum of magnitudes; D3DMC_EXHAUSTIVE_TEMPORAL: the one
-  // whose RD search finds the lesser J (twice the search, for comparison).
+  // Temporal prediction: of the velocity weights, the one whose reference leaves the motion
+  // (with spatial prediction, the open-loop residuals) of the fewest estimated bits; one RD
+  // search, not one per weight.
   const bool temporal_present = params.temporal_enabled && params.before_reference != nullptr;
   const bool rdo = params.mode != Mode::fixed && !(params.overrides && params.overrides->plan);
   std::vector<LatticePoint> extrapolated;
-  bool temporal = false;
-  Planned planned;
+  int temporal_weight = 0;
   if (temporal_present && rdo) {
-    extrapolated = extrapolate(previous, *params.before_reference, params.position_bits);
-    if (std::getenv("D3DMC_EXHAUSTIVE_TEMPORAL")) {
-      planned = plan_mesh(previous, current, params, contexts);
-      Planned alternative = plan_mesh(extrapolated, current, params, contexts);
-      if (alternative.cost < planned.cost) {
-        planned = std::move(alternative);
-        temporal = true;
+    double least = prediction_magnitude(previous, current, params.neighbourhood);
+    for (int w = 1; w < 4; ++w) {
+      std::vector<LatticePoint> candidate =
+          extrapolate(previous, *params.before_reference, kTemporalWeight[w], params.position_bits);
+      const double magnitude = prediction_magnitude(candidate, current, params.neighbourhood);
+      if (magnitude < least) {
+        least = magnitude;
+        temporal_weight = w;
+        extrapolated = std::move(candidate);
       }
-    } else {
-      temporal = prediction_magnitude(extrapolated, current, params.neighbourhood) <
-                 prediction_magnitude(previous, current, params.neighbourhood);
-      planned = plan_mesh(temporal ? extrapolated : previous, current, params, contexts);
     }
-  } else {
-    planned = plan_mesh(previous, current, params, contexts);
   }
+  const bool temporal = temporal_weight != 0;
+  Planned planned = plan_mesh(temporal ? extrapolated : previous, current, params, contexts);
   const std::vector<LatticePoint>& reference = temporal ? extrapolated : previous;
   const std::vector<Motion>& motion = planned.motion;
   const CellPlan& plan = planned.plan;
@@ -273,6 +273,7 @@ PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& previous, const std::v
   PMeshCoded out;
   out.mv_quant_bits = quant_bits;
   out.temporal_prediction = temporal;
+  out.temporal_weight = temporal_weight;
   out.reconstruction.resize(count);
   reconstruct_plan(plan, 0, geometry.root_origin, geometry, quantizer, reference, params.position_bits,
                    &out.reconstruction);
@@ -330,7 +331,7 @@ PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& previous, const std::v
     tracer.element(position, se, int64_t(value), indices);
   };
   header_element(SyntaxElement::mesh_time_delta_minus1, params.time_delta - 1);
-  if (temporal_present) header_element(SyntaxElement::temporal_prediction_flag, temporal);
+  if (temporal_present) header_element(SyntaxElement::temporal_prediction_weight, uint64_t(temporal_weight));
   header_element(SyntaxElement::mv_quant_bits, uint64_t(quant_bits));
   for (int c = 0; c < 3; ++c) header_element(SyntaxElement::mv_range, uint64_t(quantizer.range[c]), "[" + std::to_string(c) + "]");
   header_element(SyntaxElement::octree_max_depth, uint64_t(max_depth));

@@ -62,6 +62,9 @@ inline constexpr int max_intra_order_mode(int version_minor) { return version_mi
 
 const char* intra_order_mode_name(IntraOrderMode mode);
 
+// 7.4.5: the velocity weight W / 4 of temporal_prediction_weight 0..3.
+inline constexpr int kTemporalWeight[4] = {0, 2, 3, 4};
+
 // 7.4.7 cell_mode values.
 enum class CellMode : uint8_t { direct = 0, mean = 1, trilinear = 2, predicted = 3 };
 const char* cell_mode_name(CellMode mode);

@@ -421,7 +421,7 @@ std::vector<Case> tool_cases() {
   out.push_back(encoded_case("TOOLS_A_1",
                              "Every version 1.1 tool, as the reference encoder chooses them: spatial prediction "
                              "(predicted cells, mv_residual after the octree in the GOM's prediction order) and "
-                             "temporal prediction (temporal_prediction_flag per P-mesh from the third mesh on), "
+                             "temporal prediction (temporal_prediction_weight per P-mesh from the third mesh on), "
                              "full RDO with the quantization searched over 5..15.",
                              sample(22), c, fox + " frames 0-21"));
   c.tools = enc::CodingTools::paper();
@@ -435,10 +435,17 @@ std::vector<Case> tool_cases() {
   c = {};
   c.tools = enc::CodingTools::paper();
   c.tools.temporal_prediction = true;
-  out.push_back(encoded_case("TOOLS_C_1",
-                             "Temporal prediction alone: P-meshes coded against the reference extrapolated at "
-                             "constant velocity, clipped to the lattice, where the encoder finds it smaller.",
-                             sample(10), c, fox + " frames 0-9"));
+  {
+    // Forward, back and forward again: where the motion turns, extrapolating is worse (weight 0).
+    const std::vector<meshio::Mesh> walk = sample(4);
+    std::vector<meshio::Mesh> frames;
+    for (int f : {0, 1, 2, 3, 2, 1, 0, 1, 2, 3}) frames.push_back(walk[size_t(f)]);
+    out.push_back(encoded_case("TOOLS_C_1",
+                               "Temporal prediction alone: P-meshes coded against the reference extrapolated with "
+                               "a quarter-step fraction of its velocity (temporal_prediction_weight 1..3), clipped to "
+                               "the lattice, or against the reference itself (weight 0) where the motion turns.",
+                               frames, c, fox + " frames 0, 1, 2, 3, 2, 1, 0, 1, 2, 3"));
+  }
   {
     enc::StreamOverrides overrides;
     overrides.mv_quant_bits = [](uint32_t mesh) { return 12 + int(mesh % 4); };
