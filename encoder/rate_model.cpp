@@ -68,6 +68,15 @@ Binarization choose_binarization(const std::vector<int64_t> histogram_in[3], con
     while (used > 0 && histogram_in[c][used - 1] == 0) --used;
     histogram[c].assign(histogram_in[c].begin(), histogram_in[c].begin() + std::ptrdiff_t(used));
   }
+  // The magnitudes that occur, in increasing order: a histogram of the 1.1 quantizers has up to
+  // 2^15 bins, nearly all empty.
+  std::vector<std::pair<size_t, int64_t>> occurring[3];
+  double total[3] = {0, 0, 0};
+  for (int c = 0; c < 3; ++c)
+    for (size_t m = 0; m < histogram[c].size(); ++m) {
+      total[c] += double(histogram[c][m]);
+      if (histogram[c][m] != 0) occurring[c].push_back({m, histogram[c][m]});
+    }
   Binarization best_binarization;
   double best = -1;
   for (int u = 0; u <= kMaxUnaryCutoff; ++u)
@@ -76,15 +85,14 @@ Binarization choose_binarization(const std::vector<int64_t> histogram_in[3], con
       for (int c = 0; c < 3; ++c) {
         if (!coded[c]) continue;
         const std::vector<int64_t>& h = histogram[c];
-        double at_least = 0;
-        for (int64_t n : h) at_least += double(n);
+        double at_least = total[c];
         for (int i = 0; i < u && at_least > 0; ++i) {
           const double equal = i < int(h.size()) ? double(h[size_t(i)]) : 0;
           bits += binary_entropy_bits(at_least - equal, at_least);
           at_least -= equal;
         }
-        for (size_t m = size_t(u); m < h.size(); ++m)
-          if (h[m] != 0) bits += double(h[m]) * exp_golomb_bits(m - size_t(u), k);
+        for (const auto& [m, n] : occurring[c])
+          if (m >= size_t(u)) bits += double(n) * exp_golomb_bits(m - size_t(u), k);
       }
       if (best < 0 || bits < best) {
         best = bits;
