@@ -46,7 +46,7 @@ std::vector<std::string> required_points() {
            "uegk:cutoff_0", "uegk:cutoff_max", "uegk:order_0", "uegk:order_max",
            "uegk:negative", "uegk:positive", "uegk:zero", "uegk:magnitude_max",
            "mv_range:zero_component", "recon:clip_low", "recon:clip_high",
-           "intra_order_mode:0", "intra_order_mode:1", "intra_order_mode:2", "intra_order_mode:3",
+           "intra_order_mode:0", "intra_order_mode:1", "intra_order_mode:2", "intra_order_mode:3", "intra_shift:0", "intra_shift:nonzero",
            "intra_order_mode:4", "vertex_map:merged", "vertex_map:reuse", "vertex_map:reuse_choice",
            "vertex_map:far", "vertex_map:near", "vertex_map:candidate_choice", "vertex_map:class_long",
            "vertex_map:delta_negative", "vertex_map:delta_positive", "vertex_map:delta_zero",

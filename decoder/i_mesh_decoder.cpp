@@ -100,6 +100,15 @@ void decode_i_mesh(BitReader& reader, const SequenceHeader& sequence, Tracer& tr
   frame->mesh_time = uint32_t(read_u(reader, trace, SyntaxElement::mesh_time));
   const uint32_t vertex_count = uint32_t(read_u(reader, trace, SyntaxElement::vertex_count));
   const uint32_t face_count = uint32_t(read_u(reader, trace, SyntaxElement::face_count));
+  // 7.4.4: from version 1.1 on, the Draco positions are on a lattice 2^intra_lattice_shift coarser.
+  int shift = 0;
+  if (sequence.version_minor >= 1) {
+    shift = int(read_u(reader, trace, SyntaxElement::intra_lattice_shift));
+    if (shift >= sequence.position_bits)
+      fail(ErrorClass::out_of_range, "intra_lattice_shift = " + std::to_string(shift) + " is not below position_bits " +
+                                         std::to_string(sequence.position_bits));
+    D3DMC_COVER(shift == 0 ? "intra_shift:0" : "intra_shift:nonzero");
+  }
   const auto order_mode = IntraOrderMode(read_u(reader, trace, SyntaxElement::intra_order_mode));
   // 7.4.4: mode 4 exists from version 1.1 on.
   if (int(order_mode) > max_intra_order_mode(sequence.version_minor))
@@ -119,7 +128,7 @@ void decode_i_mesh(BitReader& reader, const SequenceHeader& sequence, Tracer& tr
     std::vector<uint8_t> bytes(draco_size);
     for (uint32_t i = 0; i < draco_size; ++i) bytes[i] = uint8_t(reader.read_bits(8));
     trace.element(position, SyntaxElement::draco_data, draco_size, "[0.." + std::to_string(draco_size) + ")");
-    DracoMesh mesh = decode_draco(bytes.data(), bytes.size(), sequence.position_bits, face_count == 0);
+    DracoMesh mesh = decode_draco(bytes.data(), bytes.size(), sequence.position_bits - shift, face_count == 0);
     const bool mapped = order_mode == IntraOrderMode::edgebreaker_mapped;
     if (mapped) {
       // 8.3.1: with a vertex map, several points may be one vertex; every point is a face corner.
@@ -172,6 +181,13 @@ void decode_i_mesh(BitReader& reader, const SequenceHeader& sequence, Tracer& tr
         for (uint32_t& v : t) v = map[v];
     } else {
       frame->positions = std::move(mesh.points);
+    }
+    // 8.3.4: each coarse coordinate names the middle of its 2^shift fine coordinates.
+    if (shift > 0) {
+      const int64_t lattice_max = (int64_t{1} << sequence.position_bits) - 1;
+      for (LatticePoint& p : frame->positions)
+        for (int c = 0; c < 3; ++c)
+          p[c] = int32_t(std::min<int64_t>((int64_t(p[c]) << shift) + ((int64_t{1} << shift) >> 1), lattice_max));
     }
     frame->faces = std::make_shared<const std::vector<Triangle>>(std::move(mesh.faces));
   }

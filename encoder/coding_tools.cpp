@@ -14,6 +14,8 @@ const std::vector<ToolInfo>& coding_tool_table() {
       {"order-map", "I-mesh order through edgebreaker by a CABAC-coded point-to-vertex map (intra_order_mode 4), "
        "non-manifold meshes included; the smallest of the I-mesh codes is taken",
        &CodingTools::order_map},
+      {"intra-shift", "I-mesh on a lattice up to 8 times coarser (intra_lattice_shift) where that lowers D + lambda R",
+       &CodingTools::intra_shift},
   };
   return table;
 }

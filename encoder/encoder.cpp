@@ -80,8 +80,16 @@ void validate(const std::vector<meshio::Mesh>& frames, const EncoderConfig& conf
   }
 }
 
+// 8.3.4 mirrored: the fine lattice coordinate of a coarse one.
+int32_t intra_position(int32_t coarse, int shift, int position_bits) {
+  const int64_t lattice_max = (int64_t{1} << position_bits) - 1;
+  return int32_t(std::min<int64_t>((int64_t(coarse) << shift) + ((int64_t{1} << shift) >> 1), lattice_max));
+}
+
+// shift: intra_lattice_shift, written in version 1.1 streams (-1: a version 1.0 stream).
 std::vector<uint8_t> i_mesh_payload(const IntraCoded& intra, uint32_t mesh_index, uint32_t mesh_time,
-                                    uint32_t vertex_count, uint64_t bit_base, Tracer& trace, uint64_t* order_bytes) {
+                                    uint32_t vertex_count, int shift, uint64_t bit_base, Tracer& trace,
+                                    uint64_t* order_bytes) {
   BitWriter writer(bit_base);
   auto element = [&](SyntaxElement se, uint64_t value) {
     trace.element(writer.stream_position(), se, int64_t(value));
@@ -91,6 +99,7 @@ std::vector<uint8_t> i_mesh_payload(const IntraCoded& intra, uint32_t mesh_index
   element(SyntaxElement::mesh_time, mesh_time);
   element(SyntaxElement::vertex_count, vertex_count);
   element(SyntaxElement::face_count, intra.faces.size());
+  if (shift >= 0) element(SyntaxElement::intra_lattice_shift, uint64_t(shift));
   element(SyntaxElement::intra_order_mode, uint64_t(intra.mode));
   element(SyntaxElement::draco_size, intra.draco.size());
   trace.element(writer.stream_position(), SyntaxElement::draco_data, int64_t(intra.draco.size()),
@@ -198,17 +207,56 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
     std::ostringstream text;
     Tracer payload_trace(trace.on() ? &text : nullptr);
     if (new_gom) {
-      const IntraCoded intra =
-          encode_intra(points, input.faces, config.preserve_order, config.draco_speed,
-                       config.overrides ? config.overrides->permutation_mode : IntraOrderMode::sequential,
-                       config.tools.order_map);
+      // The I-mesh on the lattice 2^shift coarser whose J = D + lambda R is least (shift 0 when the
+      // intra-shift tool is off), R its payload's bits and D its vertices' error as the RDO measures it.
+      const int max_shift = version_minor >= 1 && config.tools.intra_shift && config.mode != Mode::direct &&
+                                    config.mode != Mode::fixed
+                                ? std::min(3, position_bits - 1)
+                                : 0;
+      const double lambda_lattice = config.lambda * double((int64_t{1} << position_bits) - 1);
+      const double lambda = config.squared_error ? 9.5 * lambda_lattice * lambda_lattice : lambda_lattice;
+      IntraCoded intra;
+      int shift = 0;
+      double best_cost = 0;
+      for (int s = 0; s <= max_shift; ++s) {
+        std::vector<LatticePoint> coarse = points;
+        double distortion = 0;
+        for (LatticePoint& p : coarse)
+          for (int c = 0; c < 3; ++c) p[c] >>= s;
+        for (size_t v = 0; v < points.size(); ++v) {
+          double e2 = 0;
+          for (int c = 0; c < 3; ++c) {
+            const double e = double(intra_position(coarse[v][c], s, position_bits) - points[v][c]);
+            e2 += e * e;
+          }
+          distortion += config.squared_error ? e2 : std::sqrt(e2);
+        }
+        IntraCoded candidate =
+            encode_intra(coarse, input.faces, config.preserve_order, config.draco_speed,
+                         config.overrides ? config.overrides->permutation_mode : IntraOrderMode::sequential,
+                         config.tools.order_map);
+        Tracer silent(nullptr);
+        uint64_t ignored = 0;
+        const size_t bytes = i_mesh_payload(candidate, uint32_t(i), recon.mesh_time,
+                                            uint32_t(candidate.source_vertex.size()), s, 0, silent, &ignored)
+                                 .size();
+        const double cost = distortion + lambda * 8.0 * double(bytes);
+        if (s == 0 || cost < best_cost) {
+          best_cost = cost;
+          shift = s;
+          intra = std::move(candidate);
+        }
+      }
       const std::vector<uint8_t> payload =
           i_mesh_payload(intra, uint32_t(i), recon.mesh_time, uint32_t(intra.source_vertex.size()),
-                         stream.next_payload_bit(), payload_trace, &stats.order_bytes);
+                         version_minor >= 1 ? shift : -1, stream.next_payload_bit(), payload_trace, &stats.order_bytes);
       stream.add_unit(UnitType::i_mesh, payload, text.str());
       source_vertex = intra.source_vertex;
       recon.positions.resize(source_vertex.size());
-      for (size_t v = 0; v < source_vertex.size(); ++v) recon.positions[v] = points[source_vertex[v]];
+      for (size_t v = 0; v < source_vertex.size(); ++v)
+        for (int c = 0; c < 3; ++c)
+          recon.positions[v][c] = intra_position(points[source_vertex[v]][c] >> shift, shift, position_bits);
+      stats.intra_shift = shift;
       recon.faces = std::make_shared<const std::vector<Triangle>>(intra.faces);
       contexts = initial_contexts();  // 9.3.1.2
       hasher.set_connectivity(uint32_t(recon.positions.size()), recon.faces.get());

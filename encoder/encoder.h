@@ -33,13 +33,14 @@ struct CodingTools {
   bool spatial_prediction = false;   // cell_mode predicted: motion predicted from decoded mesh neighbours
   bool temporal_prediction = false;  // per P-mesh: the reference extrapolated at constant velocity
   bool order_map = false;            // I-mesh: the vertex order kept by a CABAC-coded point-to-vertex map
+  bool intra_shift = false;          // I-mesh: coded on a coarser lattice where that lowers J
 
   static CodingTools paper() { return CodingTools{}; }
   static CodingTools all();
   bool any() const;                  // the stream needs version 1.1
   bool operator==(const CodingTools& o) const {
     return spatial_prediction == o.spatial_prediction && temporal_prediction == o.temporal_prediction &&
-           order_map == o.order_map;
+           order_map == o.order_map && intra_shift == o.intra_shift;
   }
 };
 
@@ -85,6 +86,7 @@ struct MeshStats {
   bool intra = false;
   uint64_t bytes = 0;  // the mesh's units, frame_hash included
   IntraOrderMode order_mode = IntraOrderMode::sequential;
+  int intra_shift = 0;        // I-mesh: intra_lattice_shift
   uint64_t order_bytes = 0;   // I-mesh: bytes spent on the vertex_permutation or the vertex map
   int mv_quant_bits = 0;
   uint32_t leaf_cells = 0;    // coded leaf cells, all-zero ones included

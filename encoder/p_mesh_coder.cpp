@@ -1,7 +1,6 @@
 #include "p_mesh_coder.h"
 
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
 #include <sstream>
 

@@ -40,6 +40,7 @@ std::vector<Triangle> canonical_faces(std::vector<Triangle> faces) {
 
 enc::EncoderConfig map_config() {
   enc::EncoderConfig config;
+  config.tools = enc::CodingTools::paper();  // the vertex map alone: I-mesh positions stay exact
   config.tools.order_map = true;
   config.measure_quality = false;
   config.threads = 1;
@@ -203,10 +204,12 @@ std::vector<uint8_t> with_i_mesh(const std::vector<uint8_t>& s, uint32_t vertex_
                                  const std::vector<uint8_t>& order_bytes) {
   const Unit u = i_mesh_unit(s);
   const uint8_t* payload = s.data() + u.offset + 5;
-  const size_t draco_size = size_t(payload[17]) << 24 | size_t(payload[18]) << 16 | size_t(payload[19]) << 8 | payload[20];
-  std::vector<uint8_t> p(payload, payload + 21 + draco_size);
+  const size_t o = s[5] >= 1 ? 1 : 0;  // version 1.1: intra_lattice_shift precedes intra_order_mode
+  const size_t draco_size = size_t(payload[17 + o]) << 24 | size_t(payload[18 + o]) << 16 |
+                            size_t(payload[19 + o]) << 8 | payload[20 + o];
+  std::vector<uint8_t> p(payload, payload + 21 + o + draco_size);
   for (int b = 0; b < 4; ++b) p[8 + size_t(b)] = uint8_t(vertex_count >> (24 - 8 * b));
-  p[16] = uint8_t(mode);
+  p[16 + o] = uint8_t(mode);
   p.insert(p.end(), order_bytes.begin(), order_bytes.end());
   std::vector<uint8_t> out(s.begin(), s.begin() + std::ptrdiff_t(u.offset));
   out.push_back(uint8_t(UnitType::i_mesh));

@@ -81,14 +81,16 @@ void set_crc(std::vector<uint8_t>& s, const IMeshUnit& u) {
   for (int i = 0; i < 4; ++i) s[u.offset + 5 + u.size + size_t(i)] = uint8_t(crc >> (24 - 8 * i));
 }
 
-// Payload byte offsets of 7.3.4: intra_order_mode after four u(32), then draco_size, draco_data.
+// Payload byte offsets of 7.3.4 in a version 1.0 stream: intra_order_mode after four u(32), then
+// draco_size, draco_data. A version 1.1 stream has intra_lattice_shift before intra_order_mode.
 constexpr size_t kIntraOrderModeByte = 16;
 constexpr size_t kDracoSizeByte = 17;
 
 size_t vertex_map_start(const std::vector<uint8_t>& s, const IMeshUnit& u) {
-  const uint8_t* p = s.data() + u.offset + 5 + kDracoSizeByte;
+  const size_t draco_size_byte = kDracoSizeByte + (s[5] >= 1 ? 1 : 0);  // s[5]: version_minor
+  const uint8_t* p = s.data() + u.offset + 5 + draco_size_byte;
   const size_t draco_size = size_t(p[0]) << 24 | size_t(p[1]) << 16 | size_t(p[2]) << 8 | p[3];
-  return kDracoSizeByte + 4 + draco_size;
+  return draco_size_byte + 4 + draco_size;
 }
 
 // The class and message of the decoder's rejection, or an empty class when it decodes.
