@@ -241,13 +241,15 @@ PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& previous, const std::v
   const size_t count = previous.size();
   // Temporal prediction: of the velocity weights, the one whose reference leaves the motion
   // (with spatial prediction, the open-loop residuals) of the fewest estimated bits; one RD
-  // search, not one per weight.
+  // search, not one per weight (an RD search per weight: twice to four times the encoder time).
   const bool temporal_present = params.temporal_enabled && params.before_reference != nullptr;
   const bool rdo = params.mode != Mode::fixed && !(params.overrides && params.overrides->plan);
   std::vector<LatticePoint> extrapolated;
   int temporal_weight = 0;
   if (temporal_present && rdo) {
-    double least = prediction_magnitude(previous, current, params.neighbourhood);
+    // An extrapolation must promise 5 % fewer bits than the reference itself: the estimate does
+    // not see how the extrapolation's errors weaken mean and trilinear cells.
+    double least = 0.95 * prediction_magnitude(previous, current, params.neighbourhood);
     for (int w = 1; w < 4; ++w) {
       std::vector<LatticePoint> candidate =
           extrapolate(previous, *params.before_reference, kTemporalWeight[w], params.position_bits);
