@@ -51,49 +51,71 @@ int main(int argc, char** argv) {
     enc::Mode mode;
     int qbits;
     int threads;
+    bool tools;  // every version 1.1 tool and the encoder's defaults; else the paper's configuration
   };
   const Config configs[] = {
-      {"direct, 8 bits", enc::Mode::direct, 8, 1},
-      {"fixed, 8 bits", enc::Mode::fixed, 8, 1},
-      {"rdo, 8 bits, 1 thread", enc::Mode::rdo, 8, 1},
-      {"rdo, 5..11 bits, 1 thread", enc::Mode::rdo, 0, 1},
-      {"rdo, 5..11 bits, 2 threads", enc::Mode::rdo, 0, 2},
-      {"rdo-ti-direct, 5..11, 2 thr", enc::Mode::rdo_trilinear_direct, 0, 2},
-      {"rdo-ti, 5..11, 2 threads", enc::Mode::rdo_trilinear, 0, 2},
+      {"direct, 8 bits", enc::Mode::direct, 8, 1, false},
+      {"fixed, 8 bits", enc::Mode::fixed, 8, 1, false},
+      {"rdo, 8 bits, 1 thread", enc::Mode::rdo, 8, 1, false},
+      {"rdo, 5..11 bits, 1 thread", enc::Mode::rdo, 0, 1, false},
+      {"rdo, 5..11 bits, 2 threads", enc::Mode::rdo, 0, 2, false},
+      {"rdo-ti-direct, 5..11, 2 thr", enc::Mode::rdo_trilinear_direct, 0, 2, false},
+      {"rdo-ti, 5..11, 2 threads", enc::Mode::rdo_trilinear, 0, 2, false},
+      {"rdo + all tools, 2 threads", enc::Mode::rdo, 0, 2, true},
   };
-  std::printf("%-30s %10s %14s %10s %10s\n", "encode", "seconds", "vertex-frames/s", "x direct", "bpvf");
-  double direct_seconds = 0;
-  std::vector<uint8_t> direct_stream, rdo_stream;
-  for (const Config& c : configs) {
+  auto make_config = [](const Config& c) {
     enc::EncoderConfig config;
     config.mode = c.mode;
     config.mv_quant_bits = c.qbits;
     config.threads = c.threads;
+    if (!c.tools) {
+      config.tools = enc::CodingTools::paper();
+      config.position_bits = 14;
+      config.squared_error = false;
+    }
+    return config;
+  };
+  std::printf("%-30s %10s %14s %10s %10s %10s\n", "encode", "seconds", "vertex-frames/s", "x direct", "x rdo", "bpvf");
+  double direct_seconds = 0, rdo_seconds = 0;
+  std::vector<uint8_t> direct_stream, rdo_stream, tools_stream;
+  for (const Config& c : configs) {
+    const enc::EncoderConfig config = make_config(c);
     enc::EncodeResult result;
     const double s = best_of(repeats, [&] { result = enc::encode_sequence(frames, config); });
     if (c.mode == enc::Mode::direct) {
       direct_seconds = s;
       direct_stream = result.stream;
     }
-    if (c.mode == enc::Mode::rdo && c.qbits == 0 && c.threads == 2) rdo_stream = result.stream;
-    std::printf("%-30s %10.3f %14.3e %10.2f %10.3f\n", c.name, s, vertex_frames / s, s / direct_seconds,
+    if (c.mode == enc::Mode::rdo && c.qbits == 0 && c.threads == 2) {
+      if (c.tools) {
+        tools_stream = result.stream;
+      } else {
+        rdo_stream = result.stream;
+        rdo_seconds = s;
+      }
+    }
+    std::printf("%-30s %10.3f %14.3e %10.2f %10s %10.3f\n", c.name, s, vertex_frames / s, s / direct_seconds,
+                rdo_seconds > 0 ? (std::to_string(s / rdo_seconds).substr(0, 4)).c_str() : "-",
                 8.0 * double(result.stream.size()) / vertex_frames);
   }
 
-  std::printf("\n%-30s %10s %14s %10s\n", "decode (one thread)", "seconds", "vertex-frames/s", "x direct");
-  double direct_decode = 0;
-  for (const auto& [name, stream, md5] :
-       {std::make_tuple("direct stream, hashes checked", &direct_stream, true),
-        std::make_tuple("rdo stream, hashes checked", &rdo_stream, true),
-        std::make_tuple("direct stream, no hashing", &direct_stream, false),
-        std::make_tuple("rdo stream, no hashing", &rdo_stream, false)}) {
+  std::printf("\n%-30s %10s %14s %10s %10s\n", "decode (one thread)", "seconds", "vertex-frames/s", "x direct", "x rdo");
+  const Config& rdo_config = configs[4];
+  const Config& tools_config = configs[7];
+  double direct_decode = 0, rdo_decode = 0;
+  for (const auto& [name, stream, md5, source] :
+       {std::make_tuple("direct stream, hashes checked", &direct_stream, true, &configs[0]),
+        std::make_tuple("rdo stream, hashes checked", &rdo_stream, true, &rdo_config),
+        std::make_tuple("rdo + tools, hashes checked", &tools_stream, true, &tools_config),
+        std::make_tuple("direct stream, no hashing", &direct_stream, false, &configs[0]),
+        std::make_tuple("rdo stream, no hashing", &rdo_stream, false, &rdo_config),
+        std::make_tuple("rdo + tools, no hashing", &tools_stream, false, &tools_config)}) {
     dec::DecoderOptions options;
     options.compute_md5 = md5;
     std::vector<uint8_t> bare;
     const std::vector<uint8_t>* input = stream;
     if (!md5) {  // the same stream without its frame_hash units
-      enc::EncoderConfig config;
-      config.mode = stream == &direct_stream ? enc::Mode::direct : enc::Mode::rdo;
+      enc::EncoderConfig config = make_config(*source);
       config.frame_hash = false;
       bare = enc::encode_sequence(frames, config).stream;
       input = &bare;
@@ -104,7 +126,11 @@ int main(int argc, char** argv) {
       dec::decode_stream(input->data(), input->size(), options, [&](const dec::DecodedFrame&) { ++decoded; });
     });
     if (direct_decode == 0) direct_decode = s;
-    std::printf("%-30s %10.3f %14.3e %10.2f\n", name, s, vertex_frames / s, s / direct_decode);
+    if (source == &rdo_config) rdo_decode = s;
+    // The tools' stream against the paper's rdo stream of the same hashing, decoded just before.
+    const double vs_rdo = source == &tools_config && rdo_decode > 0 ? s / rdo_decode : 0;
+    std::printf("%-30s %10.3f %14.3e %10.2f %10s\n", name, s, vertex_frames / s, s / direct_decode,
+                vs_rdo > 0 ? std::to_string(vs_rdo).substr(0, 4).c_str() : "-");
   }
   return 0;
 }

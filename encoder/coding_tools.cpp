@@ -9,7 +9,7 @@ const std::vector<ToolInfo>& coding_tool_table() {
   static const std::vector<ToolInfo> table = {
       {"spatial", "spatial prediction: cell_mode predicted, each vertex's motion from its decoded mesh neighbours",
        &CodingTools::spatial_prediction},
-      {"temporal", "temporal prediction: a P-mesh may extrapolate its reference at constant velocity",
+      {"temporal", "temporal prediction: a P-mesh may extrapolate its reference with 1/2, 3/4 or all of its velocity",
        &CodingTools::temporal_prediction},
       {"order-map", "I-mesh order through edgebreaker by a CABAC-coded point-to-vertex map (intra_order_mode 4), "
        "non-manifold meshes included; the smallest of the I-mesh codes is taken",
