@@ -5,10 +5,12 @@
 
 namespace d3dmc::enc {
 
-Quantizer::Quantizer(const std::vector<Motion>& motion, int mv_quant_bits)
+Quantizer::Quantizer(const std::vector<Motion>& motion, int mv_quant_bits, int range_scale)
     : levels(quant_levels(mv_quant_bits)), max_coded(max_coded_mv(mv_quant_bits)) {
   for (const Motion& d : motion)
     for (int c = 0; c < 3; ++c) range[c] = std::max<int64_t>(range[c], d[c] < 0 ? -d[c] : d[c]);
+  if (range_scale != 256)
+    for (int c = 0; c < 3; ++c) range[c] = (range[c] * range_scale + 255) / 256;
 }
 
 int32_t Quantizer::quantize(double d, int c) const {

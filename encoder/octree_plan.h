@@ -21,7 +21,10 @@ struct Quantizer {
   int64_t max_coded = 1;         // 2^b - 1
 
   Quantizer() = default;
-  Quantizer(const std::vector<Motion>& motion, int mv_quant_bits);
+  // range_scale: mv_range[ c ] is the largest motion magnitude times range_scale / 256, rounded
+  // up; a scale below 256 gives a finer step, the motions above mv_range using the levels up
+  // to MaxCodedMv (at least 128: every motion stays codable).
+  Quantizer(const std::vector<Motion>& motion, int mv_quant_bits, int range_scale = 256);
 
   int32_t quantize(double d, int c) const;
   int64_t dequantize(int64_t q, int c) const {

@@ -61,16 +61,40 @@ class Search {
       if (i >= 0 && i < count && !done[size_t(i)]) second.push_back(i);
     evaluate_all(second, &results, &done);
     const size_t best = best_index();
-    Evaluation& e = results[best];
+    Evaluation* e = &results[best];
     RdPlan out;
     out.mv_quant_bits = params_.min_quant_bits + int(best);
-    out.quantizer = Quantizer(motion_, out.mv_quant_bits);
+    int scale = 256;
+    // Version 1.1: also the half-octave steps on either side of the best, through a smaller
+    // mv_range (the decoder knows only mv_range: no syntax is involved).
+    Evaluation half[2];
+    if (count > 7) {
+      const int bits[2] = {out.mv_quant_bits, out.mv_quant_bits - 1};
+      auto work = [&](int j) {
+        if (bits[j] >= params_.min_quant_bits) half[j] = evaluate(bits[j], kHalfOctave);
+      };
+      if (params_.threads > 1) {
+        std::thread other(work, 1);
+        work(0);
+        other.join();
+      } else {
+        work(0);
+        work(1);
+      }
+      for (int j = 0; j < 2; ++j)
+        if (bits[j] >= params_.min_quant_bits && half[j].cost < e->cost) {
+          e = &half[j];
+          out.mv_quant_bits = bits[j];
+          scale = kHalfOctave;
+        }
+    }
+    out.quantizer = Quantizer(motion_, out.mv_quant_bits, scale);
     out.max_depth = max_depth_;
-    out.binarization = e.binarization;
-    out.residual_binarization = e.residual_binarization;
-    out.cost = e.cost;
-    out.distortion = e.distortion;
-    out.plan = build_plan(0, e.choice, out.quantizer);
+    out.binarization = e->binarization;
+    out.residual_binarization = e->residual_binarization;
+    out.cost = e->cost;
+    out.distortion = e->distortion;
+    out.plan = build_plan(0, e->choice, out.quantizer);
     return out;
   }
 
@@ -163,8 +187,10 @@ class Search {
     }
   }
 
-  Evaluation evaluate(int quant_bits) const {
-    const Quantizer quantizer(motion_, quant_bits);
+  static constexpr int kHalfOctave = 181;  // 256 / sqrt( 2 )
+
+  Evaluation evaluate(int quant_bits, int range_scale = 256) const {
+    const Quantizer quantizer(motion_, quant_bits, range_scale);
     const bool coded[3] = {quantizer.range[0] > 0, quantizer.range[1] > 0, quantizer.range[2] > 0};
     const bool* coded_components = coded;
     const double lambda = params_.lambda;
