@@ -261,8 +261,17 @@ PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& previous, const std::v
       }
     }
   }
+  Planned planned = plan_mesh(temporal_weight != 0 ? extrapolated : previous, current, params, contexts);
+  // Without spatial prediction the estimate does not see what the octree's cells make of an
+  // extrapolation: the RD search on the reference itself decides.
+  if (temporal_weight != 0 && params.neighbourhood == nullptr) {
+    Planned unextrapolated = plan_mesh(previous, current, params, contexts);
+    if (unextrapolated.cost <= planned.cost) {
+      planned = std::move(unextrapolated);
+      temporal_weight = 0;
+    }
+  }
   const bool temporal = temporal_weight != 0;
-  Planned planned = plan_mesh(temporal ? extrapolated : previous, current, params, contexts);
   const std::vector<LatticePoint>& reference = temporal ? extrapolated : previous;
   const std::vector<Motion>& motion = planned.motion;
   const CellPlan& plan = planned.plan;
