@@ -122,7 +122,8 @@ class EncodeError : public std::runtime_error {
 EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const EncoderConfig& config);
 
 // The lattice resolution an encode uses: config.position_bits, or where that is 0 (automatic),
-// one from the RD trade-off: for the RDO modes 15 - 0.73 log2( lambda / 2e-5 ), rounded, in
+// one from the RD trade-off: for the RDO modes 15 - 0.73 log2( lambda / 2e-5 ) (16 - ... with
+// the intra-shift tool), rounded, in
 // [ 6, 20 ] (a coarser lattice where the motion's error dominates, so that the I-mesh costs less),
 // and 14 for the direct and fixed coders, which have no lambda.
 int position_bits_for(const EncoderConfig& config);

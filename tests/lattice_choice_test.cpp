@@ -12,6 +12,7 @@ namespace {
 
 TEST(LatticeChoice, FollowsLambda) {
   enc::EncoderConfig config;
+  config.tools = enc::CodingTools::paper();
   config.position_bits = 12;
   EXPECT_EQ(enc::position_bits_for(config), 12);
   config.position_bits = 0;
@@ -28,6 +29,10 @@ TEST(LatticeChoice, FollowsLambda) {
     EXPECT_LE(bits, 20);
     previous = bits;
   }
+  // With the I-mesh on a coarser lattice where that pays, one bit finer.
+  config.tools.intra_shift = true;
+  config.lambda = 2e-5;
+  EXPECT_EQ(enc::position_bits_for(config), 16);
   config.mode = enc::Mode::fixed;
   EXPECT_EQ(enc::position_bits_for(config), 14);
 }
@@ -35,6 +40,7 @@ TEST(LatticeChoice, FollowsLambda) {
 TEST(LatticeChoice, TheChosenResolutionIsTheStreams) {
   const std::vector<meshio::Mesh> frames = test::load_frames(std::string(D3DMC_SAMPLE_DIR) + "/fox-walk", 3);
   enc::EncoderConfig config;
+  config.tools = enc::CodingTools::paper();  // the lattice alone decides the I-mesh's size
   config.position_bits = 0;
   config.lambda = 2e-3;
   config.threads = 1;
