@@ -35,7 +35,8 @@ TEST(DecoderRobustness, MutatedPayloadsEndInADecodeError) {
   const fs::path suite = fs::path(D3DMC_SOURCE_DIR) / "conformance" / "streams";
   std::mt19937 rng(2026);
   int decoded = 0, rejected = 0;
-  for (const char* name : {"BASIC_A_1", "MODES_A_1", "BINAR_A_1", "ORDER_B_1", "SMALL_A_1", "TIME_A_1"}) {
+  for (const char* name : {"BASIC_A_1", "MODES_A_1", "BINAR_A_1", "ORDER_B_1", "SMALL_A_1", "TIME_A_1", "TOOLS_A_1",
+                           "TOOLS_C_1", "TOOLS_D_1", "MAP_B_1", "MAP_C_1"}) {
     const std::vector<uint8_t> original = read_file(suite / name / "stream.d3dmc");
     ASSERT_FALSE(original.empty()) << name;
     for (int trial = 0; trial < 150; ++trial) {
