@@ -161,7 +161,6 @@ class StreamDecoder {
         if (sequence_.spatial_prediction_enabled)  // 8.4.7, once per GOM
           topology_ = build_prediction_topology(uint32_t(frame.positions.size()), *frame.faces);
         before_reference_.clear();
-        reference_is_p_mesh_ = false;
         in_gom_ = true;
         gom_start_index_ = frame.mesh_index;
         if (decoding_) pending_ = std::move(frame);
@@ -180,7 +179,8 @@ class StreamDecoder {
         if (++meshes_in_gom_ >= 10) D3DMC_COVER("gom:contexts_carried_10");
         LatticeFrame frame;
         PMeshReferences references{reference_};
-        if (reference_is_p_mesh_) references.before_reference = &before_reference_;
+        // Temporal prediction needs the frame before the reference once the reference is a P-mesh.
+        if (reference_.mesh_index != gom_start_index_) references.before_reference = &before_reference_;
         if (sequence_.spatial_prediction_enabled) references.topology = &topology_;
         decode_p_mesh(reader, sequence_, contexts_, trace_, references, &frame);
         last_mesh_time_ = frame.mesh_time;
@@ -282,8 +282,6 @@ class StreamDecoder {
                         "--verify: frame " + std::to_string(out.frame.mesh_index) + " has no frame_hash unit");
     sink_(out);
     ++frames_output_;
-    // Temporal prediction needs the mesh before the reference once the reference is a P-mesh.
-    reference_is_p_mesh_ = out.frame.mesh_index != gom_start_index_;
     if (sequence_.temporal_prediction_enabled) before_reference_ = std::move(reference_.positions);
     reference_ = std::move(out.frame);
   }
@@ -301,7 +299,6 @@ class StreamDecoder {
   ContextTable contexts_ = initial_contexts();
   LatticeFrame reference_;
   std::vector<LatticePoint> before_reference_;  // the frame decoded before reference_
-  bool reference_is_p_mesh_ = false;
   uint32_t gom_start_index_ = 0;  // mesh_index of the GOM's I-mesh
   PredictionTopology topology_;
   std::optional<LatticeFrame> pending_;

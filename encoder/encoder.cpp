@@ -301,7 +301,7 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
       stats.leaf_cells = coded.leaf_cells;
       stats.zero_cells = coded.zero_cells;
       for (int m = 0; m < 4; ++m) stats.mode_cells[m] = coded.mode_cells[m];
-      stats.temporal_prediction = coded.temporal_prediction;
+      stats.temporal_weight = coded.temporal_weight;
     }
     ++meshes_in_gom;
     if (config.frame_hash) {

@@ -92,7 +92,7 @@ struct MeshStats {
   uint32_t leaf_cells = 0;    // coded leaf cells, all-zero ones included
   uint32_t zero_cells = 0;
   uint32_t mode_cells[4] = {0, 0, 0, 0};  // by CellMode
-  bool temporal_prediction = false;       // P-mesh: coded against the extrapolated reference
+  int temporal_weight = 0;                // P-mesh: temporal_prediction_weight (0: not extrapolated)
   double bits_structure = 0;  // P-mesh: cell_nonzero_flag and split_flag bins
   double bits_modes = 0;      // P-mesh: cell_mode bins
   double bits_vectors = 0;    // P-mesh: motion value bins

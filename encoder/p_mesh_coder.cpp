@@ -17,18 +17,22 @@ namespace d3dmc::enc {
 
 namespace {
 
+// Counts the magnitude of each component of q.
+void count_magnitudes(const Values& q, std::vector<int64_t> histogram[3]) {
+  for (int c = 0; c < 3; ++c) {
+    const size_t magnitude = size_t(std::abs(q[c]));
+    if (histogram[c].size() <= magnitude) histogram[c].resize(magnitude + 1, 0);
+    ++histogram[c][magnitude];
+  }
+}
+
 void collect_values(const CellPlan& plan, std::vector<int64_t> histogram[3]) {
   if (!plan.nonzero) return;
   if (plan.split) {
     for (const CellPlan& child : plan.children) collect_values(child, histogram);
     return;
   }
-  for (const Values& q : plan.values)
-    for (int c = 0; c < 3; ++c) {
-      const size_t magnitude = size_t(std::abs(q[c]));
-      if (histogram[c].size() <= magnitude) histogram[c].resize(magnitude + 1, 0);
-      ++histogram[c][magnitude];
-    }
+  for (const Values& q : plan.values) count_magnitudes(q, histogram);
 }
 
 // Codes a plan in the order of 7.3.7, counting what each kind of bin costs.
@@ -145,6 +149,7 @@ double rd_lambda(const PMeshParams& params) {
 // A plan for one prediction reference, and what it was chosen with.
 struct Planned {
   std::vector<Motion> motion;
+  std::vector<Motion> residuals;  // open-loop residuals, with spatial prediction
   CellPlan plan;
   Quantizer quantizer;
   int max_depth = 0;
@@ -188,10 +193,9 @@ Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<
     rd.lambda = rd_lambda(params);
     rd.squared_error = params.squared_error;
     rd.threads = params.threads;
-    std::vector<Motion> residuals;
     if (params.neighbourhood) {
-      residuals = open_loop_residuals(*params.neighbourhood, motion);
-      rd.predicted_residuals = &residuals;
+      out.residuals = open_loop_residuals(*params.neighbourhood, motion);
+      rd.predicted_residuals = &out.residuals;
     }
     if (quant_bits == 0 && params.mode == Mode::direct) quant_bits = 8;
     rd.max_quant_bits = params.max_quant_bits;
@@ -222,7 +226,7 @@ std::vector<LatticePoint> extrapolate(const std::vector<LatticePoint>& reference
 
 // An estimate of the bits of the motion against reference (of the open-loop residuals when
 // spatial prediction is on): the sum over vertices and components of log2( 1 + |value| ).
-double prediction_magnitude(const std::vector<LatticePoint>& reference, const std::vector<LatticePoint>& current,
+double estimated_bits(const std::vector<LatticePoint>& reference, const std::vector<LatticePoint>& current,
                             const Neighbourhood* neighbourhood) {
   std::vector<Motion> motion(reference.size());
   for (size_t v = 0; v < motion.size(); ++v)
@@ -249,13 +253,13 @@ PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& previous, const std::v
   if (temporal_present && rdo) {
     // An extrapolation must promise 5 % fewer bits than the reference itself: the estimate does
     // not see how the extrapolation's errors weaken mean and trilinear cells.
-    double least = 0.95 * prediction_magnitude(previous, current, params.neighbourhood);
+    double least = 0.95 * estimated_bits(previous, current, params.neighbourhood);
     for (int w = 1; w < 4; ++w) {
       std::vector<LatticePoint> candidate =
           extrapolate(previous, *params.before_reference, kTemporalWeight[w], params.position_bits);
-      const double magnitude = prediction_magnitude(candidate, current, params.neighbourhood);
-      if (magnitude < least) {
-        least = magnitude;
+      const double bits = estimated_bits(candidate, current, params.neighbourhood);
+      if (bits < least) {
+        least = bits;
         temporal_weight = w;
         extrapolated = std::move(candidate);
       }
@@ -282,7 +286,6 @@ PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& previous, const std::v
 
   PMeshCoded out;
   out.mv_quant_bits = quant_bits;
-  out.temporal_prediction = temporal;
   out.temporal_weight = temporal_weight;
   out.reconstruction.resize(count);
   reconstruct_plan(plan, 0, geometry.root_origin, geometry, quantizer, reference, params.position_bits,
@@ -301,16 +304,11 @@ PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& previous, const std::v
     mark_predicted(plan, &marks);
     std::vector<int64_t> residual_histogram[3];
     for (int c = 0; c < 3; ++c) residual_histogram[c].assign(1, 0);
-    const std::vector<Motion> estimates = open_loop_residuals(*params.neighbourhood, motion);
     for (size_t v = 0; v < count; ++v)
       if (marks[v]) {
-        const double r[3] = {double(estimates[v][0]), double(estimates[v][1]), double(estimates[v][2])};
-        const Values q = quantizer.quantize(r);
-        for (int c = 0; c < 3; ++c) {
-          const size_t m = size_t(std::abs(q[c]));
-          if (residual_histogram[c].size() <= m) residual_histogram[c].resize(m + 1, 0);
-          ++residual_histogram[c][m];
-        }
+        const Motion& e = planned.residuals[v];
+        const double r[3] = {double(e[0]), double(e[1]), double(e[2])};
+        count_magnitudes(quantizer.quantize(r), residual_histogram);
       }
     const ValueRates rates(contexts, choose_binarization(residual_histogram, coded), quantizer.max_coded, coded,
                            kCtxResidualPrefix);
@@ -318,12 +316,7 @@ PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& previous, const std::v
     predicted = code_predicted_vertices(*params.neighbourhood, marks, reference, motion, quantizer, rates, lambda,
                                         params.squared_error, params.position_bits, &out.reconstruction);
     for (int c = 0; c < 3; ++c) residual_histogram[c].assign(1, 0);
-    for (const Values& q : predicted.residuals)
-      for (int c = 0; c < 3; ++c) {
-        const size_t m = size_t(std::abs(q[c]));
-        if (residual_histogram[c].size() <= m) residual_histogram[c].resize(m + 1, 0);
-        ++residual_histogram[c][m];
-      }
+    for (const Values& q : predicted.residuals) count_magnitudes(q, residual_histogram);
     residual_binarization = choose_binarization(residual_histogram, coded);
   }
   if (overrides && overrides->binarization) {

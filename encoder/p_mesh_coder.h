@@ -40,7 +40,6 @@ struct PMeshCoded {
   uint32_t leaf_cells = 0;
   uint32_t zero_cells = 0;
   uint32_t mode_cells[4] = {0, 0, 0, 0};  // by CellMode
-  bool temporal_prediction = false;        // temporal_prediction_weight is not 0
   int temporal_weight = 0;                 // temporal_prediction_weight
   // The payload's bits by what they code: the CABAC part split in proportion to each bin's
   // cost at its context state when coded.

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <thread>
+#include <tuple>
 
 namespace d3dmc::enc {
 
@@ -42,59 +44,32 @@ class Search {
 
   RdPlan run() {
     const int count = params_.max_quant_bits - params_.min_quant_bits + 1;
-    std::vector<Evaluation> results{size_t(count)};
-    std::vector<uint8_t> done(size_t(count), 0);
+    std::vector<Tried> tried;
     // Up to 7 quantizations are all tried; more (version 1.1) every other one, then the two
-    // beside the best of those: J is unimodal in the quantization in practice.
-    std::vector<int> first;
-    for (int i = 0; i < count; i += count > 7 ? 2 : 1) first.push_back(i);
-    if (first.back() != count - 1) first.push_back(count - 1);
-    evaluate_all(first, &results, &done);
-    auto best_index = [&] {
-      size_t best = SIZE_MAX;
-      for (size_t i = 0; i < results.size(); ++i)
-        if (done[i] && (best == SIZE_MAX || results[i].cost < results[best].cost)) best = i;
-      return best;
-    };
-    std::vector<int> second;
-    for (int i : {int(best_index()) - 1, int(best_index()) + 1})
-      if (i >= 0 && i < count && !done[size_t(i)]) second.push_back(i);
-    evaluate_all(second, &results, &done);
-    const size_t best = best_index();
-    Evaluation* e = &results[best];
-    RdPlan out;
-    out.mv_quant_bits = params_.min_quant_bits + int(best);
-    int scale = 256;
-    // Version 1.1: also the half-octave steps on either side of the best, through a smaller
-    // mv_range (the decoder knows only mv_range: no syntax is involved).
-    Evaluation half[2];
+    // beside the best of those (J is unimodal in the quantization in practice), then the
+    // half-octave steps on either side of the best, through a smaller mv_range (the decoder
+    // knows only mv_range: no syntax is involved).
+    std::vector<Candidate> first;
+    for (int i = 0; i < count; i += count > 7 ? 2 : 1) first.push_back({params_.min_quant_bits + i, 256});
+    if (first.back().bits != params_.max_quant_bits) first.push_back({params_.max_quant_bits, 256});
+    evaluate_all(first, &tried);
+    const int b = tried[best_of(tried)].candidate.bits;
+    evaluate_all({{b - 1, 256}, {b + 1, 256}}, &tried);
     if (count > 7) {
-      const int bits[2] = {out.mv_quant_bits, out.mv_quant_bits - 1};
-      auto work = [&](int j) {
-        if (bits[j] >= params_.min_quant_bits) half[j] = evaluate(bits[j], kHalfOctave);
-      };
-      if (params_.threads > 1) {
-        std::thread other(work, 1);
-        work(0);
-        other.join();
-      } else {
-        work(0);
-        work(1);
-      }
-      for (int j = 0; j < 2; ++j)
-        if (bits[j] >= params_.min_quant_bits && half[j].cost < e->cost) {
-          e = &half[j];
-          out.mv_quant_bits = bits[j];
-          scale = kHalfOctave;
-        }
+      const int best_bits = tried[best_of(tried)].candidate.bits;
+      evaluate_all({{best_bits, kHalfOctave}, {best_bits - 1, kHalfOctave}}, &tried);
     }
-    out.quantizer = Quantizer(motion_, out.mv_quant_bits, scale);
+    const Tried& chosen = tried[best_of(tried)];
+    const Evaluation& e = chosen.evaluation;
+    RdPlan out;
+    out.mv_quant_bits = chosen.candidate.bits;
+    out.quantizer = Quantizer(motion_, out.mv_quant_bits, chosen.candidate.range_scale);
     out.max_depth = max_depth_;
-    out.binarization = e->binarization;
-    out.residual_binarization = e->residual_binarization;
-    out.cost = e->cost;
-    out.distortion = e->distortion;
-    out.plan = build_plan(0, e->choice, out.quantizer);
+    out.binarization = e.binarization;
+    out.residual_binarization = e.residual_binarization;
+    out.cost = e.cost;
+    out.distortion = e.distortion;
+    out.plan = build_plan(0, e.choice, out.quantizer);
     return out;
   }
 
@@ -107,19 +82,46 @@ class Search {
     std::vector<uint8_t> choice;
   };
 
-  // Evaluates the quantizations min_quant_bits + indices[ j ], on up to params_.threads threads.
-  void evaluate_all(const std::vector<int>& indices, std::vector<Evaluation>* results, std::vector<uint8_t>* done) const {
-    const int n = int(indices.size());
+  struct Candidate {
+    int bits;         // mv_quant_bits
+    int range_scale;  // of mv_range, / 256 (Quantizer)
+  };
+  struct Tried {
+    Candidate candidate;
+    Evaluation evaluation;
+  };
+
+  // Evaluates the candidates within the quantizer range not tried yet, on up to
+  // params_.threads threads, and appends them to tried.
+  void evaluate_all(const std::vector<Candidate>& candidates, std::vector<Tried>* tried) const {
+    std::vector<Candidate> todo;
+    for (const Candidate& c : candidates) {
+      const bool known = std::any_of(tried->begin(), tried->end(), [&](const Tried& t) {
+        return t.candidate.bits == c.bits && t.candidate.range_scale == c.range_scale;
+      });
+      if (!known && c.bits >= params_.min_quant_bits && c.bits <= params_.max_quant_bits) todo.push_back(c);
+    }
+    const int n = int(todo.size());
+    std::vector<Evaluation> results(todo.size());
     const int threads = std::max(1, std::min(params_.threads, n));
     auto work = [&](int t) {
-      for (int j = t; j < n; j += threads)
-        (*results)[size_t(indices[size_t(j)])] = evaluate(params_.min_quant_bits + indices[size_t(j)]);
+      for (int j = t; j < n; j += threads) results[size_t(j)] = evaluate(todo[size_t(j)].bits, todo[size_t(j)].range_scale);
     };
     std::vector<std::thread> pool;
     for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
     work(0);
     for (std::thread& t : pool) t.join();
-    for (int i : indices) (*done)[size_t(i)] = 1;
+    for (size_t j = 0; j < todo.size(); ++j) tried->push_back({todo[j], std::move(results[j])});
+  }
+
+  // The least J; ties go to the fewer bits, then to the full mv_range, so that the choice does
+  // not depend on the order of evaluation.
+  static size_t best_of(const std::vector<Tried>& tried) {
+    auto key = [](const Tried& t) { return std::make_tuple(t.evaluation.cost, t.candidate.bits, -t.candidate.range_scale); };
+    size_t best = 0;
+    for (size_t i = 1; i < tried.size(); ++i)
+      if (key(tried[i]) < key(tried[best])) best = i;
+    return best;
   }
 
   // A vertex's distortion: its Euclidean error, or its square (RdParams::squared_error).
@@ -189,62 +191,60 @@ class Search {
 
   static constexpr int kHalfOctave = 181;  // 256 / sqrt( 2 )
 
-  Evaluation evaluate(int quant_bits, int range_scale = 256) const {
-    const Quantizer quantizer(motion_, quant_bits, range_scale);
-    const bool coded[3] = {quantizer.range[0] > 0, quantizer.range[1] > 0, quantizer.range[2] > 0};
-    const bool* coded_components = coded;
-    const double lambda = params_.lambda;
-    const size_t count = order_.size();
+  // Every vertex coded on its own value (its motion, or its residual): the binarization the
+  // quantized values suggest, their rates, and distortion and J summed along the order.
+  struct PerVertex {
+    Binarization binarization;
+    ValueRates rates;
+    std::vector<double> cost, distortion;
+  };
 
-    // Direct coding of every vertex: its distortion and rate, summed along the order.
-    std::vector<Values> direct(count);
+  PerVertex per_vertex(const std::vector<Motion>& values, const Quantizer& quantizer, const bool coded[3],
+                       int prefix_offset) const {
+    const size_t count = order_.size();
+    std::vector<Values> quantized(count);
     std::vector<int64_t> histogram[3];
     for (int c = 0; c < 3; ++c) histogram[c].assign(size_t(quantizer.max_coded) + 1, 0);
     for (size_t i = 0; i < count; ++i) {
-      const Motion& d = motion_[order_[i]];
+      const Motion& d = values[order_[i]];
       const double dd[3] = {double(d[0]), double(d[1]), double(d[2])};
-      direct[i] = quantizer.quantize(dd);
-      for (int c = 0; c < 3; ++c) ++histogram[c][size_t(std::abs(direct[i][c]))];
+      quantized[i] = quantizer.quantize(dd);
+      for (int c = 0; c < 3; ++c) ++histogram[c][size_t(std::abs(quantized[i][c]))];
     }
-    Evaluation e;
-    e.binarization = choose_binarization(histogram, coded);
-    const ValueRates rates(contexts_, e.binarization, quantizer.max_coded, coded);
-    auto vector_bits = [&](const Values& q) { return rates.bits(0, q[0]) + rates.bits(1, q[1]) + rates.bits(2, q[2]); };
-    std::vector<double> direct_cost(count + 1, 0), direct_distortion(count + 1, 0);
+    const Binarization binarization = choose_binarization(histogram, coded);
+    PerVertex out{binarization, ValueRates(contexts_, binarization, quantizer.max_coded, coded, prefix_offset), {}, {}};
+    out.cost.assign(count + 1, 0);
+    out.distortion.assign(count + 1, 0);
     for (size_t i = 0; i < count; ++i) {
-      const Motion r = quantizer.dequantize(direct[i]);
-      const Motion& d = motion_[order_[i]];
+      const Motion r = quantizer.dequantize(quantized[i]);
+      const Motion& d = values[order_[i]];
       const double dist = error_measure(double(r[0] - d[0]), double(r[1] - d[1]), double(r[2] - d[2]));
-      direct_distortion[i + 1] = direct_distortion[i] + dist;
-      direct_cost[i + 1] = direct_cost[i] + dist + lambda * vector_bits(direct[i]);
+      const double bits =
+          out.rates.bits(0, quantized[i][0]) + out.rates.bits(1, quantized[i][1]) + out.rates.bits(2, quantized[i][2]);
+      out.distortion[i + 1] = out.distortion[i] + dist;
+      out.cost[i + 1] = out.cost[i] + dist + params_.lambda * bits;
     }
+    return out;
+  }
 
-    // Predicted coding of every vertex, estimated from the open-loop residuals.
-    std::vector<double> predicted_cost, predicted_distortion;
+  Evaluation evaluate(int quant_bits, int range_scale = 256) const {
+    const Quantizer quantizer(motion_, quant_bits, range_scale);
+    const bool coded[3] = {quantizer.range[0] > 0, quantizer.range[1] > 0, quantizer.range[2] > 0};
+    const double lambda = params_.lambda;
+
+    // Direct coding of every vertex, and predicted coding estimated from the open-loop residuals:
+    // their distortion and J, summed along the order.
+    const PerVertex direct = per_vertex(motion_, quantizer, coded, kCtxMvPrefix);
+    Evaluation e;
+    e.binarization = direct.binarization;
+    const ValueRates& rates = direct.rates;
+    auto vector_bits = [&](const Values& q) { return rates.bits(0, q[0]) + rates.bits(1, q[1]) + rates.bits(2, q[2]); };
+    const std::vector<double>& direct_cost = direct.cost;
+    const std::vector<double>& direct_distortion = direct.distortion;
+    std::optional<PerVertex> predicted;
     if (spatial()) {
-      const std::vector<Motion>& residuals = *params_.predicted_residuals;
-      std::vector<Values> coded(count);
-      for (int c = 0; c < 3; ++c) histogram[c].assign(size_t(quantizer.max_coded) + 1, 0);
-      for (size_t i = 0; i < count; ++i) {
-        const Motion& r = residuals[order_[i]];
-        const double rr[3] = {double(r[0]), double(r[1]), double(r[2])};
-        coded[i] = quantizer.quantize(rr);
-        for (int c = 0; c < 3; ++c) ++histogram[c][size_t(std::abs(coded[i][c]))];
-      }
-      e.residual_binarization = choose_binarization(histogram, coded_components);
-      const ValueRates residual_rates(contexts_, e.residual_binarization, quantizer.max_coded, coded_components,
-                                      kCtxResidualPrefix);
-      predicted_cost.assign(count + 1, 0);
-      predicted_distortion.assign(count + 1, 0);
-      for (size_t i = 0; i < count; ++i) {
-        const Motion q = quantizer.dequantize(coded[i]);
-        const Motion& r = residuals[order_[i]];
-        const double dist = error_measure(double(q[0] - r[0]), double(q[1] - r[1]), double(q[2] - r[2]));
-        const double bits = residual_rates.bits(0, coded[i][0]) + residual_rates.bits(1, coded[i][1]) +
-                            residual_rates.bits(2, coded[i][2]);
-        predicted_distortion[i + 1] = predicted_distortion[i] + dist;
-        predicted_cost[i + 1] = predicted_cost[i] + dist + lambda * bits;
-      }
+      predicted = per_vertex(*params_.predicted_residuals, quantizer, coded, kCtxResidualPrefix);
+      e.residual_binarization = predicted->binarization;
     }
 
     // Bottom-up: children follow their parent in nodes_, so a reverse sweep sees them first.
@@ -271,10 +271,10 @@ class Search {
         const double d = direct_distortion[node.end] - direct_distortion[node.begin];
         consider(kDirect, direct_cost[node.end] - direct_cost[node.begin] + lambda * (leaf_bits + mode_bits(kDirect)), d);
       }
-      if (spatial() && params_.modes == RdModes::all) {
-        const double d = predicted_distortion[node.end] - predicted_distortion[node.begin];
+      if (predicted && params_.modes == RdModes::all) {
+        const double d = predicted->distortion[node.end] - predicted->distortion[node.begin];
         consider(kPredicted,
-                 predicted_cost[node.end] - predicted_cost[node.begin] + lambda * (leaf_bits + mode_bits(kPredicted)), d);
+                 predicted->cost[node.end] - predicted->cost[node.begin] + lambda * (leaf_bits + mode_bits(kPredicted)), d);
       }
       if (params_.modes == RdModes::all) {
         // Mean replacement codes the same vectors whatever the cell's size: a cell whose one

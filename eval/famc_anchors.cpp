@@ -10,20 +10,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "results_csv.h"
+
 namespace d3dmc::eval {
 
 namespace {
 
 const char* kHeader = "codec,qcoord,frames,vertices,bytes,bpvf,kg,d_m";
-
-std::vector<std::string> split_commas(const std::string& line) {
-  std::vector<std::string> fields;
-  std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.push_back("");
-  return fields;
-}
 
 std::string trim_cr(std::string s) {
   while (!s.empty() && (s.back() == '\r' || s.back() == ' ')) s.pop_back();

@@ -13,6 +13,7 @@
 #include "encoder.h"
 #include "rd_plots.h"
 #include "results_csv.h"
+#include "results_page.h"
 #include "svg_plot.h"
 
 namespace d3dmc::eval {
@@ -38,14 +39,6 @@ std::string fixed_text(double v, const char* format) {
   if (!std::isfinite(v)) return "n/a";
   char text[32];
   std::snprintf(text, sizeof text, format, v);
-  return text;
-}
-
-std::string duration_text(double seconds) {
-  const long s = long(std::lround(seconds));
-  char text[48];
-  if (s >= 60) std::snprintf(text, sizeof text, "%ld min %02ld s", s / 60, s % 60);
-  else std::snprintf(text, sizeof text, "%.1f s", seconds);
   return text;
 }
 

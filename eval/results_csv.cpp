@@ -17,6 +17,8 @@ std::string number(double v, const char* format = "%.9g") {
   return text;
 }
 
+}  // namespace
+
 std::vector<std::string> split_commas(const std::string& line) {
   std::vector<std::string> fields;
   std::string field;
@@ -25,8 +27,6 @@ std::vector<std::string> split_commas(const std::string& line) {
   if (!line.empty() && line.back() == ',') fields.push_back("");
   return fields;
 }
-
-}  // namespace
 
 const std::vector<std::string>& results_csv_columns() {
   static const std::vector<std::string> columns = {"sequence", "config", "tools",  "point",     "frames",

@@ -24,6 +24,8 @@ SequenceSize sequence_size(const std::vector<PointResult>& rows, const std::stri
 
 // Throws std::runtime_error naming the source and line on a malformed file.
 std::vector<PointResult> read_results_csv(std::istream& in, const std::string& source);
+// The fields of one CSV line (no quoting: no field holds a comma), a trailing empty one included.
+std::vector<std::string> split_commas(const std::string& line);
 std::vector<PointResult> read_results_csv(const std::string& path);
 
 }  // namespace d3dmc::eval

@@ -11,13 +11,6 @@ namespace d3dmc::eval {
 
 namespace {
 
-std::string duration_text(double seconds) {
-  const long s = long(std::lround(seconds));
-  char text[48];
-  if (s >= 60) std::snprintf(text, sizeof text, "%ld min %02ld s", s / 60, s % 60);
-  else std::snprintf(text, sizeof text, "%.1f s", seconds);
-  return text;
-}
 
 std::string percent_text(double v) {
   if (!std::isfinite(v)) return "n/a";
@@ -76,6 +69,14 @@ void bd_section(std::ostringstream& page, const Ctc& ctc, const std::vector<BdEn
 }
 
 }  // namespace
+
+std::string duration_text(double seconds) {
+  const long s = long(std::lround(seconds));
+  char text[48];
+  if (s >= 60) std::snprintf(text, sizeof text, "%ld min %02ld s", s / 60, s % 60);
+  else std::snprintf(text, sizeof text, "%.1f s", seconds);
+  return text;
+}
 
 std::string link_from_page(const std::string& page, const std::string& path) {
   namespace fs = std::filesystem;

@@ -28,6 +28,8 @@ struct PageInfo {
 
 // A link from the page's folder to path.
 std::string link_from_page(const std::string& page, const std::string& path);
+// "12.3 s" or "2 min 05 s".
+std::string duration_text(double seconds);
 
 std::string render_results_page(const Ctc& ctc, const std::vector<PointResult>& rows, const std::vector<BdEntry>& table,
                                 const std::vector<RdPlotFile>& plots, const PageInfo& info);

@@ -4,6 +4,7 @@
 
 #include <sstream>
 
+#include "decode_frames.h"
 #include "decoder.h"
 #include "encoder.h"
 #include "test_sequences.h"
@@ -12,11 +13,7 @@ using namespace d3dmc;
 
 namespace {
 
-std::vector<dec::DecodedFrame> decode(const std::vector<uint8_t>& stream, dec::DecoderOptions options = {}) {
-  std::vector<dec::DecodedFrame> frames;
-  dec::decode_stream(stream.data(), stream.size(), options, [&](const dec::DecodedFrame& f) { frames.push_back(f); });
-  return frames;
-}
+using test::decode;
 
 void expect_frames_equal(const std::vector<LatticeFrame>& expected, const std::vector<dec::DecodedFrame>& decoded,
                          size_t first = 0) {

@@ -6,24 +6,19 @@
 #include <algorithm>
 #include <cmath>
 
+#include "decode_frames.h"
 #include "decoder.h"
 #include "encoder.h"
+#include "rd_curve.h"
 #include "test_sequences.h"
 
 using namespace d3dmc;
 
 namespace {
 
-std::vector<dec::DecodedFrame> decode(const std::vector<uint8_t>& stream) {
-  std::vector<dec::DecodedFrame> frames;
-  dec::DecoderOptions options;
-  options.verify = true;
-  dec::decode_stream(stream.data(), stream.size(), options, [&](const dec::DecodedFrame& f) { frames.push_back(f); });
-  return frames;
-}
 
 void expect_decoder_matches(const enc::EncodeResult& result) {
-  const std::vector<dec::DecodedFrame> decoded = decode(result.stream);
+  const std::vector<dec::DecodedFrame> decoded = test::decode(result.stream, test::verifying());
   ASSERT_EQ(decoded.size(), result.reconstruction.size());
   for (size_t i = 0; i < decoded.size(); ++i) {
     ASSERT_EQ(decoded[i].frame.positions, result.reconstruction[i].positions) << "frame " << i;
@@ -92,10 +87,8 @@ TEST(Rdo, TargetsAreMet) {
   EXPECT_GT(enc::result_mean_error(quality), 0.03);
 }
 
-struct RdPoint {
-  double bits;   // P-mesh bits (the I-mesh is the same for every coder)
-  double error;  // d_m, input units
-};
+using test::RdPoint;  // bits: the P-mesh bits (the I-mesh is the same for every coder)
+using test::rate_at;
 
 std::vector<RdPoint> curve(const std::vector<meshio::Mesh>& frames, enc::Mode mode) {
   std::vector<RdPoint> points;
@@ -131,20 +124,6 @@ std::vector<RdPoint> curve(const std::vector<meshio::Mesh>& frames, enc::Mode mo
   return points;
 }
 
-// The rate of a curve at a distortion, interpolated in log-rate over its lower convex hull.
-double rate_at(std::vector<RdPoint> points, double error) {
-  std::sort(points.begin(), points.end(), [](const RdPoint& a, const RdPoint& b) { return a.error < b.error; });
-  double best = 1e300;
-  for (size_t i = 0; i < points.size(); ++i) {
-    if (points[i].error <= error) best = std::min(best, points[i].bits);
-    for (size_t j = i + 1; j < points.size(); ++j)
-      if (points[i].error <= error && error <= points[j].error && points[j].error > points[i].error) {
-        const double t = (error - points[i].error) / (points[j].error - points[i].error);
-        best = std::min(best, std::exp(std::log(points[i].bits) * (1 - t) + std::log(points[j].bits) * t));
-      }
-  }
-  return best;
-}
 
 TEST(Rdo, FullRdoIsNowhereWorseThanTheOtherCoders) {
   const std::vector<meshio::Mesh> frames = sample(10);

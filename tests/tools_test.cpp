@@ -6,23 +6,18 @@
 #include <algorithm>
 #include <cmath>
 
+#include "decode_frames.h"
 #include "decoder.h"
 #include "encoder.h"
 #include "neighbourhood.h"
 #include "prediction_topology.h"
+#include "rd_curve.h"
 #include "test_sequences.h"
 
 using namespace d3dmc;
 
 namespace {
 
-std::vector<dec::DecodedFrame> decode(const std::vector<uint8_t>& stream) {
-  std::vector<dec::DecodedFrame> frames;
-  dec::DecoderOptions options;
-  options.verify = true;
-  dec::decode_stream(stream.data(), stream.size(), options, [&](const dec::DecodedFrame& f) { frames.push_back(f); });
-  return frames;
-}
 
 enc::CodingTools tools(const std::string& text) {
   enc::CodingTools t;
@@ -43,7 +38,7 @@ TEST_P(ToolsOnEverySequence, EveryToolSetDecodesToTheReconstruction) {
       config.measure_quality = false;
       SCOPED_TRACE(std::string(set) + " lambda " + std::to_string(lambda));
       const enc::EncodeResult result = enc::encode_sequence(frames, config);
-      const std::vector<dec::DecodedFrame> decoded = decode(result.stream);
+      const std::vector<dec::DecodedFrame> decoded = test::decode(result.stream, test::verifying());
       ASSERT_EQ(decoded.size(), result.reconstruction.size());
       for (size_t i = 0; i < decoded.size(); ++i)
         ASSERT_EQ(decoded[i].frame.positions, result.reconstruction[i].positions) << "frame " << i;
@@ -92,9 +87,9 @@ TEST(Tools, ToolListsParseAndBadOnesAreNamed) {
   EXPECT_FALSE(enc::parse_tools("", &t, &error));
 }
 
-struct RdPoint {
-  double bits, error;
-};
+using test::RdPoint;  // bits: the whole stream's
+using test::rate_at;
+using test::within;
 
 std::vector<RdPoint> curve(const std::vector<meshio::Mesh>& frames, const enc::CodingTools& set) {
   std::vector<RdPoint> points;
@@ -109,18 +104,6 @@ std::vector<RdPoint> curve(const std::vector<meshio::Mesh>& frames, const enc::C
   return points;
 }
 
-// The rate of a curve at a distortion, interpolated in log-rate between measured points.
-double rate_at(std::vector<RdPoint> points, double error) {
-  std::sort(points.begin(), points.end(), [](const RdPoint& a, const RdPoint& b) { return a.error < b.error; });
-  double best = 1e300;
-  for (size_t i = 0; i + 1 < points.size(); ++i)
-    for (size_t j = i + 1; j < points.size(); ++j)
-      if (points[i].error <= error && error <= points[j].error && points[j].error > points[i].error) {
-        const double t = (error - points[i].error) / (points[j].error - points[i].error);
-        best = std::min(best, std::exp(std::log(points[i].bits) * (1 - t) + std::log(points[j].bits) * t));
-      }
-  return best;
-}
 
 TEST(Tools, EachToolPaysForItselfOnTheSample) {
   const std::vector<meshio::Mesh> frames = sample(12);
@@ -129,8 +112,8 @@ TEST(Tools, EachToolPaysForItselfOnTheSample) {
   int compared = 0;
   double log_ratio = 0;
   for (const RdPoint& p : paper) {
+    if (!within(all, p.error)) continue;  // outside the other curve's range
     const double r = rate_at(all, p.error);
-    if (r >= 1e300) continue;  // outside the other curve's range
     ++compared;
     log_ratio += std::log(r / p.bits);
     EXPECT_LE(r, p.bits * 1.02) << "all tools need more rate than the paper's configuration at d_m " << p.error;
@@ -145,8 +128,8 @@ TEST(Tools, EachToolPaysForItselfOnTheSample) {
     double sum = 0;
     int n = 0;
     for (const RdPoint& p : partial) {
+      if (!within(all, p.error)) continue;
       const double r = rate_at(all, p.error);
-      if (r >= 1e300) continue;
       sum += std::log(r / p.bits);
       ++n;
     }

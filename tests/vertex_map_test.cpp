@@ -12,6 +12,7 @@
 
 #include "bit_writer.h"
 #include "cabac_encoder.h"
+#include "decode_frames.h"
 #include "decoder.h"
 #include "encoder.h"
 #include "intra_coder.h"
@@ -26,11 +27,7 @@ std::vector<meshio::Mesh> sample(const std::string& name, size_t frames) {
   return test::load_frames(std::string(D3DMC_SAMPLE_DIR) + "/" + name, frames);
 }
 
-std::vector<dec::DecodedFrame> decode(const std::vector<uint8_t>& stream) {
-  std::vector<dec::DecodedFrame> frames;
-  dec::decode_stream(stream.data(), stream.size(), {}, [&](const dec::DecodedFrame& f) { frames.push_back(f); });
-  return frames;
-}
+using test::decode;
 
 std::vector<Triangle> canonical_faces(std::vector<Triangle> faces) {
   for (Triangle& t : faces) std::rotate(t.begin(), std::min_element(t.begin(), t.end()), t.end());
