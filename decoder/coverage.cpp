@@ -57,7 +57,10 @@ std::vector<std::string> required_points() {
            // version 1.1 tools
            "version:1.0", "version:1.1", "tools:spatial_on", "tools:spatial_off", "tools:temporal_on",
            "tools:temporal_off", "temporal:weight_0", "temporal:weight_1", "temporal:weight_2", "temporal:weight_3", "temporal:clip", "cell:predicted:d0",
-           "cell:predicted:d1", "cell:predicted:d2", "predicted:no_neighbour", "predicted:six_neighbours"})
+           "cell:predicted:d1", "cell:predicted:d2", "predicted:no_neighbour", "predicted:six_neighbours",
+           // version 1.2: the mesh lattice
+           "version:1.2", "tools:mesh_lattice_on", "tools:mesh_lattice_off", "mesh_lattice:on", "mesh_lattice:off",
+           "mesh_lattice:below_origin", "mesh_lattice:clip_high"})
     out.push_back(p);
   return out;
 }

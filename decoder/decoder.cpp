@@ -257,7 +257,13 @@ class StreamDecoder {
     if (sequence_.version_minor >= 1) {
       sequence_.spatial_prediction_enabled = read_u(SyntaxElement::spatial_prediction_enabled_flag) != 0;
       sequence_.temporal_prediction_enabled = read_u(SyntaxElement::temporal_prediction_enabled_flag) != 0;
-      read_u(SyntaxElement::reserved_zero_6bits);
+      if (sequence_.version_minor >= 2) {
+        sequence_.mesh_lattice_enabled = read_u(SyntaxElement::mesh_lattice_enabled_flag) != 0;
+        read_u(SyntaxElement::reserved_zero_5bits);
+        D3DMC_COVER(std::string("tools:mesh_lattice_") + (sequence_.mesh_lattice_enabled ? "on" : "off"));
+      } else {
+        read_u(SyntaxElement::reserved_zero_6bits);
+      }
       D3DMC_COVER(std::string("tools:spatial_") + (sequence_.spatial_prediction_enabled ? "on" : "off"));
       D3DMC_COVER(std::string("tools:temporal_") + (sequence_.temporal_prediction_enabled ? "on" : "off"));
     }

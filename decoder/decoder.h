@@ -21,6 +21,7 @@ struct SequenceHeader {
   uint32_t time_scale = 1;
   bool spatial_prediction_enabled = false;   // 1.1 tools; false in 1.0 streams
   bool temporal_prediction_enabled = false;
+  bool mesh_lattice_enabled = false;         // 1.2 tool; false in 1.0 and 1.1 streams
 };
 
 enum class HashCheck { absent, match, mismatch };

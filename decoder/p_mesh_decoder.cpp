@@ -31,6 +31,9 @@ struct PMeshHeader {
   bool spatial_prediction = false;  // spatial_prediction_enabled_flag of the sequence
   int residual_unary_cutoff = 0;
   int residual_eg_order = 0;
+  bool mesh_lattice_flag = false;   // 8.4.8: positions snapped to the mesh lattice
+  int64_t mesh_lattice_origin[3] = {0, 0, 0};
+  int64_t mesh_lattice_period[3] = {0, 0, 0};  // 1/256 lattice units
 };
 
 class HeaderReader {
@@ -174,8 +177,21 @@ class OctreeDecoder {
       const int64_t p = reference_[vertex][c] + d[c];
       if (p < 0) D3DMC_COVER("recon:clip_low");
       if (p > lattice_max_) D3DMC_COVER("recon:clip_high");
-      output_[vertex][c] = int32_t(std::clamp<int64_t>(p, 0, lattice_max_));
+      output_[vertex][c] = snap(std::clamp<int64_t>(p, 0, lattice_max_), c);
     }
+  }
+
+  // 8.4.8: with mesh_lattice_flag, a position moves to the nearest point of the mesh lattice,
+  // origin + Round( k * period / 256 ), k >= 0 (halves of k rounded up).
+  int32_t snap(int64_t x, int c) const {
+    if (!header_.mesh_lattice_flag) return int32_t(x);
+    const int64_t origin = header_.mesh_lattice_origin[c], period = header_.mesh_lattice_period[c];
+    const int64_t t = x > origin ? x - origin : 0;
+    if (x < origin) D3DMC_COVER("mesh_lattice:below_origin");
+    const int64_t k = (2 * (t << kMeshLatticePeriodShift) + period) / (2 * period);
+    const int64_t y = origin + ((k * period + (int64_t{1} << (kMeshLatticePeriodShift - 1))) >> kMeshLatticePeriodShift);
+    if (y > lattice_max_) D3DMC_COVER("mesh_lattice:clip_high");
+    return int32_t(std::min<int64_t>(y, lattice_max_));
   }
 
   // 7.3.7 octree_cell( depth ): the vertices lists_[ depth % 2 ][ begin, end ) lie in the cell at
@@ -188,7 +204,7 @@ class OctreeDecoder {
     if (end - begin == 1) D3DMC_COVER("cell:single_vertex");
     if (!cell_nonzero_flag) {
       D3DMC_COVER("cell:zero:d" + std::to_string(depth));
-      for (uint32_t i = begin; i < end; ++i) output_[order_[i]] = reference_[order_[i]];
+      for (uint32_t i = begin; i < end; ++i) reconstruct(order_[i], {0, 0, 0});
       return;
     }
     int split_flag = 0;
@@ -335,8 +351,19 @@ void decode_p_mesh(BitReader& reader, const SequenceHeader& sequence, ContextTab
     header.temporal_prediction_weight = int(header_reader.read(SyntaxElement::temporal_prediction_weight, 3));
     D3DMC_COVER("temporal:weight_" + std::to_string(header.temporal_prediction_weight));
   }
-  header.mv_quant_bits = int(header_reader.read(SyntaxElement::mv_quant_bits, max_quant_bits(sequence.version_minor)));
   const int64_t max_range = (int64_t{1} << sequence.position_bits) - 1;
+  if (sequence.mesh_lattice_enabled) {
+    header.mesh_lattice_flag = header_reader.read(SyntaxElement::mesh_lattice_flag, 1) != 0;
+    D3DMC_COVER(std::string("mesh_lattice:") + (header.mesh_lattice_flag ? "on" : "off"));
+    if (header.mesh_lattice_flag)
+      for (int c = 0; c < 3; ++c) {
+        const std::string index = "[" + std::to_string(c) + "]";
+        header.mesh_lattice_origin[c] = header_reader.read(SyntaxElement::mesh_lattice_origin, max_range, index);
+        header.mesh_lattice_period[c] =
+            header_reader.read(SyntaxElement::mesh_lattice_period, kMaxMeshLatticePeriod, index);
+      }
+  }
+  header.mv_quant_bits = int(header_reader.read(SyntaxElement::mv_quant_bits, max_quant_bits(sequence.version_minor)));
   for (int c = 0; c < 3; ++c)
     header.mv_range[c] = header_reader.read(SyntaxElement::mv_range, max_range, "[" + std::to_string(c) + "]");
   header.octree_max_depth = int(header_reader.read(SyntaxElement::octree_max_depth, kMaxPositionBits));

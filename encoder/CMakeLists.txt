@@ -14,6 +14,7 @@ add_library(d3dmc_encoder STATIC
   p_mesh_coder.cpp
   lattice.cpp
   coding_tools.cpp
+  mesh_lattice.cpp
   encoder.cpp
   report.cpp)
 target_include_directories(d3dmc_encoder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

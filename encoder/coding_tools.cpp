@@ -16,6 +16,9 @@ const std::vector<ToolInfo>& coding_tool_table() {
        &CodingTools::order_map},
       {"intra-shift", "I-mesh on a lattice up to 8 times coarser (intra_lattice_shift) where that lowers D + lambda R",
        &CodingTools::intra_shift},
+      {"lattice", "mesh lattice: a P-mesh whose input lies on a grid of its own (as per-frame quantized formats "
+       "store it) is snapped to that grid, its motion coded in grid steps, where that lowers D + lambda R",
+       &CodingTools::mesh_lattice},
   };
   return table;
 }

@@ -31,7 +31,7 @@ const char* kUsage =
     "                         direct: every vector coded (AFX-IC); fixed: Zhang & Owen octree\n"
     "  --tools LIST           coding tools beyond the paper: all (default), paper (none: a\n"
     "                         version 1.0 stream), or a list such as all,-temporal or spatial\n"
-    "                         (tools: spatial, temporal, order-map, intra-shift)\n"
+    "                         (tools: spatial, temporal, order-map, intra-shift, lattice)\n"
     "  --qbits N              motion vector quantization, 5..11 bits, 5..15 with coding tools\n"
     "                         (default: rdo modes search per mesh; direct and fixed use 8)\n"
     "  --lambda X             RDO trade-off: J = D + X R, D the summed vertex error relative to the\n"

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -10,6 +11,7 @@
 #include "contexts.h"
 #include "intra_coder.h"
 #include "lattice.h"
+#include "mesh_lattice.h"
 #include "neighbourhood.h"
 #include "p_mesh_coder.h"
 #include "stream_writer.h"
@@ -150,7 +152,15 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
   auto mesh_time = [&](size_t i) { return config.mesh_times.empty() ? uint32_t(i) : config.mesh_times[i]; };
 
   Tracer trace(config.trace);
-  const int version_minor = config.tools.any() ? 1 : 0;
+  // The mesh lattice is enabled when the first frame lies on a grid of its own (so that a stream
+  // is version 1.2 only where the tool can serve).
+  std::vector<LatticePoint> grid_points;
+  const bool lattice_forced = config.overrides && config.overrides->mesh_lattice;
+  const bool lattice_enabled =
+      config.tools.mesh_lattice && config.mode != Mode::fixed &&
+      (lattice_forced || detect_mesh_lattice(frames[0], lattice, &grid_points).has_value());
+  const int version_minor = std::max(lattice_enabled ? 2 : config.tools.any() ? 1 : 0,
+                                     config.overrides ? config.overrides->min_version_minor : 0);
   StreamWriter stream(trace, version_minor);
   {
     std::ostringstream text;
@@ -174,7 +184,12 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
     if (version_minor >= 1) {
       element(SyntaxElement::spatial_prediction_enabled_flag, config.tools.spatial_prediction);
       element(SyntaxElement::temporal_prediction_enabled_flag, config.tools.temporal_prediction);
-      element(SyntaxElement::reserved_zero_6bits, 0);
+      if (version_minor >= 2) {
+        element(SyntaxElement::mesh_lattice_enabled_flag, lattice_enabled);
+        element(SyntaxElement::reserved_zero_5bits, 0);
+      } else {
+        element(SyntaxElement::reserved_zero_6bits, 0);
+      }
     }
     stream.add_unit(UnitType::sequence_header, writer.bytes(), text.str());
   }
@@ -273,8 +288,24 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
     } else {
       const LatticeFrame& reference = result.reconstruction.back();
       std::vector<LatticePoint> current(source_vertex.size());
-      for (size_t v = 0; v < source_vertex.size(); ++v) current[v] = points[source_vertex[v]];
       PMeshParams params;
+      std::optional<MeshLattice> mesh_lattice;
+      if (lattice_enabled) {
+        params.lattice_enabled = true;
+        MeshLattice forced;
+        forced.lattice_max = (int64_t{1} << position_bits) - 1;
+        if (lattice_forced) {
+          if (config.overrides->mesh_lattice(uint32_t(i), forced.origin, forced.period)) {
+            params.lattice_forced = true;
+            params.lattice = &*(mesh_lattice = forced);
+          }
+        } else {
+          mesh_lattice = detect_mesh_lattice(input, lattice, &grid_points);
+          if (mesh_lattice) params.lattice = &*mesh_lattice;
+        }
+      }
+      const std::vector<LatticePoint>& targets = mesh_lattice && !params.lattice_forced ? grid_points : points;
+      for (size_t v = 0; v < source_vertex.size(); ++v) current[v] = targets[source_vertex[v]];
       params.mode = config.mode;
       params.mv_quant_bits = config.mv_quant_bits;
       params.threshold_lattice = config.fixed_threshold > 0 ? config.fixed_threshold / lattice.step : 0;
@@ -302,6 +333,7 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
       stats.zero_cells = coded.zero_cells;
       for (int m = 0; m < 4; ++m) stats.mode_cells[m] = coded.mode_cells[m];
       stats.temporal_weight = coded.temporal_weight;
+      stats.mesh_lattice = coded.mesh_lattice;
     }
     ++meshes_in_gom;
     if (config.frame_hash) {

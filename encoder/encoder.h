@@ -27,20 +27,23 @@ enum class Mode {
 const char* mode_name(Mode mode);
 bool parse_mode(const std::string& name, Mode* mode);
 
-// The coding tools beyond the paper (stream version 1.1), each switched for a whole stream. All
-// off is the paper's configuration, written as a version 1.0 stream; all on is the default.
+// The coding tools beyond the paper (stream versions 1.1 and 1.2), each switched for a whole
+// stream. All off is the paper's configuration, written as a version 1.0 stream; all on is the
+// default. A stream is version 1.2 only where the mesh lattice is used (its first frame lies on a
+// grid of its own), else 1.1.
 struct CodingTools {
   bool spatial_prediction = false;   // cell_mode predicted: motion predicted from decoded mesh neighbours
   bool temporal_prediction = false;  // per P-mesh: the reference extrapolated at constant velocity
   bool order_map = false;            // I-mesh: the vertex order kept by a CABAC-coded point-to-vertex map
   bool intra_shift = false;          // I-mesh: coded on a coarser lattice where that lowers J
+  bool mesh_lattice = false;         // P-mesh: snapped to the input's own per-frame grid (version 1.2)
 
   static CodingTools paper() { return CodingTools{}; }
   static CodingTools all();
   bool any() const;                  // the stream needs version 1.1
   bool operator==(const CodingTools& o) const {
     return spatial_prediction == o.spatial_prediction && temporal_prediction == o.temporal_prediction &&
-           order_map == o.order_map && intra_shift == o.intra_shift;
+           order_map == o.order_map && intra_shift == o.intra_shift && mesh_lattice == o.mesh_lattice;
   }
 };
 
@@ -93,6 +96,7 @@ struct MeshStats {
   uint32_t zero_cells = 0;
   uint32_t mode_cells[4] = {0, 0, 0, 0};  // by CellMode
   int temporal_weight = 0;                // P-mesh: temporal_prediction_weight (0: not extrapolated)
+  bool mesh_lattice = false;              // P-mesh: mesh_lattice_flag
   double bits_structure = 0;  // P-mesh: cell_nonzero_flag and split_flag bins
   double bits_modes = 0;      // P-mesh: cell_mode bins
   double bits_vectors = 0;    // P-mesh: motion value bins

@@ -1,5 +1,7 @@
 #include "octree_plan.h"
 
+#include "mesh_lattice.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -106,16 +108,20 @@ void fit_trilinear(const std::vector<LatticePoint>& reference, const std::vector
 
 void reconstruct_plan(const CellPlan& plan, int depth, const LatticePoint& origin, const OctreeGeometry& geometry,
                       const Quantizer& quantizer, const std::vector<LatticePoint>& reference, int position_bits,
-                      std::vector<LatticePoint>* out) {
+                      std::vector<LatticePoint>* out, const MeshLattice* snap) {
   if (plan.vertices.empty()) return;
   if (!plan.nonzero) {
-    for (uint32_t v : plan.vertices) (*out)[v] = reference[v];
+    for (uint32_t v : plan.vertices) {
+      (*out)[v] = reference[v];
+      if (snap)
+        for (int c = 0; c < 3; ++c) (*out)[v][c] = snap->snap(reference[v][c], c);
+    }
     return;
   }
   if (plan.split) {
     for (int k = 0; k < 8; ++k)
       reconstruct_plan(plan.children[k], depth + 1, geometry.child_origin(origin, depth, k), geometry, quantizer,
-                       reference, position_bits, out);
+                       reference, position_bits, out, snap);
     return;
   }
   if (plan.mode == CellMode::predicted) return;  // after the octree (8.4.7)
@@ -136,7 +142,10 @@ void reconstruct_plan(const CellPlan& plan, int depth, const LatticePoint& origi
       const int64_t u[3] = {reference[v][0] - origin[0], reference[v][1] - origin[1], reference[v][2] - origin[2]};
       d = trilinear_motion(corner, u, s);
     }
-    for (int c = 0; c < 3; ++c) (*out)[v][c] = int32_t(std::clamp<int64_t>(reference[v][c] + d[c], 0, lattice_max));
+    for (int c = 0; c < 3; ++c) {
+      const int64_t x = std::clamp<int64_t>(reference[v][c] + d[c], 0, lattice_max);
+      (*out)[v][c] = snap ? snap->snap(x, c) : int32_t(x);
+    }
   }
 }
 

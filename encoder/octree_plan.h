@@ -12,6 +12,8 @@
 
 namespace d3dmc::enc {
 
+struct MeshLattice;  // mesh_lattice.h
+
 using Motion = std::array<int64_t, 3>;  // lattice units
 using Values = std::array<int32_t, 3>;  // quantized, as coded
 
@@ -73,10 +75,11 @@ void fit_trilinear(const std::vector<LatticePoint>& reference, const std::vector
                    const uint32_t* vertices, size_t count, const LatticePoint& origin, int s, double corners[8][3]);
 
 // The reconstruction a conforming decoder makes of a plan (8.4.4-8.4.6 mirrored); the vertices
-// of predicted cells are left for code_predicted_vertices (8.4.7).
+// of predicted cells are left for code_predicted_vertices (8.4.7). snap: the P-mesh's mesh
+// lattice (8.4.8), or null.
 void reconstruct_plan(const CellPlan& plan, int depth, const LatticePoint& origin, const OctreeGeometry& geometry,
                       const Quantizer& quantizer, const std::vector<LatticePoint>& reference, int position_bits,
-                      std::vector<LatticePoint>* out);
+                      std::vector<LatticePoint>* out, const MeshLattice* snap = nullptr);
 
 // Sets predicted[ v ] for every vertex of a predicted cell of the plan.
 void mark_predicted(const CellPlan& plan, std::vector<uint8_t>* predicted);
@@ -102,6 +105,11 @@ struct StreamOverrides {
   // edgebreaker_delta_permuted, or edgebreaker_mapped with the order-map tool on); sequential:
   // the shortest.
   IntraOrderMode permutation_mode = IntraOrderMode::sequential;
+  // Where set, the stream enables the mesh lattice (version 1.2); a P-mesh for which it returns
+  // true is coded with mesh_lattice_flag 1 and this lattice (origin in lattice units, period in
+  // 1/256 lattice units), whatever its input.
+  std::function<bool(uint32_t mesh_index, int64_t origin[3], int64_t period[3])> mesh_lattice;
+  int min_version_minor = 0;  // the stream's version_minor is at least this (1.2 without the lattice)
 };
 
 }  // namespace d3dmc::enc

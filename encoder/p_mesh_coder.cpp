@@ -157,8 +157,36 @@ struct Planned {
   double cost = 0;  // J of the RD search (RDO modes)
 };
 
+// The quantizer whose step is the mesh lattice's period in every component, with the fewest
+// mv_quant_bits that reach every motion; false when none does (or the period exceeds LatticeMax).
+bool lattice_quantizer(const std::vector<Motion>& motion, const MeshLattice& lattice, int max_quant_bits,
+                       Quantizer* quantizer, int* quant_bits) {
+  int64_t largest[3] = {0, 0, 0};
+  for (const Motion& m : motion)
+    for (int c = 0; c < 3; ++c) largest[c] = std::max<int64_t>(largest[c], std::abs(m[c]));
+  for (int b = kMinQuantBits; b <= max_quant_bits; ++b) {
+    Quantizer q;
+    q.levels = quant_levels(b);
+    q.max_coded = max_coded_mv(b);
+    bool reaches = true;
+    for (int c = 0; c < 3; ++c) {
+      const double step = double(lattice.period[c]) / double(kMinMeshLatticePeriod);
+      q.range[c] = std::max<int64_t>(1, std::llround(step * double(q.levels)));
+      if (q.range[c] > lattice.lattice_max) return false;
+      const double needed = double(largest[c]) * double(q.levels) / double(q.range[c]) + 1;
+      if (needed > double(q.max_coded)) reaches = false;
+    }
+    if (reaches) {
+      *quantizer = q;
+      *quant_bits = b;
+      return true;
+    }
+  }
+  return false;
+}
+
 Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<LatticePoint>& current,
-                  const PMeshParams& params, const ContextTable& contexts) {
+                  const PMeshParams& params, const ContextTable& contexts, const MeshLattice* snap) {
   const size_t count = reference.size();
   Planned out;
   out.motion.resize(count);
@@ -200,6 +228,14 @@ Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<
     if (quant_bits == 0 && params.mode == Mode::direct) quant_bits = 8;
     rd.max_quant_bits = params.max_quant_bits;
     if (quant_bits != 0) rd.min_quant_bits = rd.max_quant_bits = quant_bits;
+    Quantizer fixed;
+    if (snap) {
+      // One grid step per quantization step; where no quantizer reaches the motion so, the
+      // search over the quantizers, snapped.
+      if (lattice_quantizer(motion, *snap, params.max_quant_bits, &fixed, &rd.fixed_quant_bits))
+        rd.fixed_quantizer = &fixed;
+      rd.snap = snap;
+    }
     RdPlan best = rd_plan(reference, motion, geometry, contexts, rd);
     out.plan = std::move(best.plan);
     out.quantizer = best.quantizer;
@@ -238,10 +274,10 @@ double estimated_bits(const std::vector<LatticePoint>& reference, const std::vec
   return sum;
 }
 
-}  // namespace
-
-PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& previous, const std::vector<LatticePoint>& current,
-                         const PMeshParams& params, ContextTable& contexts, uint64_t payload_bit_base, bool trace) {
+// One coding of the P-mesh: with the mesh lattice snap (mesh_lattice_flag 1), or without (null).
+PMeshCoded code_p_mesh(const std::vector<LatticePoint>& previous, const std::vector<LatticePoint>& current,
+                       const PMeshParams& params, ContextTable& contexts, uint64_t payload_bit_base, bool trace,
+                       const MeshLattice* snap) {
   const size_t count = previous.size();
   // Temporal prediction: of the velocity weights, the one whose reference leaves the motion
   // (with spatial prediction, the open-loop residuals) of the fewest estimated bits; one RD
@@ -265,11 +301,11 @@ PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& previous, const std::v
       }
     }
   }
-  Planned planned = plan_mesh(temporal_weight != 0 ? extrapolated : previous, current, params, contexts);
+  Planned planned = plan_mesh(temporal_weight != 0 ? extrapolated : previous, current, params, contexts, snap);
   // Without spatial prediction the estimate does not see what the octree's cells make of an
   // extrapolation: the RD search on the reference itself decides.
   if (temporal_weight != 0 && params.neighbourhood == nullptr) {
-    Planned unextrapolated = plan_mesh(previous, current, params, contexts);
+    Planned unextrapolated = plan_mesh(previous, current, params, contexts, snap);
     if (unextrapolated.cost <= planned.cost) {
       planned = std::move(unextrapolated);
       temporal_weight = 0;
@@ -285,11 +321,13 @@ PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& previous, const std::v
   const StreamOverrides* overrides = params.overrides;
 
   PMeshCoded out;
+  if (snap) snap_direct_values(*snap, quantizer, reference, current, &planned.plan);
   out.mv_quant_bits = quant_bits;
   out.temporal_weight = temporal_weight;
+  out.mesh_lattice = snap != nullptr;
   out.reconstruction.resize(count);
   reconstruct_plan(plan, 0, geometry.root_origin, geometry, quantizer, reference, params.position_bits,
-                   &out.reconstruction);
+                   &out.reconstruction, snap);
 
   std::vector<int64_t> histogram[3];
   collect_values(plan, histogram);
@@ -314,7 +352,7 @@ PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& previous, const std::v
                            kCtxResidualPrefix);
     const double lambda = rdo ? rd_lambda(params) : 0;
     predicted = code_predicted_vertices(*params.neighbourhood, marks, reference, motion, quantizer, rates, lambda,
-                                        params.squared_error, params.position_bits, &out.reconstruction);
+                                        params.squared_error, params.position_bits, &out.reconstruction, snap);
     for (int c = 0; c < 3; ++c) residual_histogram[c].assign(1, 0);
     for (const Values& q : predicted.residuals) count_magnitudes(q, residual_histogram);
     residual_binarization = choose_binarization(residual_histogram, coded);
@@ -335,6 +373,15 @@ PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& previous, const std::v
   };
   header_element(SyntaxElement::mesh_time_delta_minus1, params.time_delta - 1);
   if (temporal_present) header_element(SyntaxElement::temporal_prediction_weight, uint64_t(temporal_weight));
+  if (params.lattice_enabled) {
+    header_element(SyntaxElement::mesh_lattice_flag, snap != nullptr);
+    if (snap)
+      for (int c = 0; c < 3; ++c) {
+        const std::string index = "[" + std::to_string(c) + "]";
+        header_element(SyntaxElement::mesh_lattice_origin, uint64_t(snap->origin[c]), index);
+        header_element(SyntaxElement::mesh_lattice_period, uint64_t(snap->period[c]), index);
+      }
+  }
   header_element(SyntaxElement::mv_quant_bits, uint64_t(quant_bits));
   for (int c = 0; c < 3; ++c) header_element(SyntaxElement::mv_range, uint64_t(quantizer.range[c]), "[" + std::to_string(c) + "]");
   header_element(SyntaxElement::octree_max_depth, uint64_t(max_depth));
@@ -369,7 +416,38 @@ PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& previous, const std::v
   } else {
     out.bits_structure = actual;
   }
+  double distortion = 0;
+  for (size_t v = 0; v < count; ++v) {
+    double e2 = 0;
+    for (int c = 0; c < 3; ++c) {
+      const double e = double(out.reconstruction[v][c]) - double(current[v][c]);
+      e2 += e * e;
+    }
+    distortion += params.squared_error ? e2 : std::sqrt(e2);
+  }
+  out.cost = distortion + rd_lambda(params) * 8.0 * double(out.payload.size());
   return out;
+}
+
+}  // namespace
+
+PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& previous, const std::vector<LatticePoint>& current,
+                         const PMeshParams& params, ContextTable& contexts, uint64_t payload_bit_base, bool trace) {
+  const bool rdo = params.mode != Mode::fixed && !(params.overrides && params.overrides->plan);
+  if (params.lattice && params.lattice_forced)
+    return code_p_mesh(previous, current, params, contexts, payload_bit_base, trace, params.lattice);
+  if (!params.lattice || !params.lattice_enabled || !rdo)
+    return code_p_mesh(previous, current, params, contexts, payload_bit_base, trace, nullptr);
+  ContextTable snapped_contexts = contexts;
+  PMeshCoded snapped = code_p_mesh(previous, current, params, snapped_contexts, payload_bit_base, trace, params.lattice);
+  ContextTable plain_contexts = contexts;
+  PMeshCoded plain = code_p_mesh(previous, current, params, plain_contexts, payload_bit_base, trace, nullptr);
+  if (snapped.cost < plain.cost) {
+    contexts = snapped_contexts;
+    return snapped;
+  }
+  contexts = plain_contexts;
+  return plain;
 }
 
 }  // namespace d3dmc::enc

@@ -9,6 +9,7 @@
 #include "canonical.h"
 #include "contexts.h"
 #include "encoder.h"
+#include "mesh_lattice.h"
 #include "neighbourhood.h"
 #include "octree_plan.h"
 
@@ -30,6 +31,12 @@ struct PMeshParams {
   bool squared_error = false;                    // RDO distortion: squared rather than Euclidean error
   // The mesh before the reference, when the reference is a P-mesh (temporal prediction).
   const std::vector<LatticePoint>* before_reference = nullptr;
+  bool lattice_enabled = false;            // mesh_lattice_enabled_flag (version 1.2)
+  // The mesh's own grid, when its input lies on one (detect_mesh_lattice; current holds the grid
+  // points): the P-mesh is coded both with and without mesh_lattice_flag, and the one of least
+  // J = D + lambda R is kept.
+  const MeshLattice* lattice = nullptr;
+  bool lattice_forced = false;             // code with the lattice only (StreamOverrides::mesh_lattice)
 };
 
 struct PMeshCoded {
@@ -41,6 +48,8 @@ struct PMeshCoded {
   uint32_t zero_cells = 0;
   uint32_t mode_cells[4] = {0, 0, 0, 0};  // by CellMode
   int temporal_weight = 0;                 // temporal_prediction_weight
+  bool mesh_lattice = false;               // mesh_lattice_flag
+  double cost = 0;                         // J = D + lambda R of the reconstruction and the payload
   // The payload's bits by what they code: the CABAC part split in proportion to each bin's
   // cost at its context state when coded.
   double bits_header = 0;

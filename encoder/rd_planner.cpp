@@ -6,6 +6,8 @@
 #include <thread>
 #include <tuple>
 
+#include "mesh_lattice.h"
+
 namespace d3dmc::enc {
 
 namespace {
@@ -37,12 +39,15 @@ class Search {
     build(0, uint32_t(order_.size()), 0, geometry.root_origin);
     zero_prefix_.assign(order_.size() + 1, 0);
     for (size_t i = 0; i < order_.size(); ++i) {
-      const Motion& d = motion_[order_[i]];
-      zero_prefix_[i + 1] = zero_prefix_[i] + error_measure(double(d[0]), double(d[1]), double(d[2]));
+      zero_prefix_[i + 1] = zero_prefix_[i] + vertex_error(order_[i], Motion{0, 0, 0});
     }
   }
 
   RdPlan run() {
+    if (params_.fixed_quantizer) {
+      const Evaluation e = evaluate(*params_.fixed_quantizer);
+      return result(e, *params_.fixed_quantizer, params_.fixed_quant_bits);
+    }
     const int count = params_.max_quant_bits - params_.min_quant_bits + 1;
     std::vector<Tried> tried;
     // Up to 7 quantizations are all tried; more (version 1.1) every other one, then the two
@@ -60,10 +65,17 @@ class Search {
       evaluate_all({{best_bits, kHalfOctave}, {best_bits - 1, kHalfOctave}}, &tried);
     }
     const Tried& chosen = tried[best_of(tried)];
-    const Evaluation& e = chosen.evaluation;
+    return result(chosen.evaluation, Quantizer(motion_, chosen.candidate.bits, chosen.candidate.range_scale),
+                  chosen.candidate.bits);
+  }
+
+ private:
+  struct Evaluation;
+
+  RdPlan result(const Evaluation& e, const Quantizer& quantizer, int quant_bits) const {
     RdPlan out;
-    out.mv_quant_bits = chosen.candidate.bits;
-    out.quantizer = Quantizer(motion_, out.mv_quant_bits, chosen.candidate.range_scale);
+    out.mv_quant_bits = quant_bits;
+    out.quantizer = quantizer;
     out.max_depth = max_depth_;
     out.binarization = e.binarization;
     out.residual_binarization = e.residual_binarization;
@@ -73,7 +85,6 @@ class Search {
     return out;
   }
 
- private:
   struct Evaluation {
     double cost = 0;
     double distortion = 0;
@@ -105,7 +116,8 @@ class Search {
     std::vector<Evaluation> results(todo.size());
     const int threads = std::max(1, std::min(params_.threads, n));
     auto work = [&](int t) {
-      for (int j = t; j < n; j += threads) results[size_t(j)] = evaluate(todo[size_t(j)].bits, todo[size_t(j)].range_scale);
+      for (int j = t; j < n; j += threads)
+        results[size_t(j)] = evaluate(Quantizer(motion_, todo[size_t(j)].bits, todo[size_t(j)].range_scale));
     };
     std::vector<std::thread> pool;
     for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
@@ -127,6 +139,19 @@ class Search {
   // A vertex's distortion: its Euclidean error, or its square (RdParams::squared_error).
   double error_measure(double x, double y, double z) const {
     return params_.squared_error ? x * x + y * y + z * z : euclidean(x, y, z);
+  }
+
+  // The distortion of vertex v reconstructed with motion r (clipped and, with a mesh lattice,
+  // snapped to it as the decoder does).
+  double vertex_error(uint32_t v, const Motion& r) const {
+    const Motion& m = motion_[v];
+    if (!params_.snap) return error_measure(double(r[0] - m[0]), double(r[1] - m[1]), double(r[2] - m[2]));
+    double e[3];
+    for (int c = 0; c < 3; ++c) {
+      const int64_t x = std::clamp<int64_t>(int64_t(reference_[v][c]) + r[c], 0, params_.snap->lattice_max);
+      e[c] = double(params_.snap->snap(x, c) - (int64_t(reference_[v][c]) + m[c]));
+    }
+    return error_measure(e[0], e[1], e[2]);
   }
 
   bool trilinear_considered(uint32_t count) const {
@@ -205,10 +230,17 @@ class Search {
     std::vector<Values> quantized(count);
     std::vector<int64_t> histogram[3];
     for (int c = 0; c < 3; ++c) histogram[c].assign(size_t(quantizer.max_coded) + 1, 0);
+    const MeshLattice* snap = params_.snap;
     for (size_t i = 0; i < count; ++i) {
-      const Motion& d = values[order_[i]];
+      const uint32_t v = order_[i];
+      const Motion& d = values[v];
       const double dd[3] = {double(d[0]), double(d[1]), double(d[2])};
       quantized[i] = quantizer.quantize(dd);
+      if (snap)
+        for (int c = 0; c < 3; ++c) {
+          const int64_t target = int64_t(reference_[v][c]) + motion_[v][c];
+          quantized[i][c] = snapped_value(*snap, quantizer, c, quantized[i][c], target - d[c], target);
+        }
       for (int c = 0; c < 3; ++c) ++histogram[c][size_t(std::abs(quantized[i][c]))];
     }
     const Binarization binarization = choose_binarization(histogram, coded);
@@ -216,9 +248,19 @@ class Search {
     out.cost.assign(count + 1, 0);
     out.distortion.assign(count + 1, 0);
     for (size_t i = 0; i < count; ++i) {
+      const uint32_t v = order_[i];
       const Motion r = quantizer.dequantize(quantized[i]);
-      const Motion& d = values[order_[i]];
-      const double dist = error_measure(double(r[0] - d[0]), double(r[1] - d[1]), double(r[2] - d[2]));
+      const Motion& d = values[v];
+      double e[3];
+      for (int c = 0; c < 3; ++c) {
+        e[c] = double(r[c] - d[c]);
+        if (snap) {
+          const int64_t target = int64_t(reference_[v][c]) + motion_[v][c];
+          const int64_t x = std::clamp<int64_t>(target - d[c] + r[c], 0, snap->lattice_max);
+          e[c] = double(snap->snap(x, c) - target);
+        }
+      }
+      const double dist = error_measure(e[0], e[1], e[2]);
       const double bits =
           out.rates.bits(0, quantized[i][0]) + out.rates.bits(1, quantized[i][1]) + out.rates.bits(2, quantized[i][2]);
       out.distortion[i + 1] = out.distortion[i] + dist;
@@ -227,8 +269,7 @@ class Search {
     return out;
   }
 
-  Evaluation evaluate(int quant_bits, int range_scale = 256) const {
-    const Quantizer quantizer(motion_, quant_bits, range_scale);
+  Evaluation evaluate(const Quantizer& quantizer) const {
     const bool coded[3] = {quantizer.range[0] > 0, quantizer.range[1] > 0, quantizer.range[2] > 0};
     const double lambda = params_.lambda;
 
@@ -286,10 +327,7 @@ class Search {
         } else {
           const Motion r = quantizer.dequantize(q);
           d = 0;
-          for (uint32_t i = node.begin; i < node.end; ++i) {
-            const Motion& m = motion_[order_[i]];
-            d += error_measure(double(r[0] - m[0]), double(r[1] - m[1]), double(r[2] - m[2]));
-          }
+          for (uint32_t i = node.begin; i < node.end; ++i) d += vertex_error(order_[i], r);
         }
         mean_distortion[n] = d;
         consider(kMean, d + lambda * (leaf_bits + mode_bits(kMean) + vector_bits(q)), d);
@@ -308,9 +346,7 @@ class Search {
           const uint32_t v = order_[i];
           const int64_t u[3] = {reference_[v][0] - node.origin[0], reference_[v][1] - node.origin[1],
                                 reference_[v][2] - node.origin[2]};
-          const Motion r = trilinear_motion(corner, u, s);
-          const Motion& m = motion_[v];
-          d += error_measure(double(r[0] - m[0]), double(r[1] - m[1]), double(r[2] - m[2]));
+          d += vertex_error(v, trilinear_motion(corner, u, s));
         }
         consider(kTrilinear, d + lambda * bits, d);
       }

@@ -29,6 +29,12 @@ struct RdParams {
   // Spatial prediction enabled: each vertex's estimated residual (open_loop_residuals), and
   // predicted cells are considered (with RdModes::all).
   const std::vector<Motion>* predicted_residuals = nullptr;
+  // The one quantizer to use (mv_quant_bits of fixed_quant_bits), instead of the search over
+  // quantizations; and the mesh lattice the decoder snaps to (8.4.8), which the distortion of
+  // direct and predicted coding then sees.
+  const Quantizer* fixed_quantizer = nullptr;
+  int fixed_quant_bits = 0;
+  const MeshLattice* snap = nullptr;
 };
 
 struct RdPlan {

@@ -30,6 +30,7 @@ SequenceTotals totals(const EncodeResult& result, const EncoderConfig& config) {
     t.zero_cells += m.zero_cells;
     for (int k = 0; k < 4; ++k) t.mode_cells[k] += m.mode_cells[k];
     t.temporal_meshes += m.temporal_weight != 0;
+    t.lattice_meshes += m.mesh_lattice;
     if (!m.intra) ++t.quant_bits_meshes[m.mv_quant_bits];
   }
   // The stream header and end_of_stream belong to no mesh.
@@ -49,7 +50,7 @@ void print_report(std::FILE* out, const EncodeResult& result, const EncoderConfi
                      (unsigned long long)m.bytes, intra_order_mode_name(m.order_mode), (unsigned long long)m.order_bytes, m.mean_error);
       else
         std::fprintf(out, "mesh %5u  P%s %8llu bytes  q %2d  cells %u (zero %u, direct %u, mean %u, trilinear %u, predicted %u)  d_m %.6g\n",
-                     m.mesh_index, m.temporal_weight != 0 ? "t" : " ", (unsigned long long)m.bytes, m.mv_quant_bits,
+                     m.mesh_index, m.mesh_lattice ? (m.temporal_weight != 0 ? "tg" : "g ") : m.temporal_weight != 0 ? "t " : "  ", (unsigned long long)m.bytes, m.mv_quant_bits,
                      m.leaf_cells, m.zero_cells, m.mode_cells[0], m.mode_cells[1], m.mode_cells[2], m.mode_cells[3],
                      m.mean_error);
     }
@@ -69,6 +70,8 @@ void print_report(std::FILE* out, const EncodeResult& result, const EncoderConfi
   std::fprintf(out, "  tools: %s", tools_text(config.tools).c_str());
   if (config.tools.temporal_prediction)
     std::fprintf(out, " (temporal prediction in %llu P-meshes)", (unsigned long long)t.temporal_meshes);
+  if (config.tools.mesh_lattice)
+    std::fprintf(out, " (mesh lattice in %llu P-meshes)", (unsigned long long)t.lattice_meshes);
   std::fprintf(out, "\n");
   std::fprintf(out, "  quantization (P-meshes):");
   for (int b = kMinQuantBits; b <= kMaxQuantBitsV1_1; ++b)
@@ -105,6 +108,7 @@ void write_json(std::ostream& out, const EncodeResult& result, const EncoderConf
         << ", \"mv_quant_bits\": " << m.mv_quant_bits << ", \"cells\": " << m.leaf_cells << ", \"zero\": " << m.zero_cells
         << ", \"direct\": " << m.mode_cells[0] << ", \"mean\": " << m.mode_cells[1] << ", \"trilinear\": " << m.mode_cells[2]
         << ", \"predicted\": " << m.mode_cells[3] << ", \"temporal_prediction_weight\": " << m.temporal_weight
+        << ", \"mesh_lattice\": " << (m.mesh_lattice ? 1 : 0)
         << ", \"bits_intra\": " << json_number(m.bits_intra) << ", \"bits_header\": " << json_number(m.bits_header)
         << ", \"bits_structure\": " << json_number(m.bits_structure) << ", \"bits_modes\": " << json_number(m.bits_modes)
         << ", \"bits_vectors\": " << json_number(m.bits_vectors) << ", \"order_bytes\": " << m.order_bytes
@@ -116,14 +120,14 @@ void write_json(std::ostream& out, const EncodeResult& result, const EncoderConf
 
 void write_csv(std::ostream& out, const EncodeResult& result) {
   out << "index,type,bytes,mv_quant_bits,cells,zero,direct,mean,trilinear,bits_intra,bits_header,bits_structure,"
-         "bits_modes,bits_vectors,order_bytes,d_m,max_error,predicted,temporal_prediction_weight\n";
+         "bits_modes,bits_vectors,order_bytes,d_m,max_error,predicted,temporal_prediction_weight,mesh_lattice\n";
   for (const MeshStats& m : result.meshes)
     out << m.mesh_index << "," << (m.intra ? "I" : "P") << "," << m.bytes << "," << m.mv_quant_bits << "," << m.leaf_cells
         << "," << m.zero_cells << "," << m.mode_cells[0] << "," << m.mode_cells[1] << "," << m.mode_cells[2] << ","
         << json_number(m.bits_intra) << "," << json_number(m.bits_header) << "," << json_number(m.bits_structure) << ","
         << json_number(m.bits_modes) << "," << json_number(m.bits_vectors) << "," << m.order_bytes << ","
         << json_number(m.mean_error) << "," << json_number(m.max_error) << "," << m.mode_cells[3] << ","
-        << m.temporal_weight << "\n";
+        << m.temporal_weight << "," << (m.mesh_lattice ? 1 : 0) << "\n";
 }
 
 }  // namespace d3dmc::enc

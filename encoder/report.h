@@ -13,6 +13,7 @@ struct SequenceTotals {
   double bits_intra = 0, bits_header = 0, bits_structure = 0, bits_modes = 0, bits_vectors = 0;
   uint64_t leaf_cells = 0, zero_cells = 0, mode_cells[4] = {0, 0, 0, 0};
   uint64_t temporal_meshes = 0;  // P-meshes coded with temporal_prediction_weight above 0
+  uint64_t lattice_meshes = 0;   // P-meshes coded with mesh_lattice_flag
   uint64_t quant_bits_meshes[kMaxQuantBitsV1_1 + 1] = {};  // P-meshes by chosen mv_quant_bits
   double bpvf = 0, kbps = 0, mean_error = 0;
 };

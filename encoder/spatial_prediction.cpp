@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "mesh_lattice.h"
+
 namespace d3dmc::enc {
 
 std::vector<Motion> open_loop_residuals(const Neighbourhood& n, const std::vector<Motion>& motion) {
@@ -25,7 +27,7 @@ PredictedVertices code_predicted_vertices(const Neighbourhood& n, const std::vec
                                           const std::vector<Motion>& motion, const Quantizer& quantizer,
                                           const ValueRates& rates, double lambda, bool squared_error,
                                           int position_bits,
-                                          std::vector<LatticePoint>* recon) {
+                                          std::vector<LatticePoint>* recon, const MeshLattice* snap) {
   const int64_t lattice_max = (int64_t{1} << position_bits) - 1;
   std::vector<uint8_t> known(predicted.size());
   for (size_t v = 0; v < known.size(); ++v) known[v] = !predicted[v];
@@ -44,7 +46,9 @@ PredictedVertices code_predicted_vertices(const Neighbourhood& n, const std::vec
     int choices[3];
     for (int c = 0; c < 3; ++c) {
       prediction[c] = rounded_mean(sum[c], count);
-      const int32_t q = quantizer.quantize(double(motion[v][c] - prediction[c]), c);
+      int32_t q = quantizer.quantize(double(motion[v][c] - prediction[c]), c);
+      if (snap)
+        q = snapped_value(*snap, quantizer, c, q, reference[v][c] + prediction[c], int64_t(reference[v][c]) + motion[v][c]);
       candidates[c][0] = q;
       candidates[c][1] = q > 0 ? q - 1 : q < 0 ? q + 1 : q;
       choices[c] = q != 0 ? 2 : 1;
@@ -61,7 +65,8 @@ PredictedVertices code_predicted_vertices(const Neighbourhood& n, const std::vec
           double error2 = 0;
           for (int c = 0; c < 3; ++c) {
             const int64_t d = prediction[c] + (quantizer.range[c] > 0 ? quantizer.dequantize(q[c], c) : 0);
-            p[c] = int32_t(std::clamp<int64_t>(reference[v][c] + d, 0, lattice_max));
+            const int64_t x = std::clamp<int64_t>(reference[v][c] + d, 0, lattice_max);
+            p[c] = snap ? snap->snap(x, c) : int32_t(x);
             const double err = double(p[c] - reference[v][c] - motion[v][c]);
             error2 += err * err;
           }

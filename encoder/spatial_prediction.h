@@ -31,12 +31,14 @@ struct PredictedVertices {
 // Codes the vertices marked in predicted, in prediction order, against recon, which holds the
 // decoder's reconstruction of every other vertex and receives theirs. Each residual is the
 // rounded quantization or one step nearer zero per component, whichever has the least
-// distortion + lambda * rate (rates: at the states the mesh starts with).
+// distortion + lambda * rate (rates: at the states the mesh starts with). snap: the P-mesh's
+// mesh lattice (8.4.8), or null; then the rounded value is the one whose snapped position lands
+// nearest (snapped_value).
 PredictedVertices code_predicted_vertices(const Neighbourhood& neighbourhood, const std::vector<uint8_t>& predicted,
                                           const std::vector<LatticePoint>& reference,
                                           const std::vector<Motion>& motion, const Quantizer& quantizer,
                                           const ValueRates& rates, double lambda, bool squared_error,
                                           int position_bits,
-                                          std::vector<LatticePoint>* recon);
+                                          std::vector<LatticePoint>* recon, const MeshLattice* snap = nullptr);
 
 }  // namespace d3dmc::enc

@@ -8,7 +8,7 @@ namespace d3dmc {
 
 inline constexpr uint32_t kStreamMagic = 0x44334D43;  // "D3MC"
 inline constexpr int kVersionMajor = 1;
-inline constexpr int kVersionMinor = 1;  // the highest this code reads and writes
+inline constexpr int kVersionMinor = 2;  // the highest this code reads and writes
 
 enum class Descriptor { U, UV, UE, SE, F64, B8, AE, F1 };
 
@@ -74,6 +74,10 @@ inline constexpr int kMaxQuantBits = 11;        // in version 1.0 streams
 inline constexpr int kMaxQuantBitsV1_1 = 15;    // in version 1.1 streams (7.4.5)
 inline constexpr int max_quant_bits(int version_minor) { return version_minor >= 1 ? kMaxQuantBitsV1_1 : kMaxQuantBits; }
 inline constexpr int kMaxPositionBits = 24;
+// 7.4.5, 8.4.8 (version 1.2): mesh_lattice_period is in 1/256 lattice units, at least one unit.
+inline constexpr int kMeshLatticePeriodShift = 8;
+inline constexpr int64_t kMinMeshLatticePeriod = int64_t{1} << kMeshLatticePeriodShift;
+inline constexpr int64_t kMaxMeshLatticePeriod = int64_t{1} << 32;
 inline constexpr int kMaxUnaryCutoff = 16;
 inline constexpr int kMaxEgOrder = 12;
 inline constexpr int kMaxEgPrefix = 24;  // 9.2.3: longer Exp-Golomb prefixes are an error

@@ -79,7 +79,7 @@ TEST(Tools, ToolListsParseAndBadOnesAreNamed) {
   EXPECT_FALSE(t.temporal_prediction);
   EXPECT_TRUE(t.order_map);
   EXPECT_TRUE(t.intra_shift);
-  EXPECT_EQ(enc::tools_text(t), "spatial,order-map,intra-shift");
+  EXPECT_EQ(enc::tools_text(t), "spatial,order-map,intra-shift,lattice");
   std::string error;
   EXPECT_FALSE(enc::parse_tools("spatial,bogus", &t, &error));
   EXPECT_NE(error.find("bogus"), std::string::npos);

@@ -24,6 +24,7 @@
 #include "fixed_planner.h"
 #include "octree_plan.h"
 #include "synthetic_meshes.h"
+#include "mesh_lattice_cases.h"
 #include "vertex_map_cases.h"
 
 namespace fs = std::filesystem;
@@ -674,6 +675,7 @@ int main(int argc, char** argv) {
     for (Case& c : reject_cases()) cases.push_back(std::move(c));
     const CaseBuilders builders{sample, encode, encoded_case, reject_case};
     for (Case& c : vertex_map_cases(builders)) cases.push_back(std::move(c));
+    for (Case& c : mesh_lattice_cases(builders)) cases.push_back(std::move(c));
     const fs::path target = check ? fs::temp_directory_path() / ("d3dmc_conformance_check_" + std::to_string(::getpid())) : fs::path(suite);
     if (check) fs::remove_all(target);
     for (const Case& c : cases) {
