@@ -23,9 +23,11 @@ const char* kUsage =
     "  --verify               fail unless every frame matches its frame_md5\n"
     "  --trace FILE           print every syntax element to FILE ('-' for stdout)\n"
     "  --start N              start at the first I-mesh whose mesh_index is N or more\n"
-    "  -q, --quiet            print no per-frame lines\n"
+    "  -q, --quiet            print no per-frame lines; no frame or stream hash is computed\n"
+    "                         (frame hashes still are with --verify)\n"
     "  --coverage FILE        (coverage builds) add the coverage points reached to FILE\n"
-    "Prints one line per frame: index, time, MD5 of its canonical record, hash check.\n"
+    "Prints one line per frame: index, time, MD5 of its canonical record, hash check, and the\n"
+    "stream MD5 (of the canonical output) after the last frame.\n"
     "Exit status: 0 decoded, 1 the stream is not conforming, 2 usage or file error.\n";
 
 std::vector<uint8_t> read_file(const std::string& path) {
@@ -118,6 +120,9 @@ int main(int argc, char** argv) {
     std::fputs(kUsage, stderr);
     return 2;
   }
+  // Hashes are computed only for what is printed or verified.
+  options.check_hashes = !quiet;
+  options.compute_md5 = !quiet;
   try {
     const std::vector<uint8_t> stream = read_file(stream_path);
     std::ofstream trace_file;
@@ -164,7 +169,7 @@ int main(int argc, char** argv) {
       if (!canonical) throw std::runtime_error("cannot create " + canonical_path);
     }
     for (const dec::DecodedFrame& f : frames) {
-      hash_record(f.frame, &stream_hash);
+      if (!quiet) hash_record(f.frame, &stream_hash);
       if (canonical.is_open()) {
         const std::vector<uint8_t> record = canonical_record(f.frame);
         canonical.write(reinterpret_cast<const char*>(record.data()), std::streamsize(record.size()));
@@ -182,8 +187,10 @@ int main(int argc, char** argv) {
       if (!canonical) throw std::runtime_error("cannot write " + canonical_path);
     }
     outputs.commit();
-    std::printf("%zu frames, stream md5 %s%s\n", frames.size(), to_hex(stream_hash.finish()).c_str(),
-                mismatches ? ", HASH MISMATCHES" : "");
+    if (quiet) std::printf("%zu frames%s\n", frames.size(), mismatches ? ", HASH MISMATCHES" : "");
+    else
+      std::printf("%zu frames, stream md5 %s%s\n", frames.size(), to_hex(stream_hash.finish()).c_str(),
+                  mismatches ? ", HASH MISMATCHES" : "");
     return mismatches ? 1 : 0;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "d3dmc-dec: %s\n", error.what());

@@ -200,7 +200,9 @@ class StreamDecoder {
         if (reader.error()) throw SyntaxFailure{ErrorClass::truncated, "frame_hash payload shorter than 16 bytes"};
         if (reader.bits_left() != 0) throw SyntaxFailure{ErrorClass::trailing_data, "frame_hash payload longer than 16 bytes"};
         D3DMC_COVER("frame_hash:present");
-        if (pending_) {
+        if (pending_ && !(options_.check_hashes || options_.verify)) {
+          pending_hash_ = HashCheck::unchecked;
+        } else if (pending_) {
           pending_md5_ = hasher_.frame_md5(*pending_);
           pending_hash_ = pending_md5_ == stored ? HashCheck::match : HashCheck::mismatch;
           if (pending_hash_ == HashCheck::mismatch && options_.verify)
@@ -272,7 +274,7 @@ class StreamDecoder {
     out.frame = std::move(*pending_);
     pending_.reset();
     if (pending_hash_ == HashCheck::absent) D3DMC_COVER("frame_hash:absent");
-    if (pending_hash_ != HashCheck::absent) out.md5 = pending_md5_;
+    if (pending_hash_ == HashCheck::match || pending_hash_ == HashCheck::mismatch) out.md5 = pending_md5_;
     else if (options_.compute_md5) out.md5 = hasher_.frame_md5(out.frame);
     else out.md5 = Md5Digest{};
     out.hash = pending_hash_;

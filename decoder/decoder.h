@@ -23,19 +23,23 @@ struct SequenceHeader {
   bool temporal_prediction_enabled = false;
 };
 
-enum class HashCheck { absent, match, mismatch };
+// absent: no frame_hash unit follows the frame; unchecked: one does, but hashes were not asked
+// for (DecoderOptions::check_hashes).
+enum class HashCheck { absent, match, mismatch, unchecked };
 
 struct DecodedFrame {
   LatticeFrame frame;
   Md5Digest md5;   // of the canonical record, 8.6 (zeros when not computed)
-  HashCheck hash;  // against the stream's frame_md5, when present
+  HashCheck hash;  // against the stream's frame_md5, when present and checked
 };
 
 struct DecoderOptions {
   std::ostream* trace = nullptr;  // 7.5 trace of every syntax element
   bool verify = false;            // a frame_md5 mismatch is an error
   uint32_t start_mesh_index = 0;  // 8.1: decoding starts at the first I-mesh at or after this
-  bool compute_md5 = true;        // DecodedFrame::md5 of frames without a frame_hash (else zeros)
+  // Hashing is the costliest part of decoding a stream; each is done only when asked for.
+  bool check_hashes = true;       // compare every frame_md5 with the frame's hash (implied by verify)
+  bool compute_md5 = true;        // DecodedFrame::md5 of every frame (else zeros where not checked)
 };
 
 using FrameSink = std::function<void(const DecodedFrame&)>;

@@ -91,6 +91,22 @@ TEST_F(Cli, MalformedInputMeshIsNamedAndNoStreamIsWritten) {
   EXPECT_FALSE(fs::exists(path("s.d3dmc")));
 }
 
+// The decoder hashes what it prints or verifies: quiet, a wrong frame_md5 goes unchecked;
+// printing or --verify finds it.
+TEST_F(Cli, DecoderHashesOnlyWhatItPrintsOrVerifies) {
+  const std::string bad = std::string(D3DMC_SOURCE_DIR) + "/conformance/reject/BADHASH_A_1/stream.d3dmc";
+  const CommandResult quiet = run(kDecoder + " " + bad + " -q");
+  EXPECT_EQ(quiet.status, 0) << quiet.output;
+  EXPECT_EQ(quiet.output.find("md5"), std::string::npos) << quiet.output;
+  const CommandResult printing = run(kDecoder + " " + bad);
+  EXPECT_EQ(printing.status, 1) << printing.output;
+  EXPECT_NE(printing.output.find("HASH MISMATCH"), std::string::npos) << printing.output;
+  EXPECT_NE(printing.output.find("stream md5"), std::string::npos) << printing.output;
+  const CommandResult verify = run(kDecoder + " " + bad + " -q --verify");
+  EXPECT_EQ(verify.status, 1) << verify.output;
+  EXPECT_NE(verify.output.find("hash_mismatch"), std::string::npos) << verify.output;
+}
+
 TEST_F(Cli, BadOptionsAreRejected) {
   EXPECT_EQ(run(kEncoder + " " + kSample + " -o " + path("s.d3dmc") + " --qbits 4").status, 1);
   EXPECT_EQ(run(kEncoder + " " + kSample + " -o " + path("s.d3dmc") + " --mode bogus").status, 2);

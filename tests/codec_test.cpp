@@ -263,6 +263,48 @@ TEST(Codec, FrameHashMismatchIsReportedAndFailsVerify) {
   }
 }
 
+// Hashing is done only when asked for: frame_md5 units are parsed but not compared unless
+// check_hashes or verify is set, and DecodedFrame::md5 stays zero unless compute_md5 is.
+TEST(Codec, FrameHashesAreComputedOnlyWhenAskedFor) {
+  const enc::EncodeResult result = enc::encode_sequence(sample(3), enc::EncoderConfig{});
+  dec::DecoderOptions none;
+  none.check_hashes = false;
+  none.compute_md5 = false;
+  for (const dec::DecodedFrame& f : decode(result.stream, none)) {
+    EXPECT_EQ(f.hash, dec::HashCheck::unchecked);
+    EXPECT_EQ(f.md5, Md5Digest{});
+  }
+  dec::DecoderOptions md5_only = none;
+  md5_only.compute_md5 = true;
+  const std::vector<dec::DecodedFrame> hashed = decode(result.stream, md5_only);
+  for (size_t i = 0; i < hashed.size(); ++i) {
+    EXPECT_EQ(hashed[i].hash, dec::HashCheck::unchecked);
+    EXPECT_EQ(hashed[i].md5, frame_md5(result.reconstruction[i]));
+  }
+  dec::DecoderOptions verify = none;
+  verify.verify = true;  // implies the check
+  for (const dec::DecodedFrame& f : decode(result.stream, verify)) EXPECT_EQ(f.hash, dec::HashCheck::match);
+}
+
+// RFC 1321, appendix A.5.
+TEST(Codec, Md5GivesTheRfc1321TestSuite) {
+  const std::pair<std::string, std::string> cases[] = {
+      {"", "d41d8cd98f00b204e9800998ecf8427e"},
+      {"a", "0cc175b9c0f1b6a831c399e269772661"},
+      {"abc", "900150983cd24fb0d6963f7d28e17f72"},
+      {"message digest", "f96b697d7cb7938d525a2f31aaf161d0"},
+      {"abcdefghijklmnopqrstuvwxyz", "c3fcd3d76192e4007dfb496cca67e13b"},
+      {"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789", "d174ab98d277d9f5a5611c2c9f419d9f"},
+      {"12345678901234567890123456789012345678901234567890123456789012345678901234567890",
+       "57edf4a22be3c955ac49da2e2107b67a"}};
+  for (const auto& [text, hex] : cases) {
+    EXPECT_EQ(to_hex(md5(text.data(), text.size())), hex) << "\"" << text << "\"";
+    Md5 pieces;  // fed a byte at a time: the block buffering gives the same digest
+    for (char c : text) pieces.update(&c, 1);
+    EXPECT_EQ(to_hex(pieces.finish()), hex) << "\"" << text << "\" byte by byte";
+  }
+}
+
 TEST(Codec, BadEncoderInputIsRejectedWithAClearMessage) {
   EXPECT_THROW(enc::encode_sequence({}, enc::EncoderConfig{}), enc::EncodeError);
   enc::EncoderConfig bad_bits;
