@@ -6,6 +6,16 @@
 
 namespace d3dmc::dec {
 
+const NextStateTable kNextState = [] {
+  NextStateTable table{};
+  for (int state = 0; state < kCabacStateCount; ++state)
+    for (int mps = 0; mps < 2; ++mps) {
+      table[0][size_t(2 * state + mps)] = ContextState{kTransIdxMps[state], uint8_t(mps)};
+      table[1][size_t(2 * state + mps)] = ContextState{kTransIdxLps[state], uint8_t(state == 0 ? 1 - mps : mps)};
+    }
+  return table;
+}();
+
 int CabacDecoder::decode_terminate() {
   ++bins_;
   range_ -= 2;
@@ -43,11 +53,26 @@ bool decode_uegk(CabacDecoder& cabac, ContextState* prefix_ctx, int unary_cutoff
       if (++k - eg_order > kMaxEgPrefix) return false;
     }
     if (k - eg_order >= 8) D3DMC_COVER("uegk:suffix_long");
-    while (k-- > 0) magnitude += int64_t(cabac.decode_bypass()) << k;
+    // The k suffix bins, and the sign bin with them when the magnitude cannot be 0.
+    const bool sign_follows = magnitude != 0;
+    int n = k + (sign_follows ? 1 : 0);
+    uint64_t bins = 0;
+    while (n > 16) {
+      bins = (bins << 16) | cabac.decode_bypass_bins(16);
+      n -= 16;
+    }
+    if (n > 0) bins = (bins << n) | cabac.decode_bypass_bins(n);
+    if (sign_follows) {
+      magnitude += int64_t(bins >> 1);
+      if (bins & 1) magnitude = -magnitude;
+    } else {
+      magnitude += int64_t(bins);
+      if (magnitude != 0 && cabac.decode_bypass() == 1) magnitude = -magnitude;
+    }
   } else {
     D3DMC_COVER("uegk:prefix_only");
+    if (magnitude != 0 && cabac.decode_bypass() == 1) magnitude = -magnitude;
   }
-  if (magnitude != 0 && cabac.decode_bypass() == 1) magnitude = -magnitude;
   D3DMC_COVER(magnitude < 0 ? "uegk:negative" : magnitude > 0 ? "uegk:positive" : "uegk:zero");
   *value = magnitude;
   return true;

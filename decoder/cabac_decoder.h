@@ -1,6 +1,7 @@
 // The arithmetic decoding engine (clause 9.3.3) and the binarizations of clause 9.2, decoder side.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "bit_reader.h"
@@ -12,6 +13,11 @@ namespace d3dmc::dec {
 // codIOffset is kept with lookahead bits below it, value_ = codIOffset * 2^bits_ + the next
 // bits_ bits of the data, so that renormalization is a subtraction and the data is read 32 bits
 // at a time; the arithmetic is that of 9.3.3 exactly.
+// The state after a bin: [ 0 ] after the MPS, [ 1 ] after the LPS, by 2 pStateIdx + valMPS
+// (Table 9-3, valMPS flipped after an LPS in state 0).
+using NextStateTable = std::array<std::array<ContextState, 2 * kCabacStateCount>, 2>;
+extern const NextStateTable kNextState;
+
 class CabacDecoder {
  public:
   // 9.3.3.1: codIRange = 510, codIOffset = read_bits( 9 ). Returns false when codIOffset is
@@ -26,30 +32,26 @@ class CabacDecoder {
     return (value_ >> bits_) < 510;
   }
 
-  // 9.3.3.2 DecodeDecision (inline: it is the decoder's innermost loop).
+  // 9.3.3.2 DecodeDecision (inline: it is the decoder's innermost loop). Branch-light: the
+  // MPS and LPS paths are selected by a mask, the state transition is one table look-up on
+  // ( pStateIdx, valMPS ) and the renormalization shift is counted, not looped.
   int decode_decision(ContextState& ctx) {
     ++bins_;
-    const uint32_t lps = kRangeTabLps[ctx.p_state_idx][(range_ >> 6) & 3];
-    range_ -= lps;
-    const uint64_t scaled_range = uint64_t(range_) << bits_;
-    int bin;
-    if (value_ >= scaled_range) {
-      bin = 1 - ctx.val_mps;
-      value_ -= scaled_range;
-      range_ = lps;
-      if (ctx.p_state_idx == 0) ctx.val_mps = uint8_t(1 - ctx.val_mps);
-      ctx.p_state_idx = kTransIdxLps[ctx.p_state_idx];
-    } else {
-      bin = ctx.val_mps;
-      ctx.p_state_idx = kTransIdxMps[ctx.p_state_idx];
-    }
-    if (range_ < 256) {  // 9.3.3.2.1 RenormD: shift until codIRange >= 256
-      const int shift = __builtin_clz(range_) - 23;
-      range_ <<= shift;
-      bits_ -= shift;
-      if (bits_ < 16) refill();
-    }
-    return bin;
+    const unsigned state = ctx.p_state_idx;
+    const unsigned mps = ctx.val_mps;
+    const uint32_t lps = kRangeTabLps[state][(range_ >> 6) & 3];
+    const uint32_t mps_range = range_ - lps;
+    const uint64_t scaled_range = uint64_t(mps_range) << bits_;
+    const unsigned is_lps = value_ >= scaled_range;
+    value_ -= scaled_range & (uint64_t{0} - is_lps);
+    range_ = is_lps ? lps : mps_range;
+    ctx = kNextState[is_lps][2 * state + mps];
+    // 9.3.3.2.1 RenormD: shift until codIRange >= 256 (codIRange >= 6 here).
+    const int shift = renorm_shift(range_);
+    range_ <<= shift;
+    bits_ -= shift;
+    if (bits_ < 16) refill();
+    return int(mps ^ is_lps);
   }
   // 9.3.3.3 DecodeBypass.
   int decode_bypass() {
@@ -61,6 +63,18 @@ class CabacDecoder {
       return 1;
     }
     return 0;
+  }
+  // n consecutive DecodeBypass bins (0 < n <= 16), the first in the most significant bit.
+  // Bypass decoding doubles codIOffset and subtracts codIRange where it can: n of them are the
+  // long division of codIOffset * 2^n + the next n bits by codIRange, done at once.
+  uint32_t decode_bypass_bins(int n) {
+    bins_ += uint64_t(n);
+    bits_ -= n;
+    const uint32_t numerator = uint32_t(value_ >> bits_);  // < codIRange * 2^n <= 2^25
+    const uint32_t bins = numerator / range_;
+    value_ -= (uint64_t(bins) * range_) << bits_;
+    if (bits_ < 16) refill();
+    return bins;
   }
   // 9.3.3.4 DecodeTerminate.
   int decode_terminate();
@@ -74,6 +88,10 @@ class CabacDecoder {
   uint64_t bin_count() const { return bins_; }
 
  private:
+  static int renorm_shift(uint32_t range) {
+    const int shift = __builtin_clz(range) - 23;
+    return shift > 0 ? shift : 0;
+  }
   void refill() {
     value_ = (value_ << 32) | reader_->read_bits_padded(32);
     bits_ += 32;

@@ -182,6 +182,7 @@ class StreamDecoder {
         // Temporal prediction needs the frame before the reference once the reference is a P-mesh.
         if (reference_.mesh_index != gom_start_index_) references.before_reference = &before_reference_;
         if (sequence_.spatial_prediction_enabled) references.topology = &topology_;
+        references.bin_count = options_.bin_count;
         decode_p_mesh(reader, sequence_, contexts_, trace_, references, &frame);
         last_mesh_time_ = frame.mesh_time;
         if (frame.mesh_index >= sequence_.frame_count)

@@ -40,6 +40,7 @@ struct DecoderOptions {
   // Hashing is the costliest part of decoding a stream; each is done only when asked for.
   bool check_hashes = true;       // compare every frame_md5 with the frame's hash (implied by verify)
   bool compute_md5 = true;        // DecodedFrame::md5 of every frame (else zeros where not checked)
+  uint64_t* bin_count = nullptr;  // when set, the P-meshes' CABAC bins are added to it
 };
 
 using FrameSink = std::function<void(const DecodedFrame&)>;

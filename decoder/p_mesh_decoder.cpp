@@ -84,12 +84,32 @@ inline int64_t lerp(int64_t a, int64_t b, int64_t u, int s) {
   return (a * ((int64_t{1} << s) - u) + b * u + ((int64_t{1} << s) >> 1)) >> s;
 }
 
+// What the octree decoding of a mesh needs beside its output, kept from mesh to mesh so that
+// decoding a mesh allocates nothing once the largest mesh has been seen.
+struct Workspace {
+  std::vector<uint32_t> lists[2];  // the vertices of the cells of even and of odd depth
+  std::vector<uint8_t> child;  // child index of order_[ i ] during a split
+  std::vector<int64_t> dequantized[3];  // by component and magnitude, filled up to the largest seen
+  std::vector<uint8_t> known;  // spatial prediction: the vertex's motion is decoded
+  std::vector<LatticePoint> extrapolated;  // temporal prediction: the extrapolated reference
+};
+
+Workspace& workspace() {
+  thread_local Workspace w;
+  return w;
+}
+
 class OctreeDecoder {
  public:
   OctreeDecoder(const PMeshHeader& header, int position_bits, ContextTable& contexts, Tracer& trace,
                 const std::vector<LatticePoint>& reference, const PredictionTopology* topology,
                 std::vector<LatticePoint>* output)
-      : header_(header),
+      : w_(workspace()),
+        lists_(w_.lists),
+        child_(w_.child),
+        dequantized_(w_.dequantized),
+        known_(w_.known),
+        header_(header),
         contexts_(contexts),
         trace_(trace),
         reference_(reference),
@@ -106,10 +126,14 @@ class OctreeDecoder {
     if (header_.octree_max_depth > root_log2_)
       fail(ErrorClass::out_of_range, range_message("octree_max_depth", header_.octree_max_depth, 0, root_log2_));
     if (!cabac_.init(&reader)) fail(ErrorClass::out_of_range, "CABAC codIOffset is 510 or 511 at initialization");
-    // 8.4.3 for every magnitude a value may have, once per mesh rather than once per value.
+    // 8.4.3 is tabulated by magnitude as far as the values decoded reach (dequantized()).
     for (int c = 0; c < 3; ++c) {
-      dequantized_[c].resize(size_t(max_coded_) + 1);
-      for (int64_t q = 0; q <= max_coded_; ++q) dequantized_[c][size_t(q)] = dequantize(q, header_.mv_range[c], levels_);
+      dequantized_[c].clear();
+      dequantized_[c].push_back(0);
+      range_quotient_[c] = header_.mv_range[c] / levels_;
+      range_remainder_[c] = header_.mv_range[c] % levels_;
+      next_quotient_[c] = (header_.mv_range[c] + (levels_ >> 1)) / levels_;
+      next_remainder_[c] = (header_.mv_range[c] + (levels_ >> 1)) % levels_;
     }
     const uint32_t count = uint32_t(reference_.size());
     lists_[0].resize(count);
@@ -122,6 +146,7 @@ class OctreeDecoder {
     if (header_.spatial_prediction) predicted_vertices();
     const uint64_t position = cabac_.bin_count();
     const int end_of_mesh_flag = cabac_.decode_terminate();
+    bins_ = cabac_.bin_count();
     trace_.element(position, SyntaxElement::end_of_mesh_flag, end_of_mesh_flag);
     if (cabac_.read_past_end()) fail(ErrorClass::truncated, "unit ends inside the P-mesh data");
     reader.rewind_to(cabac_.consumed_bits());
@@ -133,7 +158,26 @@ class OctreeDecoder {
       fail(ErrorClass::trailing_data, std::to_string(reader.bits_left() / 8) + " bytes after end_of_mesh_flag");
   }
 
+ public:
+  uint64_t bins() const { return bins_; }
+
  private:
+  // 8.4.3, Sign( q ) aside: ( q * mv_range + ( L >> 1 ) ) / L for magnitude q, the table
+  // extended by one exact division step per magnitude (the numerator grows by mv_range).
+  int64_t dequantized(int c, int64_t q) {
+    std::vector<int64_t>& table = dequantized_[c];
+    while (int64_t(table.size()) <= q) {
+      table.push_back(next_quotient_[c]);
+      next_quotient_[c] += range_quotient_[c];
+      next_remainder_[c] += range_remainder_[c];
+      if (next_remainder_[c] >= levels_) {
+        ++next_quotient_[c];
+        next_remainder_[c] -= levels_;
+      }
+    }
+    return table[size_t(q)];
+  }
+
   int decode_flag(SyntaxElement se, int ctx_idx, int depth) {
     const uint64_t position = cabac_.bin_count();
     const int value = cabac_.decode_decision(contexts_[ctx_idx]);
@@ -158,7 +202,7 @@ class OctreeDecoder {
     if (q < -max_coded_ || q > max_coded_)
       fail(ErrorClass::out_of_range, range_message(info(se).name, q, -max_coded_, max_coded_));
     if (q == max_coded_ || q == -max_coded_) D3DMC_COVER("uegk:magnitude_max");
-    return q < 0 ? -dequantized_[c][size_t(-q)] : dequantized_[c][size_t(q)];
+    return q < 0 ? -dequantized(c, -q) : dequantized(c, q);
   }
 
   // Reads one motion vector (components with mv_range[ c ] = 0 are not coded and are 0).
@@ -202,7 +246,7 @@ class OctreeDecoder {
     const uint64_t position = cabac_.bin_count();
     const auto mode = CellMode(decode_cell_mode_bins(
         cabac_, &contexts_[kCtxCellMode], header_.spatial_prediction ? &contexts_[kCtxCellModeBin2] : nullptr));
-    trace_.element(position, SyntaxElement::cell_mode, int(mode));
+    if (trace_.on()) trace_.element(position, SyntaxElement::cell_mode, int(mode));
     D3DMC_COVER(std::string("cell:") + cell_mode_name(mode) + ":d" + std::to_string(depth));
     if (depth == root_log2_) D3DMC_COVER("cell:unit_side");
     if (depth == header_.octree_max_depth && end - begin >= 2) D3DMC_COVER("cell:at_max_depth_multi");
@@ -304,6 +348,11 @@ class OctreeDecoder {
     }
   }
 
+  Workspace& w_;
+  std::vector<uint32_t>* lists_;
+  std::vector<uint8_t>& child_;
+  std::vector<int64_t>* dequantized_;
+  std::vector<uint8_t>& known_;
   const PMeshHeader& header_;
   ContextTable& contexts_;
   Tracer& trace_;
@@ -316,10 +365,10 @@ class OctreeDecoder {
   CabacDecoder cabac_;
   LatticePoint root_origin_{};
   int root_log2_ = 0;
-  std::vector<uint32_t> lists_[2];  // the vertices of the cells of even and of odd depth
-  std::vector<uint8_t> child_;  // child index of order_[ i ] during a split
-  std::vector<int64_t> dequantized_[3];  // by component and magnitude
-  std::vector<uint8_t> known_;  // spatial prediction: the vertex's motion is decoded
+  uint64_t bins_ = 0;
+  // dequantized( ): mv_range = quotient * L + remainder, and the next magnitude's numerator.
+  int64_t range_quotient_[3] = {0, 0, 0}, range_remainder_[3] = {0, 0, 0};
+  int64_t next_quotient_[3] = {0, 0, 0}, next_remainder_[3] = {0, 0, 0};
 };
 
 }  // namespace
@@ -366,7 +415,7 @@ void decode_p_mesh(BitReader& reader, const SequenceHeader& sequence, ContextTab
   frame->faces = reference.faces;
   // 8.4.1: with temporal prediction the motion is relative to the reference extrapolated with
   // W / 4 of the velocity since the frame before it, clipped to the lattice.
-  std::vector<LatticePoint> extrapolated;
+  std::vector<LatticePoint>& extrapolated = workspace().extrapolated;
   if (header.temporal_prediction_weight != 0) {
     const std::vector<LatticePoint>& before = *references.before_reference;
     const int64_t weight = kTemporalWeight[header.temporal_prediction_weight];
@@ -385,6 +434,7 @@ void decode_p_mesh(BitReader& reader, const SequenceHeader& sequence, ContextTab
   OctreeDecoder octree(header, sequence.position_bits, contexts, trace, prediction_reference, references.topology,
                        &frame->positions);
   octree.decode(reader);
+  if (references.bin_count) *references.bin_count += octree.bins();
 }
 
 }  // namespace d3dmc::dec

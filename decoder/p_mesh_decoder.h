@@ -16,6 +16,7 @@ struct PMeshReferences {
   // (temporal prediction, 8.4.1).
   const std::vector<LatticePoint>* before_reference = nullptr;
   const PredictionTopology* topology = nullptr;  // the GOM's, when spatial prediction is enabled
+  uint64_t* bin_count = nullptr;  // when set, the bins decoded are added to it
 };
 
 // Parses one P-mesh payload and reconstructs frame. contexts carry from the previous P-mesh

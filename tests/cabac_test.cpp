@@ -130,6 +130,41 @@ TEST(Cabac, LongRunsOfBypassBinsRoundTrip) {
   round_trip(bins, 1);
 }
 
+// Bypass bins decoded n at a time (a long division) give what n single DecodeBypass calls give,
+// interleaved with regular bins at every codIRange the contexts lead to.
+TEST(Cabac, BypassBinsDecodedTogetherEqualSingleBins) {
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> bit(0, 1), run(1, 16);
+  struct Group {
+    int context_bin;  // a regular bin before the group, context 0
+    std::vector<int> bypass;
+  };
+  std::vector<Group> groups(3000);
+  std::vector<ContextState> enc_ctx(1, ContextState{0, 0}), dec_ctx = enc_ctx;
+  enc::BitWriter writer;
+  enc::CabacEncoder encoder(&writer);
+  for (Group& g : groups) {
+    g.context_bin = bit(rng) & bit(rng);  // skewed, so that codIRange varies
+    encoder.encode_decision(enc_ctx[0], g.context_bin);
+    g.bypass.resize(size_t(run(rng)));
+    for (int& b : g.bypass) encoder.encode_bypass(b = bit(rng));
+  }
+  encoder.encode_terminate(1);
+  while (!writer.byte_aligned()) writer.write_bit(0);
+  dec::BitReader reader(writer.bytes().data(), writer.bytes().size());
+  dec::CabacDecoder decoder;
+  ASSERT_TRUE(decoder.init(&reader));
+  for (size_t i = 0; i < groups.size(); ++i) {
+    ASSERT_EQ(decoder.decode_decision(dec_ctx[0]), groups[i].context_bin) << "group " << i;
+    const int n = int(groups[i].bypass.size());
+    uint32_t expected = 0;
+    for (int b : groups[i].bypass) expected = (expected << 1) | uint32_t(b);
+    ASSERT_EQ(decoder.decode_bypass_bins(n), expected) << "group " << i << ", " << n << " bins";
+  }
+  EXPECT_EQ(decoder.decode_terminate(), 1);
+  EXPECT_FALSE(reader.error());
+}
+
 TEST(Cabac, CodIOffsetOf510IsRejectedAtInit) {
   const uint8_t data[2] = {0xFF, 0x00};  // first nine bits 111111110 = 510
   dec::BitReader reader(data, 2);
