@@ -1,7 +1,9 @@
 # Benchmarks print figures; they are not tests. Run: build/bench/d3dmc-bench [folder] [repeats]
 add_executable(d3dmc-bench codec_bench.cpp)
 target_link_libraries(d3dmc-bench PRIVATE d3dmc_encoder d3dmc_decoder d3dmc_meshio)
-target_compile_definitions(d3dmc-bench PRIVATE D3DMC_SHARED_DATA="${D3DMC_SHARED_DATA}")
+target_compile_definitions(d3dmc-bench PRIVATE D3DMC_SHARED_DATA="${D3DMC_SHARED_DATA}"
+                                               D3DMC_DECODER="$<TARGET_FILE:d3dmc-dec>")
+add_dependencies(d3dmc-bench d3dmc-dec)
 add_executable(d3dmc-imesh-bench imesh_order_bench.cpp)
 target_link_libraries(d3dmc-imesh-bench PRIVATE d3dmc_encoder d3dmc_meshio)
 target_compile_definitions(d3dmc-imesh-bench PRIVATE D3DMC_SHARED_DATA="${D3DMC_SHARED_DATA}")

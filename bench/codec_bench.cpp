@@ -1,9 +1,15 @@
 // Encoder and decoder throughput on a real sequence, in vertex-frames per second, with ratios
-// against the direct mode measured in the same run (the machine is noisy; ratios travel better).
+// against baselines measured in the same run (the machine is noisy; ratios of medians travel
+// better): encodes against the direct mode, decodes against the decode that checks every frame
+// hash, the whole decoder process beside its core, and a rate target's search against one
+// encode at the lambda it ends with.
 //   d3dmc-bench [SEQUENCE_FOLDER] [repeats]
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -19,15 +25,17 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// The median of repeats timed runs.
 template <typename F>
 double best_of(int repeats, F&& run) {
-  double best = 1e300;
+  std::vector<double> times;
   for (int i = 0; i < repeats; ++i) {
     const auto start = std::chrono::steady_clock::now();
     run();
-    best = std::min(best, seconds_since(start));
+    times.push_back(seconds_since(start));
   }
-  return best;
+  std::sort(times.begin(), times.end());
+  return times[times.size() / 2];
 }
 
 }  // namespace
@@ -43,7 +51,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   const double vertex_frames = double(frames.size()) * double(frames[0].positions.size());
-  std::printf("%s: %zu frames x %zu vertices, best of %d runs\n\n", folder.c_str(), frames.size(),
+  std::printf("%s: %zu frames x %zu vertices, median of %d runs\n\n", folder.c_str(), frames.size(),
               frames[0].positions.size(), repeats);
 
   struct Config {
@@ -99,38 +107,61 @@ int main(int argc, char** argv) {
                 8.0 * double(result.stream.size()) / vertex_frames);
   }
 
-  std::printf("\n%-30s %10s %14s %10s %10s\n", "decode (one thread)", "seconds", "vertex-frames/s", "x direct", "x rdo");
+  // A rate target: the search against one encode at the lambda it ends with (all tools).
+  {
+    enc::EncoderConfig config = make_config(configs[7]);
+    config.measure_quality = false;
+    const enc::Target target{enc::Target::bpvf, 0.5 * 8.0 * double(tools_stream.size()) / vertex_frames};
+    enc::TargetOutcome outcome;
+    enc::TargetOptions options;
+    options.best_effort = true;
+    const double search = best_of(1, [&] { enc::encode_to_target(frames, config, target, options, &outcome); });
+    config.lambda = outcome.lambda;
+    const double one = best_of(1, [&] { enc::encode_sequence(frames, config); });
+    std::printf("\n%-30s %10.3f s, %d encodes, %.2fx one encode at its lambda (%.3f s); target %.3f bpvf, reached %.3f (%s)\n",
+                "target search, rdo + all tools", search, outcome.encodes, search / one, one, target.value, outcome.reached,
+                outcome.met ? "met" : "NOT met");
+  }
+
+  std::printf("\n%-34s %10s %14s %12s %10s %10s\n", "decode (one thread)", "seconds", "vertex-frames/s", "bins/s", "x hashed",
+              "x direct");
   const Config& rdo_config = configs[4];
   const Config& tools_config = configs[7];
-  double direct_decode = 0, rdo_decode = 0;
-  for (const auto& [name, stream, md5, source] :
-       {std::make_tuple("direct stream, hashes checked", &direct_stream, true, &configs[0]),
-        std::make_tuple("rdo stream, hashes checked", &rdo_stream, true, &rdo_config),
-        std::make_tuple("rdo + tools, hashes checked", &tools_stream, true, &tools_config),
-        std::make_tuple("direct stream, no hashing", &direct_stream, false, &configs[0]),
-        std::make_tuple("rdo stream, no hashing", &rdo_stream, false, &rdo_config),
-        std::make_tuple("rdo + tools, no hashing", &tools_stream, false, &tools_config)}) {
-    dec::DecoderOptions options;
-    options.compute_md5 = md5;
-    std::vector<uint8_t> bare;
-    const std::vector<uint8_t>* input = stream;
-    if (!md5) {  // the same stream without its frame_hash units
-      enc::EncoderConfig config = make_config(*source);
-      config.frame_hash = false;
-      bare = enc::encode_sequence(frames, config).stream;
-      input = &bare;
-    }
-    size_t decoded = 0;
-    const double s = best_of(repeats, [&] {
-      decoded = 0;
-      dec::decode_stream(input->data(), input->size(), options, [&](const dec::DecodedFrame&) { ++decoded; });
-    });
-    if (direct_decode == 0) direct_decode = s;
-    if (source == &rdo_config) rdo_decode = s;
-    // The tools' stream against the paper's rdo stream of the same hashing, decoded just before.
-    const double vs_rdo = source == &tools_config && rdo_decode > 0 ? s / rdo_decode : 0;
-    std::printf("%-30s %10.3f %14.3e %10.2f %10s\n", name, s, vertex_frames / s, s / direct_decode,
-                vs_rdo > 0 ? std::to_string(vs_rdo).substr(0, 4).c_str() : "-");
+  const std::filesystem::path folder_tmp = std::filesystem::temp_directory_path() / "d3dmc-bench";
+  std::filesystem::create_directories(folder_tmp);
+  double direct_core = 0;
+  for (const auto& [name, stream, source] :
+       {std::make_tuple("direct stream", &direct_stream, &configs[0]), std::make_tuple("rdo stream", &rdo_stream, &rdo_config),
+        std::make_tuple("rdo + tools", &tools_stream, &tools_config)}) {
+    // The decoder core (no output, no copies): every frame hash checked, as before hashing was
+    // on demand, then none.
+    uint64_t bins = 0;
+    auto core = [&](bool hashes) {
+      dec::DecoderOptions options;
+      options.check_hashes = hashes;
+      options.compute_md5 = hashes;
+      bins = 0;
+      options.bin_count = &bins;
+      dec::decode_stream(stream->data(), stream->size(), options, [](const dec::DecodedFrame&) {});
+    };
+    const double hashed = best_of(repeats, [&] { core(true); });
+    const double bare = best_of(repeats, [&] { core(false); });
+    if (direct_core == 0) direct_core = bare;
+    std::printf("%-34s %10.4f %14.3e %12.3e %10.2f %10.2f\n", (std::string(name) + ", core, hashes checked").c_str(), hashed,
+                vertex_frames / hashed, double(bins) / hashed, 1.0, hashed / direct_core);
+    std::printf("%-34s %10.4f %14.3e %12.3e %10.2f %10.2f\n", (std::string(name) + ", core").c_str(), bare,
+                vertex_frames / bare, double(bins) / bare, bare / hashed, bare / direct_core);
+    // The whole d3dmc-dec process: printing every frame's hash line (hashing all), and -q.
+    const std::filesystem::path file = folder_tmp / "stream.d3dmc";
+    std::ofstream(file, std::ios::binary).write(reinterpret_cast<const char*>(stream->data()), std::streamsize(stream->size()));
+    const std::string command = std::string(D3DMC_DECODER) + " " + file.string();
+    const double printing = best_of(repeats, [&] { (void)!std::system((command + " > /dev/null").c_str()); });
+    const double quiet = best_of(repeats, [&] { (void)!std::system((command + " -q > /dev/null").c_str()); });
+    std::printf("%-34s %10.4f %14.3e %12.3e %10.2f %10s\n", (std::string(name) + ", d3dmc-dec").c_str(), printing,
+                vertex_frames / printing, double(bins) / printing, 1.0, "-");
+    std::printf("%-34s %10.4f %14.3e %12.3e %10.2f %10s\n", (std::string(name) + ", d3dmc-dec -q").c_str(), quiet,
+                vertex_frames / quiet, double(bins) / quiet, quiet / printing, "-");
   }
+  std::filesystem::remove_all(folder_tmp);
   return 0;
 }

@@ -43,6 +43,10 @@ const char* kUsage =
     "  --target-kbps X        RDO: the same in kbit/s at the time scale\n"
     "  --target-dm X          RDO: the least rate whose mean vertex distance d_m is at most X\n"
     "  --target-da X          RDO: the least rate whose normalized area distance D_A is at most X\n"
+    "                         (one target at most, not with --lambda; a rate target is met within\n"
+    "                         2 %, a distortion target at or up to 4 % below it; a target not met\n"
+    "                         is an error, exit status 1, saying what was reached and what would help)\n"
+    "  --best-effort          with a target: write the closest encode when the target is not met\n"
     "  --stats FILE           per-mesh and sequence statistics as JSON (.json) or CSV (.csv)\n"
     "  --position-bits N      lattice resolution of the positions, 1..24 bits, or auto (default):\n"
     "                         from lambda, coarser at low rates where the I-mesh weighs most\n"
@@ -124,7 +128,10 @@ int main(int argc, char** argv) {
   std::string input, output, recon_path, trace_path, times_path, stats_path;
   enc::EncoderConfig config;
   enc::Target target;
+  int targets = 0;
+  bool lambda_given = false, best_effort = false;
   auto set_target = [&](enc::Target::Kind kind, const std::string& text) {
+    ++targets;
     target.kind = kind;
     target.value = to_double("a target", text);
     if (!(target.value > 0)) throw std::runtime_error("a target must be positive");
@@ -146,7 +153,10 @@ int main(int argc, char** argv) {
         std::string error;
         if (!enc::parse_tools(value(), &config.tools, &error)) throw std::runtime_error("--tools: " + error);
       } else if (arg == "--qbits") config.mv_quant_bits = to_int(arg, value());
-      else if (arg == "--lambda") config.lambda = to_double(arg, value());
+      else if (arg == "--lambda") {
+        config.lambda = to_double(arg, value());
+        lambda_given = true;
+      } else if (arg == "--best-effort") best_effort = true;
       else if (arg == "--threads") config.threads = to_int(arg, value());
       else if (arg == "--rd-error") {
         const std::string e = value();
@@ -185,6 +195,11 @@ int main(int argc, char** argv) {
       else throw std::runtime_error("more than one input given: " + arg);
     }
     if (input.empty() || output.empty()) throw std::runtime_error("an INPUT and -o STREAM are required");
+    if (targets > 1) throw std::runtime_error("give one target at most (--target-bpvf, -kbps, -dm or -da)");
+    if (targets == 1 && lambda_given) throw std::runtime_error("a target chooses lambda: give --lambda or a target, not both");
+    if (best_effort && targets == 0) throw std::runtime_error("--best-effort needs a target");
+    if (targets == 1 && (config.mode == enc::Mode::direct || config.mode == enc::Mode::fixed))
+      throw std::runtime_error(std::string("a target needs an RDO mode; ") + enc::mode_name(config.mode) + " has no lambda");
   } catch (const std::exception& error) {
     std::fprintf(stderr, "d3dmc-enc: %s\n%s", error.what(), kUsage);
     return 2;
@@ -225,11 +240,34 @@ int main(int argc, char** argv) {
         if (done == total) std::fprintf(stderr, "\n");
       };
     enc::EncodeResult result;
+    enc::TargetOutcome outcome;
     if (target.kind != enc::Target::none) {
-      double lambda = 0;
-      if (terminal) std::fprintf(stderr, "searching lambda for the target...\n");
-      result = enc::encode_to_target(frames, config, target, 14, &lambda);
-      config.lambda = lambda;
+      enc::TargetOptions options;
+      options.best_effort = best_effort;
+      if (terminal) {
+        // One line for the whole search: its time left from its pace over all its encodes so far.
+        options.progress = [&](const enc::TargetOptions::Progress& p) {
+          const auto now = std::chrono::steady_clock::now();
+          const double elapsed = std::chrono::duration<double>(now - start).count();
+          if (std::chrono::duration<double>(now - last_print).count() < 0.25 || elapsed < 1.0) return;
+          last_print = now;
+          printed = true;
+          const size_t left = p.meshes_expected > p.meshes_done ? p.meshes_expected - p.meshes_done : 0;
+          std::fprintf(stderr, "\rtarget search: encode %d (lambda %.3g), %zu/%zu meshes, about %.1f s left   ", p.encode,
+                       p.lambda, p.meshes_done, p.meshes_expected, elapsed / double(p.meshes_done) * double(left));
+        };
+      }
+      config.progress = nullptr;
+      try {
+        result = enc::encode_to_target(frames, config, target, options, &outcome);
+      } catch (const enc::TargetNotMet& error) {
+        if (printed) std::fprintf(stderr, "\n");
+        std::fprintf(stderr, "d3dmc-enc: %s; no stream written (--best-effort writes the closest)\n", error.what());
+        return 1;
+      }
+      if (printed) std::fprintf(stderr, "\n");
+      if (!outcome.met) std::fprintf(stderr, "d3dmc-enc: warning: %s; the closest encode is written\n", outcome.advice.c_str());
+      config.lambda = outcome.lambda;
     } else {
       result = enc::encode_sequence(frames, config);
     }
@@ -246,12 +284,15 @@ int main(int argc, char** argv) {
     if (!stats_path.empty()) {
       std::ostringstream text;
       if (fs::path(stats_path).extension() == ".csv") enc::write_csv(text, result);
-      else enc::write_json(text, result, config, seconds);
+      else enc::write_json(text, result, config, seconds, target.kind != enc::Target::none ? &outcome : nullptr);
       const std::string bytes = text.str();
       write_atomically(stats_path, std::vector<uint8_t>(bytes.begin(), bytes.end()));
     }
     std::printf("%s: %s, lambda %g, %d position bits, %.2f s\n", output.c_str(), enc::mode_name(config.mode),
                 config.lambda, result.position_bits, seconds);
+    if (target.kind != enc::Target::none)
+      std::printf("target %s %g: reached %g (%s) in %d encodes\n", enc::target_name(target.kind), target.value,
+                  outcome.reached, outcome.met ? "met" : "NOT met", outcome.encodes);
     enc::print_report(stdout, result, config, !quiet);
     return 0;
   } catch (const std::exception& error) {

@@ -289,6 +289,9 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
       params.max_quant_bits = max_quant_bits(version_minor);
       params.squared_error = config.squared_error;
       if (meshes_in_gom >= 2) params.before_reference = &result.reconstruction[result.reconstruction.size() - 2].positions;
+      std::vector<double> grid_lattice;  // rate control: the grid's lambdas in lattice units
+      for (double lambda : config.lambda_grid) grid_lattice.push_back(lambda * double((int64_t{1} << position_bits) - 1));
+      if (!grid_lattice.empty()) params.lambda_grid = &grid_lattice;
       PMeshCoded coded = encode_p_mesh(reference.positions, current, params, contexts, stream.next_payload_bit(), trace.on());
       stream.add_unit(UnitType::p_mesh, coded.payload, coded.trace);
       recon.positions = std::move(coded.reconstruction);
@@ -302,6 +305,13 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
       stats.zero_cells = coded.zero_cells;
       for (int m = 0; m < 4; ++m) stats.mode_cells[m] = coded.mode_cells[m];
       stats.temporal_weight = coded.temporal_weight;
+      if (!coded.grid.empty()) {
+        result.lambda_grid.resize(coded.grid.size());
+        for (size_t j = 0; j < coded.grid.size(); ++j) {
+          result.lambda_grid[j].bits += coded.grid[j].bits;
+          result.lambda_grid[j].distortion += coded.grid[j].distortion;
+        }
+      }
     }
     ++meshes_in_gom;
     if (config.frame_hash) {
@@ -369,58 +379,6 @@ double result_mean_error(const EncodeResult& result) {
   double sum = 0;
   for (const MeshStats& m : result.meshes) sum += m.mean_error;
   return sum / double(result.meshes.size());
-}
-
-EncodeResult encode_to_target(const std::vector<meshio::Mesh>& frames, const EncoderConfig& config, const Target& target,
-                              int iterations, double* chosen_lambda) {
-  if (target.kind == Target::none || !(target.value > 0)) throw EncodeError("a target must be a positive number");
-  if (config.mode == Mode::fixed || config.mode == Mode::direct)
-    throw EncodeError(std::string("a target needs an RDO mode; ") + mode_name(config.mode) + " has no lambda");
-  // Rate falls and distortion rises with lambda; a point is acceptable when it meets the target.
-  auto meets = [&](const EncodeResult& r) {
-    switch (target.kind) {
-      case Target::bpvf: return result_bpvf(r) <= target.value;
-      case Target::kbps: return result_kbps(r, config) <= target.value;
-      case Target::area_distance: return r.quality.area_normalized <= target.value;
-      default: return result_mean_error(r) <= target.value;
-    }
-  };
-  const bool rate_target = target.kind == Target::bpvf || target.kind == Target::kbps;
-  double lo = std::log(1e-9), hi = std::log(1e-1);  // log lambda
-  EncoderConfig trial = config;
-  trial.progress = nullptr;
-  trial.measure_quality = target.kind == Target::area_distance;
-  EncodeResult best;
-  bool have_best = false;
-  double best_lambda = 0;
-  for (int i = 0; i < std::max(1, iterations); ++i) {
-    const double mid = 0.5 * (lo + hi);
-    trial.lambda = std::exp(mid);
-    EncodeResult r = encode_sequence(frames, trial);
-    const bool ok = meets(r);
-    // Rate targets: the smallest lambda that meets (most rate); distortion: the largest.
-    if (ok && (!have_best || (rate_target ? trial.lambda < best_lambda : trial.lambda > best_lambda))) {
-      best = std::move(r);
-      best_lambda = trial.lambda;
-      have_best = true;
-    }
-    if (ok == rate_target) hi = mid;
-    else lo = mid;
-  }
-  if (!have_best) {
-    // Not reachable within the lambda range: the closest point, at the range's end.
-    trial.lambda = rate_target ? 1e-1 : 1e-9;
-    best = encode_sequence(frames, trial);
-    best_lambda = trial.lambda;
-  }
-  *chosen_lambda = best_lambda;
-  if (config.measure_quality && !trial.measure_quality) {
-    trial.lambda = best_lambda;
-    trial.measure_quality = true;
-    trial.progress = config.progress;
-    best = encode_sequence(frames, trial);
-  }
-  return best;
 }
 
 }  // namespace d3dmc::enc

@@ -12,6 +12,7 @@
 #include "mesh_io.h"
 #include "metrics.h"
 #include "octree_plan.h"
+#include "rd_planner.h"
 #include "syntax.h"
 
 namespace d3dmc::enc {
@@ -79,6 +80,9 @@ struct EncoderConfig {
   const StreamOverrides* overrides = nullptr;  // test-stream generation only
   // Called after every mesh with the meshes done and the stream bytes so far.
   std::function<void(size_t done, size_t total, uint64_t bytes)> progress;
+  // RDO modes (rate control): lambdas at which EncodeResult::lambda_grid reports what the RD
+  // search would have chosen; the stream does not depend on them.
+  std::vector<double> lambda_grid;
 };
 
 struct MeshStats {
@@ -111,6 +115,10 @@ struct EncodeResult {
   int position_bits = 0;             // of the lattice (position_bits_for)
   bool quality_measured = false;     // asked for, and the vertex count never changed
   metrics::SequenceMetrics quality;  // when measured: the reconstruction against the input
+  // By EncoderConfig::lambda_grid: the RD search's estimated CABAC bits and distortion (its own
+  // measure, lattice units) summed over the P-meshes, each mesh planned against the reference
+  // this encode reconstructed (open loop).
+  std::vector<RdGridPoint> lambda_grid;
 };
 
 // Bad input (no frames, an empty mesh, bad options): the message says what and where.
@@ -135,11 +143,54 @@ struct Target {
   double value = 0;
 };
 
-// Searches lambda (bisection on its logarithm) for the largest rate at or below a rate target,
-// or the smallest rate whose d_m is at or below a distortion target; config.lambda is ignored.
-// iterations: encodes tried. The result's lambda is in *chosen_lambda.
+// How a target is searched for (rate_control.cpp).
+struct TargetOptions {
+  // A rate target is met within tolerance * target either side; a distortion target at or
+  // below the target and within 2 * tolerance * target of it (or, where no lambda gives so much
+  // distortion, at the least rate).
+  double tolerance = 0.02;
+  bool best_effort = false;  // a target not met gives the closest encode instead of an error
+  int max_encodes = 8;
+  // Called after every mesh of every encode of the search.
+  struct Progress {
+    int encode;              // 1, 2, ...
+    double lambda;           // of this encode
+    size_t meshes_done;      // over the whole search so far
+    size_t meshes_expected;  // over the whole search, as now expected
+  };
+  std::function<void(const Progress&)> progress;
+};
+
+struct TargetOutcome {
+  Target target;
+  double lambda = 0;   // of the encode returned
+  double reached = 0;  // the target's measure for it
+  bool met = false;
+  int encodes = 0;     // whole encodes the search ran
+  std::string advice;  // when not met: what was reached and what would help
+};
+
+// The target was not met (and best effort was not asked for).
+class TargetNotMet : public EncodeError {
+ public:
+  TargetNotMet(const std::string& message, const TargetOutcome& outcome) : EncodeError(message), outcome_(outcome) {}
+  const TargetOutcome& outcome() const { return outcome_; }
+
+ private:
+  TargetOutcome outcome_;
+};
+
+// Chooses lambda for a target: each encode also reports what its RD search would choose at a
+// grid of lambdas around its own (EncoderConfig::lambda_grid), from which the next lambda is
+// read, corrected by what that encode measured; usually two or three encodes. config.lambda
+// is the first lambda tried. Throws TargetNotMet unless the target is met or best effort is
+// asked for; *outcome is filled either way.
 EncodeResult encode_to_target(const std::vector<meshio::Mesh>& frames, const EncoderConfig& config, const Target& target,
-                              int iterations, double* chosen_lambda);
+                              const TargetOptions& options, TargetOutcome* outcome);
+
+const char* target_name(Target::Kind kind);  // the option's name without --target-: bpvf, kbps, dm, da
+// The target's measure of a result: bpvf, kbit/s, d_m or D_A (quality must be measured).
+double target_measure(const EncodeResult& result, const EncoderConfig& config, Target::Kind kind);
 
 // Rate and distortion of a result, as the target search and the reports see them.
 double result_bpvf(const EncodeResult& result);

@@ -155,6 +155,7 @@ struct Planned {
   int max_depth = 0;
   int quant_bits = 0;
   double cost = 0;  // J of the RD search (RDO modes)
+  std::vector<RdGridPoint> grid;  // PMeshParams::lambda_grid
 };
 
 Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<LatticePoint>& current,
@@ -193,6 +194,15 @@ Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<
     rd.lambda = rd_lambda(params);
     rd.squared_error = params.squared_error;
     rd.threads = params.threads;
+    std::vector<double> rd_grid;
+    if (params.lambda_grid) {
+      PMeshParams at = params;
+      for (double lambda_lattice : *params.lambda_grid) {
+        at.lambda_lattice = lambda_lattice;
+        rd_grid.push_back(rd_lambda(at));
+      }
+      rd.lambda_grid = &rd_grid;
+    }
     if (params.neighbourhood) {
       out.residuals = open_loop_residuals(*params.neighbourhood, motion);
       rd.predicted_residuals = &out.residuals;
@@ -206,6 +216,7 @@ Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<
     out.max_depth = best.max_depth;
     quant_bits = best.mv_quant_bits;
     out.cost = best.cost;
+    out.grid = std::move(best.grid);
   }
   out.quant_bits = quant_bits;
   return out;
@@ -287,6 +298,7 @@ PMeshCoded encode_p_mesh(const std::vector<LatticePoint>& previous, const std::v
   PMeshCoded out;
   out.mv_quant_bits = quant_bits;
   out.temporal_weight = temporal_weight;
+  out.grid = std::move(planned.grid);
   out.reconstruction.resize(count);
   reconstruct_plan(plan, 0, geometry.root_origin, geometry, quantizer, reference, params.position_bits,
                    &out.reconstruction);

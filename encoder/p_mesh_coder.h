@@ -11,6 +11,7 @@
 #include "encoder.h"
 #include "neighbourhood.h"
 #include "octree_plan.h"
+#include "rd_planner.h"
 
 namespace d3dmc::enc {
 
@@ -30,6 +31,9 @@ struct PMeshParams {
   bool squared_error = false;                    // RDO distortion: squared rather than Euclidean error
   // The mesh before the reference, when the reference is a P-mesh (temporal prediction).
   const std::vector<LatticePoint>* before_reference = nullptr;
+  // RDO: lambdas in lattice units (as lambda_lattice) at which PMeshCoded::grid reports what
+  // the RD search would choose (rate control); the stream does not depend on it.
+  const std::vector<double>* lambda_grid = nullptr;
 };
 
 struct PMeshCoded {
@@ -47,6 +51,7 @@ struct PMeshCoded {
   double bits_structure = 0;
   double bits_modes = 0;
   double bits_vectors = 0;
+  std::vector<RdGridPoint> grid;  // by PMeshParams::lambda_grid, when asked for (RDO modes)
 };
 
 // contexts: the states left by the previous P-mesh of the GOM; updated as the decoder will.

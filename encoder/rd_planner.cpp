@@ -70,6 +70,19 @@ class Search {
     out.cost = e.cost;
     out.distortion = e.distortion;
     out.plan = build_plan(0, e.choice, out.quantizer);
+    if (params_.lambda_grid) {
+      // At each grid lambda, the tried quantization of least J there.
+      out.grid.resize(params_.lambda_grid->size());
+      for (size_t j = 0; j < out.grid.size(); ++j) {
+        const double lambda = (*params_.lambda_grid)[j];
+        size_t best = 0;
+        for (size_t t = 1; t < tried.size(); ++t)
+          if (tried[t].evaluation.grid[j].distortion + lambda * tried[t].evaluation.grid[j].bits <
+              tried[best].evaluation.grid[j].distortion + lambda * tried[best].evaluation.grid[j].bits)
+            best = t;
+        out.grid[j] = tried[best].evaluation.grid[j];
+      }
+    }
     return out;
   }
 
@@ -80,6 +93,19 @@ class Search {
     Binarization binarization;
     Binarization residual_binarization;
     std::vector<uint8_t> choice;
+    std::vector<RdGridPoint> grid;  // the best tree at each RdParams::lambda_grid lambda
+  };
+
+  // A leaf choice of a node: its distortion and bits, for the lambda grid.
+  struct LeafOption {
+    double distortion, bits;
+  };
+  static constexpr int kMaxLeafOptions = 5;  // zero, direct, predicted, mean, trilinear
+  struct NodeOptions {
+    LeafOption option[kMaxLeafOptions];
+    int count = 0;
+    double split_bits = -1;  // < 0: not splittable
+    void add(double distortion, double bits) { option[count++] = {distortion, bits}; }
   };
 
   struct Candidate {
@@ -197,6 +223,7 @@ class Search {
     Binarization binarization;
     ValueRates rates;
     std::vector<double> cost, distortion;
+    std::vector<double> bits;  // prefix sums, for the lambda grid only
   };
 
   PerVertex per_vertex(const std::vector<Motion>& values, const Quantizer& quantizer, const bool coded[3],
@@ -212,9 +239,10 @@ class Search {
       for (int c = 0; c < 3; ++c) ++histogram[c][size_t(std::abs(quantized[i][c]))];
     }
     const Binarization binarization = choose_binarization(histogram, coded);
-    PerVertex out{binarization, ValueRates(contexts_, binarization, quantizer.max_coded, coded, prefix_offset), {}, {}};
+    PerVertex out{binarization, ValueRates(contexts_, binarization, quantizer.max_coded, coded, prefix_offset), {}, {}, {}};
     out.cost.assign(count + 1, 0);
     out.distortion.assign(count + 1, 0);
+    if (params_.lambda_grid) out.bits.assign(count + 1, 0);
     for (size_t i = 0; i < count; ++i) {
       const Motion r = quantizer.dequantize(quantized[i]);
       const Motion& d = values[order_[i]];
@@ -223,6 +251,7 @@ class Search {
           out.rates.bits(0, quantized[i][0]) + out.rates.bits(1, quantized[i][1]) + out.rates.bits(2, quantized[i][2]);
       out.distortion[i + 1] = out.distortion[i] + dist;
       out.cost[i + 1] = out.cost[i] + dist + params_.lambda * bits;
+      if (params_.lambda_grid) out.bits[i + 1] = out.bits[i] + bits;
     }
     return out;
   }
@@ -250,6 +279,8 @@ class Search {
     // Bottom-up: children follow their parent in nodes_, so a reverse sweep sees them first.
     std::vector<double> best(nodes_.size()), best_distortion(nodes_.size()), mean_distortion(nodes_.size());
     e.choice.assign(nodes_.size(), kZero);
+    const bool grid = params_.lambda_grid != nullptr;
+    std::vector<NodeOptions> options(grid ? nodes_.size() : 0);
     for (size_t n = nodes_.size(); n-- > 0;) {
       const Node& node = nodes_[n];
       const int ctx_depth = std::min(node.depth, kDepthContexts - 1);
@@ -260,6 +291,8 @@ class Search {
       Choice choice = kZero;
       double distortion = zero_prefix_[node.end] - zero_prefix_[node.begin];
       double cost = distortion + lambda * bin_bits(nonzero_ctx, 0);
+      NodeOptions* opts = grid ? &options[n] : nullptr;
+      if (opts) opts->add(distortion, bin_bits(nonzero_ctx, 0));
       auto consider = [&](Choice c, double c_cost, double c_distortion) {
         if (c_cost < cost) {
           cost = c_cost;
@@ -270,11 +303,13 @@ class Search {
       if (params_.modes != RdModes::trilinear_only) {
         const double d = direct_distortion[node.end] - direct_distortion[node.begin];
         consider(kDirect, direct_cost[node.end] - direct_cost[node.begin] + lambda * (leaf_bits + mode_bits(kDirect)), d);
+        if (opts) opts->add(d, direct.bits[node.end] - direct.bits[node.begin] + leaf_bits + mode_bits(kDirect));
       }
       if (predicted && params_.modes == RdModes::all) {
         const double d = predicted->distortion[node.end] - predicted->distortion[node.begin];
         consider(kPredicted,
                  predicted->cost[node.end] - predicted->cost[node.begin] + lambda * (leaf_bits + mode_bits(kPredicted)), d);
+        if (opts) opts->add(d, predicted->bits[node.end] - predicted->bits[node.begin] + leaf_bits + mode_bits(kPredicted));
       }
       if (params_.modes == RdModes::all) {
         // Mean replacement codes the same vectors whatever the cell's size: a cell whose one
@@ -293,6 +328,7 @@ class Search {
         }
         mean_distortion[n] = d;
         consider(kMean, d + lambda * (leaf_bits + mode_bits(kMean) + vector_bits(q)), d);
+        if (opts) opts->add(d, leaf_bits + mode_bits(kMean) + vector_bits(q));
       }
       if (node.fit >= 0) {
         Motion corner[8];
@@ -313,9 +349,11 @@ class Search {
           d += error_measure(double(r[0] - m[0]), double(r[1] - m[1]), double(r[2] - m[2]));
         }
         consider(kTrilinear, d + lambda * bits, d);
+        if (opts) opts->add(d, bits);
       }
       if (node.splittable) {
         double split_cost = lambda * (bin_bits(nonzero_ctx, 1) + bin_bits(split_ctx, 1));
+        if (opts) opts->split_bits = bin_bits(nonzero_ctx, 1) + bin_bits(split_ctx, 1);
         double split_distortion = 0;
         for (int32_t child : node.child)
           if (child >= 0) {
@@ -330,7 +368,48 @@ class Search {
     }
     e.cost = best[0];
     e.distortion = best_distortion[0];
+    if (grid) e.grid = grid_search(options);
     return e;
+  }
+
+  // The bottom-up search again at every grid lambda, from the options the search recorded:
+  // one sweep per lambda over arrays the size of the tree.
+  std::vector<RdGridPoint> grid_search(const std::vector<NodeOptions>& options) const {
+    const std::vector<double>& lambdas = *params_.lambda_grid;
+    std::vector<RdGridPoint> out(lambdas.size());
+    std::vector<double> bits(nodes_.size()), distortion(nodes_.size());
+    for (size_t j = 0; j < lambdas.size(); ++j) {
+      const double lambda = lambdas[j];
+      for (size_t n = nodes_.size(); n-- > 0;) {
+        const NodeOptions& o = options[n];
+        double best_bits = o.option[0].bits, best_distortion = o.option[0].distortion;
+        double cost = best_distortion + lambda * best_bits;
+        for (int k = 1; k < o.count; ++k) {
+          const double c = o.option[k].distortion + lambda * o.option[k].bits;
+          if (c < cost) {
+            cost = c;
+            best_bits = o.option[k].bits;
+            best_distortion = o.option[k].distortion;
+          }
+        }
+        if (o.split_bits >= 0) {
+          double split_bits = o.split_bits, split_distortion = 0;
+          for (int32_t child : nodes_[n].child)
+            if (child >= 0) {
+              split_bits += bits[size_t(child)];
+              split_distortion += distortion[size_t(child)];
+            }
+          if (split_distortion + lambda * split_bits < cost) {
+            best_bits = split_bits;
+            best_distortion = split_distortion;
+          }
+        }
+        bits[n] = best_bits;
+        distortion[n] = best_distortion;
+      }
+      out[j] = {bits[0], distortion[0]};
+    }
+    return out;
   }
 
   CellPlan build_plan(size_t n, const std::vector<uint8_t>& choice, const Quantizer& quantizer) const {

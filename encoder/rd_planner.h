@@ -29,6 +29,16 @@ struct RdParams {
   // Spatial prediction enabled: each vertex's estimated residual (open_loop_residuals), and
   // predicted cells are considered (with RdModes::all).
   const std::vector<Motion>* predicted_residuals = nullptr;
+  // When set, the plan also reports what the search would choose at each of these lambdas
+  // (same units as lambda): RdPlan::grid. The chosen plan does not depend on it.
+  const std::vector<double>* lambda_grid = nullptr;
+};
+
+// The least-J plan at one lambda of RdParams::lambda_grid, over the quantizations tried: its
+// estimated CABAC bits and its distortion D.
+struct RdGridPoint {
+  double bits = 0;
+  double distortion = 0;
 };
 
 struct RdPlan {
@@ -40,6 +50,7 @@ struct RdPlan {
   Binarization residual_binarization;  // likewise for mv_residual
   double cost = 0;            // J, lattice units
   double distortion = 0;      // D: the sum over vertices of the Euclidean error, lattice units
+  std::vector<RdGridPoint> grid;  // by RdParams::lambda_grid, when asked for
 };
 
 // D is the sum over vertices of the Euclidean distance between the reconstructed and the

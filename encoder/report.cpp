@@ -80,10 +80,17 @@ void print_report(std::FILE* out, const EncodeResult& result, const EncoderConfi
   std::fprintf(out, " (input units)\n");
 }
 
-void write_json(std::ostream& out, const EncodeResult& result, const EncoderConfig& config, double seconds) {
+void write_json(std::ostream& out, const EncodeResult& result, const EncoderConfig& config, double seconds,
+                const TargetOutcome* target) {
   const SequenceTotals t = totals(result, config);
   out << "{\n  \"mode\": \"" << mode_name(config.mode) << "\",\n  \"tools\": \"" << tools_text(config.tools)
       << "\",\n  \"lambda\": " << json_number(config.lambda)
+      << (target ? ",\n  \"target\": {\"kind\": \"" + std::string(target_name(target->target.kind)) +
+                       "\", \"value\": " + json_number(target->target.value) + ", \"reached\": " +
+                       json_number(target->reached) + ", \"lambda\": " + json_number(target->lambda) +
+                       ", \"met\": " + (target->met ? "true" : "false") +
+                       ", \"encodes\": " + std::to_string(target->encodes) + "}"
+                 : std::string())
       << ",\n  \"frames\": " << result.meshes.size() << ",\n  \"vertices\": " << result.reconstruction[0].positions.size()
       << ",\n  \"bytes\": " << t.bytes << ",\n  \"bpvf\": " << json_number(t.bpvf) << ",\n  \"kbps\": " << json_number(t.kbps)
       << ",\n  \"encode_seconds\": " << json_number(seconds) << ",\n  \"bits\": {\"intra\": " << json_number(t.bits_intra)

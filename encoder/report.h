@@ -21,7 +21,9 @@ SequenceTotals totals(const EncodeResult& result, const EncoderConfig& config);
 
 // The one-line summary and, unless quiet, one line per mesh.
 void print_report(std::FILE* out, const EncodeResult& result, const EncoderConfig& config, bool per_mesh);
-void write_json(std::ostream& out, const EncodeResult& result, const EncoderConfig& config, double seconds);
+// target: the rate control's outcome when a target was asked for.
+void write_json(std::ostream& out, const EncodeResult& result, const EncoderConfig& config, double seconds,
+                const TargetOutcome* target = nullptr);
 void write_csv(std::ostream& out, const EncodeResult& result);
 
 }  // namespace d3dmc::enc

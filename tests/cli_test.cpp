@@ -107,6 +107,33 @@ TEST_F(Cli, DecoderHashesOnlyWhatItPrintsOrVerifies) {
   EXPECT_NE(verify.output.find("hash_mismatch"), std::string::npos) << verify.output;
 }
 
+// Rate control on the command line: conflicting options are usage errors, a target not met
+// exits 1 writing nothing, and the statistics record the target, the lambda and whether met.
+TEST_F(Cli, TargetsAreMetOrFailAndStatisticsSaySo) {
+  const std::string base = kEncoder + " " + kSample + " -o " + path("s.d3dmc") + " -q";
+  EXPECT_EQ(run(base + " --target-bpvf 4 --target-dm 0.1").status, 2);
+  EXPECT_EQ(run(base + " --target-bpvf 4 --lambda 1e-4").status, 2);
+  EXPECT_EQ(run(base + " --best-effort").status, 2);
+  EXPECT_EQ(run(base + " --mode direct --target-bpvf 4").status, 2);
+  EXPECT_FALSE(fs::exists(path("s.d3dmc")));
+  const CommandResult unreachable = run(base + " --target-bpvf 0.01");
+  EXPECT_EQ(unreachable.status, 1) << unreachable.output;
+  EXPECT_NE(unreachable.output.find("reached"), std::string::npos) << unreachable.output;
+  EXPECT_FALSE(fs::exists(path("s.d3dmc")));
+  const CommandResult closest = run(base + " --target-bpvf 0.01 --best-effort --stats " + path("closest.json"));
+  EXPECT_EQ(closest.status, 0) << closest.output;
+  EXPECT_TRUE(fs::exists(path("s.d3dmc")));
+  std::ifstream closest_stats(path("closest.json"));
+  const std::string closest_json((std::istreambuf_iterator<char>(closest_stats)), {});
+  EXPECT_NE(closest_json.find("\"met\": false"), std::string::npos) << closest_json;
+  const CommandResult met = run(base + " --target-bpvf 8 --stats " + path("s.json"));
+  ASSERT_EQ(met.status, 0) << met.output;
+  std::ifstream stats(path("s.json"));
+  const std::string json((std::istreambuf_iterator<char>(stats)), {});
+  EXPECT_NE(json.find("\"target\": {\"kind\": \"bpvf\", \"value\": 8"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"met\": true"), std::string::npos) << json;
+}
+
 TEST_F(Cli, BadOptionsAreRejected) {
   EXPECT_EQ(run(kEncoder + " " + kSample + " -o " + path("s.d3dmc") + " --qbits 4").status, 1);
   EXPECT_EQ(run(kEncoder + " " + kSample + " -o " + path("s.d3dmc") + " --mode bogus").status, 2);

@@ -75,16 +75,69 @@ TEST(Rdo, LambdaTradesRateForDistortion) {
   }
 }
 
-TEST(Rdo, TargetsAreMet) {
+// Rate control: the measure lands within the tolerance, from the planner's lambda grid in a
+// few encodes (not a bisection of a dozen), and the outcome says so.
+TEST(Rdo, TargetsAreMetInFewEncodes) {
   const std::vector<meshio::Mesh> frames = sample(8);
-  double lambda = 0;
-  const enc::EncodeResult rate = enc::encode_to_target(frames, enc::EncoderConfig{}, {enc::Target::bpvf, 15.0}, 12, &lambda);
-  EXPECT_LE(enc::result_bpvf(rate), 15.0);
-  EXPECT_GT(enc::result_bpvf(rate), 13.5) << "the search should land close below the target";
+  const enc::EncoderConfig config;
+  enc::TargetOutcome outcome;
+  for (double bpvf : {6.0, 15.0}) {
+    const enc::EncodeResult rate = enc::encode_to_target(frames, config, {enc::Target::bpvf, bpvf}, {}, &outcome);
+    EXPECT_TRUE(outcome.met) << outcome.advice;
+    EXPECT_NEAR(enc::result_bpvf(rate), bpvf, 0.02 * bpvf);
+    EXPECT_DOUBLE_EQ(outcome.reached, enc::result_bpvf(rate));
+    EXPECT_LE(outcome.encodes, 4) << "target " << bpvf << " bpvf";
+    // The stream returned is the one an encode at the chosen lambda gives.
+    enc::EncoderConfig at = config;
+    at.lambda = outcome.lambda;
+    EXPECT_EQ(enc::encode_sequence(frames, at).stream, rate.stream);
+  }
   const enc::EncodeResult quality =
-      enc::encode_to_target(frames, enc::EncoderConfig{}, {enc::Target::mean_error, 0.05}, 12, &lambda);
+      enc::encode_to_target(frames, config, {enc::Target::mean_error, 0.05}, {}, &outcome);
+  EXPECT_TRUE(outcome.met) << outcome.advice;
   EXPECT_LE(enc::result_mean_error(quality), 0.05);
-  EXPECT_GT(enc::result_mean_error(quality), 0.03);
+  EXPECT_GE(enc::result_mean_error(quality), 0.05 * 0.96);
+  EXPECT_LE(outcome.encodes, 4);
+}
+
+// A target no lambda reaches is an error that says what was reached and what would help; with
+// best effort the closest encode is returned, marked as not met.
+TEST(Rdo, UnreachableTargetsAreErrorsUnlessBestEffort) {
+  const std::vector<meshio::Mesh> frames = sample(4);
+  enc::TargetOutcome outcome;
+  try {
+    enc::encode_to_target(frames, enc::EncoderConfig{}, {enc::Target::bpvf, 0.01}, {}, &outcome);
+    ADD_FAILURE() << "0.01 bpvf was accepted";
+  } catch (const enc::TargetNotMet& error) {
+    const std::string message = error.what();
+    EXPECT_NE(message.find("reached"), std::string::npos) << message;
+    EXPECT_NE(message.find("--position-bits"), std::string::npos) << message;
+    EXPECT_FALSE(error.outcome().met);
+    EXPECT_GT(error.outcome().reached, 0.01);
+  }
+  enc::TargetOptions best_effort;
+  best_effort.best_effort = true;
+  const enc::EncodeResult r =
+      enc::encode_to_target(frames, enc::EncoderConfig{}, {enc::Target::bpvf, 0.01}, best_effort, &outcome);
+  EXPECT_FALSE(outcome.met);
+  EXPECT_DOUBLE_EQ(outcome.reached, enc::result_bpvf(r));
+  EXPECT_GT(outcome.lambda, 1e-2) << "the closest rate is at the largest lambdas";
+  EXPECT_THROW(enc::encode_to_target(frames, enc::EncoderConfig{}, {enc::Target::mean_error, 1e-12}, {}, &outcome),
+               enc::TargetNotMet);
+}
+
+// The lambda grid is informative only: the stream does not depend on it, and its point at the
+// encode's own lambda is the plan coded.
+TEST(Rdo, LambdaGridLeavesTheStreamUnchanged) {
+  const std::vector<meshio::Mesh> frames = sample(5);
+  enc::EncoderConfig config;
+  const enc::EncodeResult plain = enc::encode_sequence(frames, config);
+  config.lambda_grid = {config.lambda / 4, config.lambda, config.lambda * 4};
+  const enc::EncodeResult gridded = enc::encode_sequence(frames, config);
+  EXPECT_EQ(plain.stream, gridded.stream);
+  ASSERT_EQ(gridded.lambda_grid.size(), 3u);
+  EXPECT_GT(gridded.lambda_grid[0].bits, gridded.lambda_grid[2].bits) << "more lambda, fewer bits";
+  EXPECT_LT(gridded.lambda_grid[0].distortion, gridded.lambda_grid[2].distortion);
 }
 
 using test::RdPoint;  // bits: the P-mesh bits (the I-mesh is the same for every coder)
