@@ -280,7 +280,10 @@ class Search {
     std::vector<double> best(nodes_.size()), best_distortion(nodes_.size()), mean_distortion(nodes_.size());
     e.choice.assign(nodes_.size(), kZero);
     const bool grid = params_.lambda_grid != nullptr;
-    std::vector<NodeOptions> options(grid ? nodes_.size() : 0);
+    // Kept per thread from evaluation to evaluation: a fresh tree-sized buffer per quantization
+    // costs more in page faults than the grid's sweeps.
+    thread_local std::vector<NodeOptions> options;
+    if (grid) options.assign(nodes_.size(), NodeOptions{});
     for (size_t n = nodes_.size(); n-- > 0;) {
       const Node& node = nodes_[n];
       const int ctx_depth = std::min(node.depth, kDepthContexts - 1);
@@ -377,7 +380,9 @@ class Search {
   std::vector<RdGridPoint> grid_search(const std::vector<NodeOptions>& options) const {
     const std::vector<double>& lambdas = *params_.lambda_grid;
     std::vector<RdGridPoint> out(lambdas.size());
-    std::vector<double> bits(nodes_.size()), distortion(nodes_.size());
+    thread_local std::vector<double> bits, distortion;
+    bits.resize(nodes_.size());
+    distortion.resize(nodes_.size());
     for (size_t j = 0; j < lambdas.size(); ++j) {
       const double lambda = lambdas[j];
       for (size_t n = nodes_.size(); n-- > 0;) {
