@@ -12,6 +12,7 @@
 #include "mesh_lattice.h"
 #include "neighbourhood.h"
 #include "octree_plan.h"
+#include "rd_planner.h"
 
 namespace d3dmc::enc {
 
@@ -37,6 +38,9 @@ struct PMeshParams {
   // J = D + lambda R is kept.
   const MeshLattice* lattice = nullptr;
   bool lattice_forced = false;             // code with the lattice only (StreamOverrides::mesh_lattice)
+  // RDO: lambdas in lattice units (as lambda_lattice) at which PMeshCoded::grid reports what
+  // the RD search would choose (rate control); the stream does not depend on it.
+  const std::vector<double>* lambda_grid = nullptr;
 };
 
 struct PMeshCoded {
@@ -56,6 +60,7 @@ struct PMeshCoded {
   double bits_structure = 0;
   double bits_modes = 0;
   double bits_vectors = 0;
+  std::vector<RdGridPoint> grid;  // by PMeshParams::lambda_grid, when asked for (RDO modes)
 };
 
 // contexts: the states left by the previous P-mesh of the GOM; updated as the decoder will.
