@@ -26,6 +26,7 @@ set(D3DMC_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder 
 
 add_subdirectory(lib)
 add_subdirectory(meshio)
+add_subdirectory(cli)
 add_subdirectory(metrics)
 add_subdirectory(decoder)
 add_subdirectory(encoder)

@@ -6,9 +6,11 @@ set(D3DMC_DECODER_SOURCES
   coverage.cpp
   decode_error.cpp
   decoder.cpp
+  draco_header.cpp
   i_mesh_decoder.cpp
   p_mesh_decoder.cpp
   prediction_topology.cpp
+  stream_source.cpp
   vertex_map_decoder.cpp)
 
 add_library(d3dmc_decoder STATIC ${D3DMC_DECODER_SOURCES})
@@ -16,7 +18,7 @@ target_include_directories(d3dmc_decoder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(d3dmc_decoder PUBLIC d3dmc_syntax PRIVATE ${D3DMC_DRACO} ZLIB::ZLIB)
 
 add_executable(d3dmc-dec d3dmc_dec.cpp)
-target_link_libraries(d3dmc-dec PRIVATE d3dmc_decoder d3dmc_meshio)
+target_link_libraries(d3dmc-dec PRIVATE d3dmc_decoder d3dmc_meshio d3dmc_cli)
 
 # The coverage build mode: the same decoder recording what each decode reaches (--coverage FILE).
 add_library(d3dmc_decoder_coverage STATIC ${D3DMC_DECODER_SOURCES})
@@ -25,4 +27,4 @@ target_compile_definitions(d3dmc_decoder_coverage PUBLIC D3DMC_COVERAGE=1)
 target_link_libraries(d3dmc_decoder_coverage PUBLIC d3dmc_syntax PRIVATE ${D3DMC_DRACO} ZLIB::ZLIB)
 
 add_executable(d3dmc-dec-coverage d3dmc_dec.cpp)
-target_link_libraries(d3dmc-dec-coverage PRIVATE d3dmc_decoder_coverage d3dmc_meshio)
+target_link_libraries(d3dmc-dec-coverage PRIVATE d3dmc_decoder_coverage d3dmc_meshio d3dmc_cli)

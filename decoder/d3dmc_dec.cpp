@@ -10,6 +10,7 @@
 #include "coverage.h"
 #include "decoder.h"
 #include "mesh_io.h"
+#include "output_files.h"
 
 namespace {
 
@@ -18,43 +19,21 @@ using namespace d3dmc;
 
 const char* kUsage =
     "usage: d3dmc-dec STREAM [options]\n"
+    "  STREAM                 a d3dmc stream file, or - for standard input\n"
     "  -o, --output PATTERN   write frames as OBJ or PLY, e.g. out/frame_%04d.obj\n"
     "  --canonical FILE       write the canonical output of clause 8.6 (all frame records)\n"
     "  --verify               fail unless every frame matches its frame_md5\n"
     "  --trace FILE           print every syntax element to FILE ('-' for stdout)\n"
     "  --start N              start at the first I-mesh whose mesh_index is N or more\n"
+    "  --level N              refuse streams beyond level N of clause 10.4 (1, 2 or 3, the default)\n"
+    "  -y                     overwrite existing outputs (and remove stale frames of the pattern)\n"
+    "  -n                     never overwrite existing outputs (the default without a terminal)\n"
     "  -q, --quiet            print no per-frame lines\n"
     "  --coverage FILE        (coverage builds) add the coverage points reached to FILE\n"
-    "Prints one line per frame: index, time, MD5 of its canonical record, hash check.\n"
-    "Exit status: 0 decoded, 1 the stream is not conforming, 2 usage or file error.\n";
-
-std::vector<uint8_t> read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open " + path + ": " + std::strerror(errno));
-  std::vector<uint8_t> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw std::runtime_error("cannot read " + path);
-  return data;
-}
-
-// Files are written under a temporary name and renamed once all are complete.
-struct PendingOutputs {
-  std::vector<std::pair<fs::path, fs::path>> files;
-  ~PendingOutputs() {
-    std::error_code ignored;
-    for (auto& [temporary, final_path] : files) fs::remove(temporary, ignored);
-  }
-  // frame_0001.obj is written as frame_0001.partial.obj, keeping the extension that names the format.
-  fs::path add(const fs::path& final_path) {
-    fs::path temporary = final_path;
-    temporary.replace_extension(".partial" + final_path.extension().string());
-    files.emplace_back(temporary, final_path);
-    return temporary;
-  }
-  void commit() {
-    for (auto& [temporary, final_path] : files) fs::rename(temporary, final_path);
-    files.clear();
-  }
-};
+    "Prints one line per frame: index, time, MD5 of its canonical record, hash check (on stderr when\n"
+    "an output is standard output). Outputs are written only when the whole stream decodes and\n"
+    "every frame_md5 matches: all of them, or none.\n"
+    "Exit status: 0 decoded, 1 the stream is not conforming (or beyond --level), 2 usage or file error.\n";
 
 meshio::Mesh to_mesh(const LatticeFrame& frame, const dec::SequenceHeader& sequence) {
   meshio::Mesh mesh;
@@ -71,6 +50,7 @@ meshio::Mesh to_mesh(const LatticeFrame& frame, const dec::SequenceHeader& seque
 int main(int argc, char** argv) {
   std::string stream_path, output_pattern, canonical_path, trace_path, coverage_path;
   dec::DecoderOptions options;
+  cli::Overwrite overwrite = cli::Overwrite::ask;
   bool quiet = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -94,6 +74,17 @@ int main(int argc, char** argv) {
       }
       options.start_mesh_index = uint32_t(std::stoull(text));
     }
+    else if (arg == "--level") {
+      const std::string text = value();
+      const DecoderLimits* limits = text.size() == 1 ? level_limits(text[0] - '0') : nullptr;
+      if (!limits) {
+        std::fprintf(stderr, "d3dmc-dec: --level is 1 to %d, not '%s'\n", kLevelCount, text.c_str());
+        return 2;
+      }
+      options.limits = *limits;
+    }
+    else if (arg == "-y") overwrite = cli::Overwrite::yes;
+    else if (arg == "-n") overwrite = cli::Overwrite::no;
     else if (arg == "-q" || arg == "--quiet") quiet = true;
     else if (arg == "--coverage") {
       coverage_path = value();
@@ -105,7 +96,7 @@ int main(int argc, char** argv) {
     else if (arg == "-h" || arg == "--help") {
       std::fputs(kUsage, stdout);
       return 0;
-    } else if (!arg.empty() && arg[0] == '-') {
+    } else if (arg.size() > 1 && arg[0] == '-') {
       std::fprintf(stderr, "d3dmc-dec: unknown option %s\n%s", arg.c_str(), kUsage);
       return 2;
     } else if (stream_path.empty()) stream_path = arg;
@@ -118,17 +109,34 @@ int main(int argc, char** argv) {
     std::fputs(kUsage, stderr);
     return 2;
   }
+  cli::install_signal_cleanup();
   try {
-    const std::vector<uint8_t> stream = read_file(stream_path);
-    std::ofstream trace_file;
-    if (trace_path == "-") options.trace = &std::cout;
-    else if (!trace_path.empty()) {
-      trace_file.open(trace_path);
-      if (!trace_file) throw std::runtime_error("cannot create " + trace_path);
-      options.trace = &trace_file;
+    dec::FileSource source(stream_path);
+    cli::OutputSet outputs(overwrite, {stream_path});
+    std::ofstream trace_file, canonical_file;
+    std::ostream* canonical = nullptr;
+    if (!trace_path.empty()) {
+      const std::string target = outputs.add(trace_path);
+      if (target == "-") {
+        options.trace = &std::cout;
+      } else {
+        trace_file.open(target, std::ios::binary | std::ios::trunc);
+        if (!trace_file) throw std::runtime_error("cannot create " + trace_path + ": " + std::strerror(errno));
+        options.trace = &trace_file;
+      }
     }
-    std::vector<dec::DecodedFrame> frames;
-    dec::SequenceHeader sequence;
+    if (!canonical_path.empty()) {
+      const std::string target = outputs.add(canonical_path);
+      if (target == "-") {
+        canonical = &std::cout;
+      } else {
+        canonical_file.open(target, std::ios::binary | std::ios::trunc);
+        if (!canonical_file) throw std::runtime_error("cannot create " + canonical_path + ": " + std::strerror(errno));
+        canonical = &canonical_file;
+      }
+    }
+    // Frame lines keep out of an output written to standard output.
+    FILE* lines = outputs.uses_stdout() ? stderr : stdout;
     // Points reached are added to the file, so that one file can collect a whole suite.
     struct CoverageFile {
       std::string path;
@@ -138,53 +146,68 @@ int main(int argc, char** argv) {
         for (const std::string& point : dec::coverage::reached()) out << point << "\n";
       }
     } coverage_file{coverage_path};
-    try {
-      sequence = dec::decode_stream(stream.data(), stream.size(), options,
-                                    [&](const dec::DecodedFrame& frame) { frames.push_back(frame); });
-    } catch (const dec::DecodeError& error) {
-      std::fprintf(stderr, "d3dmc-dec: %s: %s\n", stream_path.c_str(), error.what());
-      std::fprintf(stderr, "d3dmc-dec: %zu frames decoded before the error; no output written\n", frames.size());
-      return 1;
-    }
-    size_t mismatches = 0;
-    for (const dec::DecodedFrame& f : frames) {
+    dec::SequenceHeader sequence;
+    size_t frames = 0, mismatches = 0;
+    Md5 stream_hash;
+    // Each frame goes to its outputs as it is decoded and is not kept: memory does not grow with
+    // the number of frames.
+    const dec::HeaderSink on_header = [&](const dec::SequenceHeader& header) {
+      sequence = header;
+      if (!output_pattern.empty()) outputs.add_pattern(output_pattern);
+    };
+    const dec::FrameSink on_frame = [&](const dec::DecodedFrame& f) {
+      ++frames;
       mismatches += f.hash == dec::HashCheck::mismatch;
       if (!quiet)
-        std::printf("frame %6u  time %10u  md5 %s  %s\n", f.frame.mesh_index, f.frame.mesh_time,
-                    to_hex(f.md5).c_str(),
-                    f.hash == dec::HashCheck::match ? "hash ok" : f.hash == dec::HashCheck::mismatch ? "HASH MISMATCH" : "no hash");
-    }
-    Md5 stream_hash;
-    PendingOutputs outputs;
-    std::ofstream canonical;
-    if (!canonical_path.empty()) {
-      if (fs::exists(canonical_path) && fs::equivalent(canonical_path, stream_path))
-        throw std::runtime_error("--canonical would overwrite the input stream");
-      canonical.open(outputs.add(canonical_path), std::ios::binary);
-      if (!canonical) throw std::runtime_error("cannot create " + canonical_path);
-    }
-    for (const dec::DecodedFrame& f : frames) {
+        std::fprintf(lines, "frame %6u  time %10u  md5 %s  %s\n", f.frame.mesh_index, f.frame.mesh_time,
+                     to_hex(f.md5).c_str(),
+                     f.hash == dec::HashCheck::match ? "hash ok" : f.hash == dec::HashCheck::mismatch ? "HASH MISMATCH" : "no hash");
       hash_record(f.frame, &stream_hash);
-      if (canonical.is_open()) {
+      if (canonical) {
         const std::vector<uint8_t> record = canonical_record(f.frame);
-        canonical.write(reinterpret_cast<const char*>(record.data()), std::streamsize(record.size()));
+        canonical->write(reinterpret_cast<const char*>(record.data()), std::streamsize(record.size()));
+        if (!*canonical) throw std::runtime_error("cannot write " + canonical_path + ": " + std::strerror(errno));
       }
       if (!output_pattern.empty()) {
-        const fs::path path = meshio::format_pattern(output_pattern, int(f.frame.mesh_index));
-        if (path.has_parent_path()) fs::create_directories(path.parent_path());
-        if (fs::exists(path) && fs::equivalent(path, stream_path))
-          throw std::runtime_error("output " + path.string() + " would overwrite the input stream");
-        meshio::write_mesh(outputs.add(path).string(), to_mesh(f.frame, sequence));
+        const std::string path = meshio::format_pattern(output_pattern, int(f.frame.mesh_index));
+        const std::string target = outputs.add(path, true);
+        if (target == "-") throw std::runtime_error("frames cannot be written to standard output; give a file pattern");
+        meshio::write_mesh(target, to_mesh(f.frame, sequence));
       }
+    };
+    try {
+      sequence = dec::decode_stream(source, options, on_frame, on_header);
+    } catch (const dec::DecodeError& error) {
+      std::fprintf(stderr, "d3dmc-dec: %s: %s\n", stream_path.c_str(), error.what());
+      std::fprintf(stderr, "d3dmc-dec: %zu frames decoded before the error; no output written\n", frames);
+      return 1;
     }
-    if (canonical.is_open()) {
-      canonical.close();
-      if (!canonical) throw std::runtime_error("cannot write " + canonical_path);
+    // Every write is checked, the last ones when the files are closed.
+    auto finish = [](std::ostream* out, std::ofstream& file, const std::string& path) {
+      if (!out) return;
+      out->flush();
+      bool ok = bool(*out);
+      if (out == &file) {
+        file.close();
+        ok = ok && !file.fail();
+      }
+      if (!ok) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
+    };
+    finish(options.trace, trace_file, trace_path);
+    finish(canonical, canonical_file, canonical_path);
+    if (mismatches) {
+      std::fprintf(stderr, "d3dmc-dec: %s: %zu of %zu frames differ from their frame_md5; no output written\n",
+                   stream_path.c_str(), mismatches, frames);
+      return 1;
     }
     outputs.commit();
-    std::printf("%zu frames, stream md5 %s%s\n", frames.size(), to_hex(stream_hash.finish()).c_str(),
-                mismatches ? ", HASH MISMATCHES" : "");
-    return mismatches ? 1 : 0;
+    for (const std::string& stale : outputs.removed_stale())
+      std::fprintf(stderr, "d3dmc-dec: removed %s, a frame of an earlier output that this stream does not have\n",
+                   stale.c_str());
+    std::fprintf(lines, "%zu frames, stream md5 %s\n", frames, to_hex(stream_hash.finish()).c_str());
+    std::fflush(lines);
+    if (std::ferror(stdout) || std::fflush(stdout) != 0) throw std::runtime_error("cannot write standard output");
+    return 0;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "d3dmc-dec: %s\n", error.what());
     return 2;

@@ -15,6 +15,7 @@ const char* error_class_name(ErrorClass error_class) {
     case ErrorClass::intra_payload: return "intra_payload";
     case ErrorClass::trailing_data: return "trailing_data";
     case ErrorClass::hash_mismatch: return "hash_mismatch";
+    case ErrorClass::limit_exceeded: return "limit_exceeded";
   }
   return "unknown";
 }

@@ -17,6 +17,7 @@ enum class ErrorClass {
   intra_payload,        // the Draco payload of an I-mesh does not decode as clause 8.3 requires
   trailing_data,        // bits after the end of a syntax structure within its unit
   hash_mismatch,        // a frame_md5 differs from the decoded frame (--verify)
+  limit_exceeded,       // the stream needs more than the decoder's level or its memory allows (10.4)
 };
 
 const char* error_class_name(ErrorClass error_class);

@@ -3,10 +3,14 @@
 
 #include <zlib.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <new>
 #include <optional>
+#include <stdexcept>
+#include <vector>
 
 #include "bit_reader.h"
 #include "coverage.h"
@@ -21,21 +25,15 @@ namespace {
 
 class StreamDecoder {
  public:
-  StreamDecoder(const uint8_t* data, size_t size, const DecoderOptions& options, const FrameSink& sink)
-      : data_(data), size_(size), options_(options), sink_(sink), trace_(options.trace) {}
+  StreamDecoder(StreamSource& source, const DecoderOptions& options, const FrameSink& sink, const HeaderSink& on_header)
+      : source_(source), options_(options), sink_(sink), on_header_(on_header), trace_(options.trace) {}
 
   SequenceHeader run() {
     read_stream_header();
     uint64_t offset = 6;  // stream_magic, version_major, version_minor
     int64_t unit_index = 0;
     bool ended = false;
-    while (offset < size_) {
-      if (ended)
-        throw DecodeError(ErrorClass::trailing_data, unit_index, 0, offset,
-                          std::to_string(size_ - offset) + " bytes after end_of_stream");
-      offset = read_unit(unit_index, offset, &ended);
-      ++unit_index;
-    }
+    while (read_unit(unit_index, offset, ended, &offset, &ended)) ++unit_index;
     if (!ended)
       throw DecodeError(ErrorClass::truncated, unit_index, 0, offset,
                         "the stream ends without an end_of_stream unit");
@@ -53,12 +51,18 @@ class StreamDecoder {
   }
 
  private:
-  // 7.3.1 d3dmc_stream( ): stream_magic, version_major, version_minor.
+  // 7.3.1 d3dmc_stream( ): stream_magic, version_major, version_minor. The magic is checked as
+  // soon as its 4 bytes are read.
   void read_stream_header() {
-    BitReader reader(data_, std::min<size_t>(size_, 6));
-    const uint64_t magic = reader.read_bits(32);
-    if (reader.error() || magic != kStreamMagic)
+    uint8_t bytes[6];
+    const size_t magic_bytes = source_.read(bytes, 4);
+    BitReader magic_reader(bytes, magic_bytes);
+    const uint64_t magic = magic_reader.read_bits(32);
+    if (magic_reader.error() || magic != kStreamMagic)
       throw DecodeError(ErrorClass::bad_magic, -1, 0, 0, "stream_magic is not \"D3MC\": not a d3dmc stream");
+    const size_t version_bytes = source_.read(bytes + 4, 2);
+    BitReader reader(bytes, 4 + version_bytes);
+    reader.read_bits(32);
     trace_.element(0, SyntaxElement::stream_magic, int64_t(magic));
     const uint64_t major = reader.read_bits(8);
     const uint64_t minor = reader.read_bits(8);
@@ -74,24 +78,72 @@ class StreamDecoder {
     D3DMC_COVER("version:1." + std::to_string(minor));
   }
 
-  // 7.3.2 unit( ). Returns the offset of the next unit.
-  uint64_t read_unit(int64_t unit_index, uint64_t offset, bool* ended) {
-    if (size_ - offset < uint64_t(kUnitHeaderBytes))
+  // Bytes left in the source after `already` read ones, counted without keeping them.
+  uint64_t count_rest(uint64_t already) {
+    if (source_.bytes_left() >= 0) return already + uint64_t(source_.bytes_left());
+    uint8_t scratch[65536];
+    for (size_t n; (n = source_.read(scratch, sizeof scratch)) > 0;) already += n;
+    return already;
+  }
+
+  // Reads unit_size payload bytes and the CRC after the header in unit_; the buffer grows with
+  // what actually arrives, so a unit_size beyond the data never allocates for what is not there.
+  // Returns the number of bytes after the header that were available.
+  size_t read_unit_body(uint64_t unit_size) {
+    const size_t need = size_t(unit_size) + kUnitTrailerBytes;
+    size_t got = 0;
+    while (got < need) {
+      const size_t step = std::min(need - got, std::max<size_t>(got, size_t(1) << 16));
+      unit_.resize(kUnitHeaderBytes + got + step);
+      const size_t n = source_.read(unit_.data() + kUnitHeaderBytes + got, step);
+      got += n;
+      if (n < step) break;
+    }
+    unit_.resize(kUnitHeaderBytes + got);
+    return got;
+  }
+
+  // 7.3.2 unit( ). Returns false at the end of the data; else sets *next_offset past the unit.
+  bool read_unit(int64_t unit_index, uint64_t offset, bool already_ended, uint64_t* next_offset, bool* ended) {
+    unit_.resize(kUnitHeaderBytes);
+    const size_t header_bytes = source_.read(unit_.data(), kUnitHeaderBytes);
+    if (header_bytes == 0) return false;
+    if (already_ended)
+      throw DecodeError(ErrorClass::trailing_data, unit_index, 0, offset,
+                        std::to_string(count_rest(header_bytes)) + " bytes after end_of_stream");
+    if (header_bytes < size_t(kUnitHeaderBytes))
       throw DecodeError(ErrorClass::truncated, unit_index, 0, offset, "the stream ends inside a unit header");
-    BitReader header(data_ + offset, kUnitHeaderBytes, offset * 8);
+    BitReader header(unit_.data(), kUnitHeaderBytes, offset * 8);
     const int unit_type = int(header.read_bits(8));
     const uint64_t unit_size = header.read_bits(32);
+    auto runs_past = [&](uint64_t left) {
+      return DecodeError(ErrorClass::truncated, unit_index, unit_type, offset,
+                         "unit_size " + std::to_string(unit_size) + " runs past the end of the stream (" +
+                             std::to_string(left) + " bytes left)");
+    };
+    const int64_t known_left = source_.bytes_left();
     if (unit_size > uint64_t(info(SyntaxElement::unit_size).max) ||
-        unit_size + kUnitTrailerBytes > size_ - offset - kUnitHeaderBytes)
-      throw DecodeError(ErrorClass::truncated, unit_index, unit_type, offset,
-                        "unit_size " + std::to_string(unit_size) + " runs past the end of the stream (" +
-                            std::to_string(size_ - offset - kUnitHeaderBytes) + " bytes left)");
-    const uint8_t* payload = data_ + offset + kUnitHeaderBytes;
+        (known_left >= 0 && unit_size + kUnitTrailerBytes > uint64_t(known_left)))
+      throw runs_past(known_left >= 0 ? uint64_t(known_left) : count_rest(0));
+    // 10.4: refused before anything is read or allocated for it.
+    if (unit_size > options_.limits.max_unit_bytes)
+      throw DecodeError(ErrorClass::limit_exceeded, unit_index, unit_type, offset,
+                        "unit_size " + std::to_string(unit_size) + " exceeds the decoder's limit of " +
+                            std::to_string(options_.limits.max_unit_bytes) + " bytes per unit (level " +
+                            std::to_string(options_.limits.level) + ")");
+    try {
+      const size_t body_bytes = read_unit_body(unit_size);
+      if (body_bytes < unit_size + kUnitTrailerBytes) throw runs_past(body_bytes);
+    } catch (const std::bad_alloc&) {
+      throw DecodeError(ErrorClass::limit_exceeded, unit_index, unit_type, offset,
+                        "out of memory reading a unit of " + std::to_string(unit_size) + " bytes");
+    }
+    const uint8_t* payload = unit_.data() + kUnitHeaderBytes;
     const uint8_t* crc_bytes = payload + unit_size;
     const uint32_t stored_crc = uint32_t(crc_bytes[0]) << 24 | uint32_t(crc_bytes[1]) << 16 |
                                 uint32_t(crc_bytes[2]) << 8 | uint32_t(crc_bytes[3]);
     const uint32_t computed_crc =
-        uint32_t(crc32(crc32(0L, Z_NULL, 0), data_ + offset, uInt(kUnitHeaderBytes + unit_size)));
+        uint32_t(crc32(crc32(0L, Z_NULL, 0), unit_.data(), uInt(kUnitHeaderBytes + unit_size)));
     trace_.comment("unit " + std::to_string(unit_index) + " at byte " + std::to_string(offset));
     trace_.element(offset * 8, SyntaxElement::unit_type, unit_type);
     trace_.element(offset * 8 + 8, SyntaxElement::unit_size, int64_t(unit_size));
@@ -111,9 +163,18 @@ class StreamDecoder {
       dispatch(UnitType(unit_type), reader, context, ended);
     } catch (const SyntaxFailure& failure) {
       throw DecodeError(failure.error_class, unit_index, unit_type, offset, failure.message);
+    } catch (const std::bad_alloc&) {
+      // Every allocation is bounded by the counts the stream declares; this is a decoder that
+      // has less memory than they need.
+      throw DecodeError(ErrorClass::limit_exceeded, unit_index, unit_type, offset,
+                        "out of memory decoding the unit");
+    } catch (const std::length_error&) {
+      throw DecodeError(ErrorClass::limit_exceeded, unit_index, unit_type, offset,
+                        "the unit needs an allocation larger than the decoder supports");
     }
     trace_.element((offset + kUnitHeaderBytes + unit_size) * 8, SyntaxElement::unit_crc32, stored_crc);
-    return offset + kUnitHeaderBytes + unit_size + kUnitTrailerBytes;
+    *next_offset = offset + kUnitHeaderBytes + unit_size + kUnitTrailerBytes;
+    return true;
   }
 
   struct UnitContext {
@@ -135,11 +196,12 @@ class StreamDecoder {
         if (have_sequence_) order_error(unit, "a second sequence_header");
         read_sequence_header(reader);
         have_sequence_ = true;
+        if (on_header_) on_header_(sequence_);
         break;
       case UnitType::i_mesh: {
         flush_pending(unit.unit_index, unit.offset);
         LatticeFrame frame;
-        decode_i_mesh(reader, sequence_, trace_, &frame);
+        decode_i_mesh(reader, sequence_, options_.limits, trace_, &frame);
         if (options_.start_mesh_index == 0 && frame.mesh_index != frames_output_)
           throw SyntaxFailure{ErrorClass::out_of_range, "mesh_index is " + std::to_string(frame.mesh_index) +
                                                             ", the mesh's index in the stream is " +
@@ -247,6 +309,11 @@ class StreamDecoder {
       return value;
     };
     sequence_.frame_count = uint32_t(read_u(SyntaxElement::frame_count));
+    if (sequence_.frame_count > options_.limits.max_frames)
+      throw SyntaxFailure{ErrorClass::limit_exceeded, "frame_count " + std::to_string(sequence_.frame_count) +
+                                                          " exceeds the decoder's limit of " +
+                                                          std::to_string(options_.limits.max_frames) + " frames (level " +
+                                                          std::to_string(options_.limits.level) + ")"};
     sequence_.position_bits = int(read_u(SyntaxElement::position_bits));
     D3DMC_COVER("position_bits:" + std::to_string(sequence_.position_bits));
     for (int c = 0; c < 3; ++c)
@@ -286,10 +353,11 @@ class StreamDecoder {
     reference_ = std::move(out.frame);
   }
 
-  const uint8_t* data_;
-  size_t size_;
+  StreamSource& source_;
+  std::vector<uint8_t> unit_;  // the unit being decoded: header, payload, CRC
   const DecoderOptions& options_;
   const FrameSink& sink_;
+  const HeaderSink& on_header_;
   Tracer trace_;
   SequenceHeader sequence_;
   bool have_sequence_ = false;
@@ -313,8 +381,14 @@ class StreamDecoder {
 
 }  // namespace
 
+SequenceHeader decode_stream(StreamSource& source, const DecoderOptions& options, const FrameSink& sink,
+                             const HeaderSink& on_header) {
+  return StreamDecoder(source, options, sink, on_header).run();
+}
+
 SequenceHeader decode_stream(const uint8_t* data, size_t size, const DecoderOptions& options, const FrameSink& sink) {
-  return StreamDecoder(data, size, options, sink).run();
+  MemorySource source(data, size);
+  return decode_stream(source, options, sink);
 }
 
 }  // namespace d3dmc::dec

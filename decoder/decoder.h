@@ -8,6 +8,8 @@
 
 #include "canonical.h"
 #include "decode_error.h"
+#include "levels.h"
+#include "stream_source.h"
 
 namespace d3dmc::dec {
 
@@ -36,11 +38,25 @@ struct DecoderOptions {
   bool verify = false;            // a frame_md5 mismatch is an error
   uint32_t start_mesh_index = 0;  // 8.1: decoding starts at the first I-mesh at or after this
   bool compute_md5 = true;        // DecodedFrame::md5 of frames without a frame_hash (else zeros)
+  DecoderLimits limits = kDefaultLimits;  // 10.4: what is refused as limit_exceeded
 };
 
+// Receives each output frame as soon as it is known to be complete, in output order (increasing
+// mesh_index), and may keep it or let it go: the decoder itself holds only the frames it still
+// predicts from, so memory does not grow with the number of frames. The frame's mesh index is
+// frame.frame.mesh_index. An exception thrown by the sink ends decoding and is passed on.
 using FrameSink = std::function<void(const DecodedFrame&)>;
 
-// Decodes a whole stream, calling sink for every output frame in order. Throws DecodeError.
+// Called once the sequence header is decoded, before any frame: lets a caller prepare its
+// outputs for frame_count frames (or throw to stop).
+using HeaderSink = std::function<void(const SequenceHeader&)>;
+
+// Decodes a whole stream, reading it from source unit by unit and calling sink for every output
+// frame in order. Throws DecodeError (and what the source or the sinks throw).
+SequenceHeader decode_stream(StreamSource& source, const DecoderOptions& options, const FrameSink& sink,
+                             const HeaderSink& on_header = nullptr);
+
+// The same for a stream in memory.
 SequenceHeader decode_stream(const uint8_t* data, size_t size, const DecoderOptions& options,
                              const FrameSink& sink);
 

@@ -5,6 +5,7 @@
 
 #include "draco/compression/decode.h"
 #include "coverage.h"
+#include "draco_header.h"
 #include "syntax.h"
 #include "vertex_map_decoder.h"
 
@@ -33,6 +34,29 @@ struct DracoMesh {
   std::vector<LatticePoint> points;
   std::vector<Triangle> faces;
 };
+
+// 8.3.1 check 1: the counts the Draco header declares, before Draco allocates anything for them.
+void check_draco_header(const uint8_t* data, size_t size, uint32_t vertex_count, uint32_t face_count, bool mapped) {
+  DracoHeaderCounts declared;
+  const std::string problem = read_draco_header(data, size, &declared);
+  if (!problem.empty()) fail(ErrorClass::intra_payload, "Draco header: " + problem);
+  if (face_count == 0 && declared.mesh) fail(ErrorClass::intra_payload, "face_count is 0 but the Draco payload is not a point cloud");
+  if (face_count > 0 && !declared.mesh) fail(ErrorClass::intra_payload, "the Draco payload is not a triangular mesh");
+  if (declared.mesh && declared.faces != face_count)
+    fail(ErrorClass::intra_payload, "the Draco header declares " + std::to_string(declared.faces) +
+                                        " faces, face_count is " + std::to_string(face_count));
+  const uint64_t most_points = 3 * uint64_t(face_count);
+  if (declared.edgebreaker) {
+    // Edgebreaker's vertices before splitting and deduplication: every one is a face corner.
+    if (declared.points > most_points || uint64_t(declared.points) + declared.split_symbols > most_points)
+      fail(ErrorClass::intra_payload, "the Draco header declares " + std::to_string(declared.points) + " vertices and " +
+                                          std::to_string(declared.split_symbols) + " split vertices, more than 3 x face_count = " +
+                                          std::to_string(most_points));
+  } else if (mapped ? declared.points < vertex_count || declared.points > most_points : declared.points != vertex_count) {
+    fail(ErrorClass::intra_payload, "the Draco header declares " + std::to_string(declared.points) + " points, vertex_count is " +
+                                        std::to_string(vertex_count));
+  }
+}
 
 // 8.3.1: the payload is a Draco mesh (a Draco point cloud when face_count is 0) whose POSITION
 // attribute holds the lattice points.
@@ -95,11 +119,18 @@ DracoMesh decode_draco(const uint8_t* data, size_t size, int position_bits, bool
 
 }  // namespace
 
-void decode_i_mesh(BitReader& reader, const SequenceHeader& sequence, Tracer& trace, LatticeFrame* frame) {
+void decode_i_mesh(BitReader& reader, const SequenceHeader& sequence, const DecoderLimits& limits, Tracer& trace,
+                   LatticeFrame* frame) {
   frame->mesh_index = uint32_t(read_u(reader, trace, SyntaxElement::mesh_index));
   frame->mesh_time = uint32_t(read_u(reader, trace, SyntaxElement::mesh_time));
   const uint32_t vertex_count = uint32_t(read_u(reader, trace, SyntaxElement::vertex_count));
   const uint32_t face_count = uint32_t(read_u(reader, trace, SyntaxElement::face_count));
+  // 10.4: a decoder refuses counts beyond its level before it allocates anything for them.
+  if (vertex_count > limits.max_vertices || face_count > limits.max_faces)
+    fail(ErrorClass::limit_exceeded, std::to_string(vertex_count) + " vertices and " + std::to_string(face_count) +
+                                         " faces exceed the decoder's limits of " + std::to_string(limits.max_vertices) +
+                                         " vertices and " + std::to_string(limits.max_faces) + " faces (level " +
+                                         std::to_string(limits.level) + ")");
   // 7.4.4: from version 1.1 on, the Draco positions are on a lattice 2^intra_lattice_shift coarser.
   int shift = 0;
   if (sequence.version_minor >= 1) {
@@ -128,6 +159,8 @@ void decode_i_mesh(BitReader& reader, const SequenceHeader& sequence, Tracer& tr
     std::vector<uint8_t> bytes(draco_size);
     for (uint32_t i = 0; i < draco_size; ++i) bytes[i] = uint8_t(reader.read_bits(8));
     trace.element(position, SyntaxElement::draco_data, draco_size, "[0.." + std::to_string(draco_size) + ")");
+    check_draco_header(bytes.data(), bytes.size(), vertex_count, face_count,
+                       order_mode == IntraOrderMode::edgebreaker_mapped);
     DracoMesh mesh = decode_draco(bytes.data(), bytes.size(), sequence.position_bits - shift, face_count == 0);
     const bool mapped = order_mode == IntraOrderMode::edgebreaker_mapped;
     if (mapped) {

@@ -3,11 +3,13 @@
 
 #include "bit_reader.h"
 #include "decoder.h"
+#include "levels.h"
 #include "tracer.h"
 
 namespace d3dmc::dec {
 
 // Parses and decodes one I-mesh payload into frame (positions and faces). Throws SyntaxFailure.
-void decode_i_mesh(BitReader& reader, const SequenceHeader& sequence, Tracer& trace, LatticeFrame* frame);
+void decode_i_mesh(BitReader& reader, const SequenceHeader& sequence, const DecoderLimits& limits, Tracer& trace,
+                   LatticeFrame* frame);
 
 }  // namespace d3dmc::dec

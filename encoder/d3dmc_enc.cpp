@@ -13,6 +13,7 @@
 #include "canonical.h"
 #include "encoder.h"
 #include "mesh_io.h"
+#include "output_files.h"
 #include "report.h"
 
 #include <unistd.h>
@@ -55,7 +56,10 @@ const char* kUsage =
     "  --draco-speed N        Draco encoder speed 0..10 (default 0: the smallest I-meshes)\n"
     "  --recon FILE           write the encoder's reconstruction as canonical output (clause 8.6)\n"
     "  --trace FILE           print every syntax element written ('-' for stdout)\n"
-    "  -q, --quiet            print only the summary\n";
+    "  -y                     overwrite existing outputs\n"
+    "  -n                     never overwrite existing outputs (the default without a terminal)\n"
+    "  -q, --quiet            print only the summary\n"
+    "Outputs (stream, --recon, --stats, --trace) are written together once the encode succeeds.\n";
 
 int to_int(const std::string& option, const std::string& text) {
   size_t used = 0;
@@ -101,21 +105,18 @@ std::vector<uint32_t> read_times(const std::string& path) {
   return times;
 }
 
-void write_atomically(const fs::path& path, const std::vector<uint8_t>& bytes) {
-  fs::path temporary = path;
-  temporary += ".partial";
-  {
-    std::ofstream out(temporary, std::ios::binary);
-    if (!out) throw std::runtime_error("cannot create " + temporary.string() + ": " + std::strerror(errno));
-    out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-    out.close();
-    if (!out) {
-      std::error_code ignored;
-      fs::remove(temporary, ignored);
-      throw std::runtime_error("cannot write " + temporary.string());
-    }
+// Writes bytes to a path that an OutputSet gave ("-" is standard output); every write checked.
+void write_bytes(const std::string& target, const std::string& shown, const std::vector<uint8_t>& bytes) {
+  if (target == "-") {
+    if (std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size() || std::fflush(stdout) != 0)
+      throw std::runtime_error("cannot write " + shown + " to standard output: " + std::strerror(errno));
+    return;
   }
-  fs::rename(temporary, path);
+  std::ofstream out(target, std::ios::binary | std::ios::trunc);
+  if (!out) throw std::runtime_error("cannot create " + shown + ": " + std::strerror(errno));
+  out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+  out.close();
+  if (!out) throw std::runtime_error("cannot write " + shown + ": " + std::strerror(errno));
 }
 
 }  // namespace
@@ -130,6 +131,7 @@ int main(int argc, char** argv) {
     if (!(target.value > 0)) throw std::runtime_error("a target must be positive");
   };
   bool quiet = false;
+  cli::Overwrite overwrite = cli::Overwrite::ask;
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];
@@ -176,6 +178,8 @@ int main(int argc, char** argv) {
       else if (arg == "--draco-speed") config.draco_speed = to_int(arg, value());
       else if (arg == "--recon") recon_path = value();
       else if (arg == "--trace") trace_path = value();
+      else if (arg == "-y") overwrite = cli::Overwrite::yes;
+      else if (arg == "-n") overwrite = cli::Overwrite::no;
       else if (arg == "-q" || arg == "--quiet") quiet = true;
       else if (arg == "-h" || arg == "--help") {
         std::fputs(kUsage, stdout);
@@ -190,23 +194,32 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  cli::install_signal_cleanup();
   try {
     const auto start = std::chrono::steady_clock::now();
     const std::vector<std::string> files = meshio::list_sequence(input);
-    for (const std::string& file : files)
-      if (fs::exists(output) && fs::equivalent(file, output))
-        throw std::runtime_error("the output " + output + " is one of the input frames");
+    std::vector<std::string> inputs = files;
+    if (!times_path.empty()) inputs.push_back(times_path);
+    // Every output is checked before the encode starts and written only when all are complete.
+    cli::OutputSet outputs(overwrite, inputs);
+    const std::string stream_target = outputs.add(output);
+    const std::string recon_target = recon_path.empty() ? "" : outputs.add(recon_path);
+    const std::string stats_target = stats_path.empty() ? "" : outputs.add(stats_path);
+    std::ofstream trace_file;
+    if (!trace_path.empty()) {
+      const std::string target = outputs.add(trace_path);
+      if (target == "-") {
+        config.trace = &std::cout;
+      } else {
+        trace_file.open(target, std::ios::binary | std::ios::trunc);
+        if (!trace_file) throw std::runtime_error("cannot create " + trace_path + ": " + std::strerror(errno));
+        config.trace = &trace_file;
+      }
+    }
     std::vector<meshio::Mesh> frames;
     frames.reserve(files.size());
     for (const std::string& file : files) frames.push_back(meshio::read_mesh(file));
     if (!times_path.empty()) config.mesh_times = read_times(times_path);
-    std::ofstream trace_file;
-    if (trace_path == "-") config.trace = &std::cout;
-    else if (!trace_path.empty()) {
-      trace_file.open(trace_path);
-      if (!trace_file) throw std::runtime_error("cannot create " + trace_path);
-      config.trace = &trace_file;
-    }
     // On a terminal, a progress line for encodes that take more than a moment.
     const bool terminal = isatty(STDERR_FILENO) && !quiet;
     auto last_print = std::chrono::steady_clock::now();
@@ -234,25 +247,34 @@ int main(int argc, char** argv) {
       result = enc::encode_sequence(frames, config);
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    write_atomically(output, result.stream);
+    if (trace_file.is_open()) {
+      trace_file.close();
+      if (!trace_file) throw std::runtime_error("cannot write " + trace_path + ": " + std::strerror(errno));
+    } else if (config.trace && !std::cout.flush()) {
+      throw std::runtime_error("cannot write the trace to standard output");
+    }
+    write_bytes(stream_target, output, result.stream);
     if (!recon_path.empty()) {
       std::vector<uint8_t> canonical;
       for (const LatticeFrame& frame : result.reconstruction) {
         const std::vector<uint8_t> record = canonical_record(frame);
         canonical.insert(canonical.end(), record.begin(), record.end());
       }
-      write_atomically(recon_path, canonical);
+      write_bytes(recon_target, recon_path, canonical);
     }
     if (!stats_path.empty()) {
       std::ostringstream text;
       if (fs::path(stats_path).extension() == ".csv") enc::write_csv(text, result);
       else enc::write_json(text, result, config, seconds);
       const std::string bytes = text.str();
-      write_atomically(stats_path, std::vector<uint8_t>(bytes.begin(), bytes.end()));
+      write_bytes(stats_target, stats_path, std::vector<uint8_t>(bytes.begin(), bytes.end()));
     }
-    std::printf("%s: %s, lambda %g, %d position bits, %.2f s\n", output.c_str(), enc::mode_name(config.mode),
+    outputs.commit();
+    FILE* report = outputs.uses_stdout() ? stderr : stdout;
+    std::fprintf(report, "%s: %s, lambda %g, %d position bits, %.2f s\n", output.c_str(), enc::mode_name(config.mode),
                 config.lambda, result.position_bits, seconds);
-    enc::print_report(stdout, result, config, !quiet);
+    enc::print_report(report, result, config, !quiet);
+    if (std::fflush(stdout) != 0 || std::ferror(stdout)) throw std::runtime_error("cannot write standard output");
     return 0;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "d3dmc-enc: %s\n", error.what());

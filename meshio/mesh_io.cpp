@@ -984,6 +984,11 @@ Mesh read_mesh(const std::string& path) {
   return read_ply(path, data);
 }
 
+Mesh parse_mesh(const std::string& name, const std::string& data) {
+  if (format_of(name) == MeshFormat::obj) return ObjReader(name, data).read();
+  return read_ply(name, data);
+}
+
 void write_mesh(const std::string& path, const Mesh& mesh) {
   const MeshFormat format = format_of(path);
   validate_for_writing(path, mesh);
@@ -1020,6 +1025,39 @@ std::string format_pattern(const std::string& pattern, int index) {
   const auto parsed = parse_frame_pattern(pattern);
   if (!parsed) fail("frame pattern '" + pattern + "': no %d conversion");
   return expand(*parsed, index);
+}
+
+std::vector<std::string> pattern_files(const std::string& pattern) {
+  const auto parsed = parse_frame_pattern(pattern);
+  if (!parsed) fail("frame pattern '" + pattern + "': no %d conversion");
+  if (parsed->suffix.find('/') != std::string::npos) return {};
+  const size_t slash = parsed->prefix.rfind('/');
+  const std::string folder = slash == std::string::npos ? "." : parsed->prefix.substr(0, slash + 1);
+  const std::string name_prefix = slash == std::string::npos ? parsed->prefix : parsed->prefix.substr(slash + 1);
+  std::vector<std::pair<long long, std::string>> found;
+  std::error_code error;
+  for (fs::directory_iterator it(folder, error), end; !error && it != end; it.increment(error)) {
+    std::error_code kind_error;
+    if (it->is_directory(kind_error)) continue;
+    const std::string name = it->path().filename().string();
+    if (name.size() <= name_prefix.size() + parsed->suffix.size() || name.compare(0, name_prefix.size(), name_prefix) != 0 ||
+        name.compare(name.size() - parsed->suffix.size(), parsed->suffix.size(), parsed->suffix) != 0)
+      continue;
+    std::string number = name.substr(name_prefix.size(), name.size() - name_prefix.size() - parsed->suffix.size());
+    const size_t first = number.find_first_not_of(' ');
+    if (first == std::string::npos || number.size() - first > 10 ||
+        number.find_first_not_of("0123456789", first) != std::string::npos)
+      continue;
+    const long long index = std::stoll(number.substr(first));
+    if (index > std::numeric_limits<int>::max()) continue;
+    const std::string path = expand(*parsed, int(index));
+    if (fs::path(path).filename().string() != name) continue;
+    found.emplace_back(index, path);
+  }
+  std::sort(found.begin(), found.end());
+  std::vector<std::string> paths;
+  for (auto& [index, path] : found) paths.push_back(path);
+  return paths;
 }
 
 }  // namespace d3dmc::meshio

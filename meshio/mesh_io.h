@@ -25,6 +25,10 @@ class MeshIoError : public std::runtime_error {
 // each face's first corner are kept.
 Mesh read_mesh(const std::string& path);
 
+// Parses the contents of a .obj or .ply file (format by the extension of `name`, which also
+// names the file in error messages).
+Mesh parse_mesh(const std::string& name, const std::string& data);
+
 // Writes .obj or .ply (by extension); coordinates with enough digits to round-trip a double.
 void write_mesh(const std::string& path, const Mesh& mesh);
 
@@ -36,5 +40,9 @@ std::vector<std::string> list_sequence(const std::string& input);
 
 // The file name of frame `index` under a printf-style pattern.
 std::string format_pattern(const std::string& pattern, int index);
+
+// The files that exist under a printf-style pattern, for any index, in index order (empty when
+// the conversion is in a folder name).
+std::vector<std::string> pattern_files(const std::string& pattern);
 
 }  // namespace d3dmc::meshio

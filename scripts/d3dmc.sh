@@ -30,10 +30,10 @@ demo() {
   local out=build/demo
   mkdir -p "$out"
   echo "== encode samples/fox-walk: direct mode (every vector, 8 bits), then the RD-optimized octree (default)"
-  build/encoder/d3dmc-enc samples/fox-walk -o "$out/fox-walk-direct.d3dmc" --mode direct -q
-  build/encoder/d3dmc-enc samples/fox-walk -o "$out/fox-walk.d3dmc" --recon "$out/encoder-recon.bin" -q
+  build/encoder/d3dmc-enc samples/fox-walk -o "$out/fox-walk-direct.d3dmc" --mode direct -q -y
+  build/encoder/d3dmc-enc samples/fox-walk -o "$out/fox-walk.d3dmc" --recon "$out/encoder-recon.bin" -q -y
   echo "== decode, checking every frame against its frame_md5"
-  build/decoder/d3dmc-dec "$out/fox-walk.d3dmc" --verify --canonical "$out/decoded.bin" -o "$out/decoded/frame_%04d.obj"
+  build/decoder/d3dmc-dec "$out/fox-walk.d3dmc" --verify --canonical "$out/decoded.bin" -o "$out/decoded/frame_%04d.obj" -y
   cmp "$out/encoder-recon.bin" "$out/decoded.bin"
   echo "== the decoder's output equals the encoder's reconstruction bit for bit; frames in $out/decoded/"
 }

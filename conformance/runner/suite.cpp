@@ -60,7 +60,8 @@ std::vector<SuiteCase> discover_suite(const fs::path& suite_dir) {
 const std::vector<std::string>& error_class_names() {
   static const std::vector<std::string> names = {
       "bad_magic",    "unsupported_version", "truncated",     "crc_mismatch", "unit_order",
-      "out_of_range", "intra_payload",       "trailing_data", "hash_mismatch"};
+      "out_of_range", "intra_payload",       "trailing_data", "hash_mismatch",
+      "limit_exceeded"};
   return names;
 }
 
