@@ -22,6 +22,25 @@ else()
   set(D3DMC_DRACO draco::draco)
 endif()
 
+# -DD3DMC_SANITIZE=ON: everything built with AddressSanitizer and UndefinedBehaviorSanitizer.
+option(D3DMC_SANITIZE "Build with ASan and UBSan" OFF)
+if(D3DMC_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+# -DD3DMC_FUZZ=ON (with clang): only the decoder, the mesh readers and the libFuzzer targets.
+option(D3DMC_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(D3DMC_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(lib)
+  add_subdirectory(meshio)
+  add_subdirectory(cli)
+  add_subdirectory(decoder)
+  add_subdirectory(fuzz)
+  return()
+endif()
+
 set(D3DMC_SHARED_DATA "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Folder of the real test sequences")
 
 add_subdirectory(lib)
@@ -37,5 +56,6 @@ enable_testing()
 add_subdirectory(tests)
 add_subdirectory(conformance)
 add_subdirectory(bench)
+add_subdirectory(fuzz)
 
 include(cmake/CheckDecoderIndependence.cmake)

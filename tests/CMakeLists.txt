@@ -61,3 +61,8 @@ d3dmc_test(hostile_stream_test)
 target_link_libraries(hostile_stream_test PRIVATE d3dmc_decoder ZLIB::ZLIB)
 d3dmc_test(cli_output_test)
 add_dependencies(cli_output_test d3dmc-enc d3dmc-dec)
+# Every fuzz finding (fuzz/regressions/TARGET/) and the conformance streams through the harnesses.
+foreach(target stream p_mesh i_mesh obj ply)
+  add_test(NAME fuzz_regressions_${target}
+    COMMAND replay_${target} ${PROJECT_SOURCE_DIR}/fuzz/regressions/${target} ${PROJECT_SOURCE_DIR}/conformance)
+endforeach()

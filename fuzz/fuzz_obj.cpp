@@ -1,0 +1,14 @@
+// libFuzzer target: the strict OBJ reader.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "mesh_io.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  try {
+    d3dmc::meshio::parse_mesh("fuzz.obj", std::string(reinterpret_cast<const char*>(data), size));
+  } catch (const d3dmc::meshio::MeshIoError&) {
+  }
+  return 0;
+}
