@@ -5,3 +5,6 @@ target_compile_definitions(d3dmc-bench PRIVATE D3DMC_SHARED_DATA="${D3DMC_SHARED
 add_executable(d3dmc-imesh-bench imesh_order_bench.cpp)
 target_link_libraries(d3dmc-imesh-bench PRIVATE d3dmc_encoder d3dmc_meshio)
 target_compile_definitions(d3dmc-imesh-bench PRIVATE D3DMC_SHARED_DATA="${D3DMC_SHARED_DATA}")
+# The hostile cases of the robustness work: exit status, time and peak memory of each.
+add_executable(d3dmc-robustness-bench robustness_bench.cpp)
+target_link_libraries(d3dmc-robustness-bench PRIVATE d3dmc_encoder d3dmc_meshio ZLIB::ZLIB)
