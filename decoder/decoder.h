@@ -8,6 +8,8 @@
 
 #include "canonical.h"
 #include "decode_error.h"
+#include "levels.h"
+#include "stream_source.h"
 
 namespace d3dmc::dec {
 
@@ -42,11 +44,25 @@ struct DecoderOptions {
   bool check_hashes = true;       // compare every frame_md5 with the frame's hash (implied by verify)
   bool compute_md5 = true;        // DecodedFrame::md5 of every frame (else zeros where not checked)
   uint64_t* bin_count = nullptr;  // when set, the P-meshes' CABAC bins are added to it
+  DecoderLimits limits = kDefaultLimits;  // 10.4: what is refused as limit_exceeded
 };
 
+// Receives each output frame as soon as it is known to be complete, in output order (increasing
+// mesh_index), and may keep it or let it go: the decoder itself holds only the frames it still
+// predicts from, so memory does not grow with the number of frames. The frame's mesh index is
+// frame.frame.mesh_index. An exception thrown by the sink ends decoding and is passed on.
 using FrameSink = std::function<void(const DecodedFrame&)>;
 
-// Decodes a whole stream, calling sink for every output frame in order. Throws DecodeError.
+// Called once the sequence header is decoded, before any frame: lets a caller prepare its
+// outputs for frame_count frames (or throw to stop).
+using HeaderSink = std::function<void(const SequenceHeader&)>;
+
+// Decodes a whole stream, reading it from source unit by unit and calling sink for every output
+// frame in order. Throws DecodeError (and what the source or the sinks throw).
+SequenceHeader decode_stream(StreamSource& source, const DecoderOptions& options, const FrameSink& sink,
+                             const HeaderSink& on_header = nullptr);
+
+// The same for a stream in memory.
 SequenceHeader decode_stream(const uint8_t* data, size_t size, const DecoderOptions& options,
                              const FrameSink& sink);
 

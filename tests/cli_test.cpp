@@ -91,8 +91,8 @@ TEST_F(Cli, MalformedInputMeshIsNamedAndNoStreamIsWritten) {
   EXPECT_FALSE(fs::exists(path("s.d3dmc")));
 }
 
-// The decoder hashes what it prints or verifies: quiet, a wrong frame_md5 goes unchecked;
-// printing or --verify finds it.
+// The decoder hashes what it prints, verifies or writes: quiet and writing nothing, a wrong
+// frame_md5 goes unchecked; printing or --verify finds it.
 TEST_F(Cli, DecoderHashesOnlyWhatItPrintsOrVerifies) {
   const std::string bad = std::string(D3DMC_SOURCE_DIR) + "/conformance/reject/BADHASH_A_1/stream.d3dmc";
   const CommandResult quiet = run(kDecoder + " " + bad + " -q");
@@ -101,7 +101,7 @@ TEST_F(Cli, DecoderHashesOnlyWhatItPrintsOrVerifies) {
   const CommandResult printing = run(kDecoder + " " + bad);
   EXPECT_EQ(printing.status, 1) << printing.output;
   EXPECT_NE(printing.output.find("HASH MISMATCH"), std::string::npos) << printing.output;
-  EXPECT_NE(printing.output.find("stream md5"), std::string::npos) << printing.output;
+  EXPECT_NE(printing.output.find("differ from their frame_md5"), std::string::npos) << printing.output;
   const CommandResult verify = run(kDecoder + " " + bad + " -q --verify");
   EXPECT_EQ(verify.status, 1) << verify.output;
   EXPECT_NE(verify.output.find("hash_mismatch"), std::string::npos) << verify.output;
@@ -126,7 +126,7 @@ TEST_F(Cli, TargetsAreMetOrFailAndStatisticsSaySo) {
   std::ifstream closest_stats(path("closest.json"));
   const std::string closest_json((std::istreambuf_iterator<char>(closest_stats)), {});
   EXPECT_NE(closest_json.find("\"met\": false"), std::string::npos) << closest_json;
-  const CommandResult met = run(base + " --target-bpvf 8 --stats " + path("s.json"));
+  const CommandResult met = run(base + " -y --target-bpvf 8 --stats " + path("s.json"));
   ASSERT_EQ(met.status, 0) << met.output;
   std::ifstream stats(path("s.json"));
   const std::string json((std::istreambuf_iterator<char>(stats)), {});
