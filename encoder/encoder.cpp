@@ -159,7 +159,10 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
   const bool lattice_enabled =
       config.tools.mesh_lattice && config.mode != Mode::fixed &&
       (lattice_forced || detect_mesh_lattice(frames[0], lattice, &grid_points).has_value());
-  const int version_minor = std::max(lattice_enabled ? 2 : config.tools.any() ? 1 : 0,
+  // The mesh lattice alone, unused, needs no tool of version 1.1 either.
+  CodingTools tools_v1_1 = config.tools;
+  tools_v1_1.mesh_lattice = false;
+  const int version_minor = std::max(lattice_enabled ? 2 : tools_v1_1.any() ? 1 : 0,
                                      config.overrides ? config.overrides->min_version_minor : 0);
   StreamWriter stream(trace, version_minor);
   {

@@ -41,7 +41,7 @@ struct CodingTools {
 
   static CodingTools paper() { return CodingTools{}; }
   static CodingTools all();
-  bool any() const;                  // the stream needs version 1.1
+  bool any() const;                  // some tool is on (version 1.1 or 1.2; the lattice alone may go unused)
   bool operator==(const CodingTools& o) const {
     return spatial_prediction == o.spatial_prediction && temporal_prediction == o.temporal_prediction &&
            order_map == o.order_map && intra_shift == o.intra_shift && mesh_lattice == o.mesh_lattice;

@@ -103,6 +103,8 @@ TEST(MeshLattice, ChangesNothingWhereNoFrameLiesOnAGrid) {
   const enc::EncodeResult without = encode(fox, "all,-lattice", 2e-5);
   EXPECT_EQ(with.stream, without.stream);
   EXPECT_EQ(with.stream[5], 1);
+  // With no other tool, an unused mesh lattice leaves the paper's version 1.0 stream.
+  EXPECT_EQ(encode(fox, "paper,lattice", 2e-5).stream, encode(fox, "paper", 2e-5).stream);
 }
 
 }  // namespace
