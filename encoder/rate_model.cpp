@@ -1,5 +1,6 @@
 #include "rate_model.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "syntax.h"
@@ -68,15 +69,22 @@ Binarization choose_binarization(const std::vector<int64_t> histogram_in[3], con
     while (used > 0 && histogram_in[c][used - 1] == 0) --used;
     histogram[c].assign(histogram_in[c].begin(), histogram_in[c].begin() + std::ptrdiff_t(used));
   }
-  // The magnitudes that occur, in increasing order: a histogram of the 1.1 quantizers has up to
-  // 2^15 bins, nearly all empty.
-  std::vector<std::pair<size_t, int64_t>> occurring[3];
+  // The Exp-Golomb part by intervals of equal code length: with at_most[ c ][ m ] the number of
+  // magnitudes below m, the magnitudes u + v whose suffix value v has (v >> k) + 1 in
+  // [ 2^j, 2^(j+1) ) all cost 2 j + 1 + k bits.
+  std::vector<int64_t> below[3];
   double total[3] = {0, 0, 0};
-  for (int c = 0; c < 3; ++c)
+  for (int c = 0; c < 3; ++c) {
+    below[c].assign(histogram[c].size() + 1, 0);
     for (size_t m = 0; m < histogram[c].size(); ++m) {
       total[c] += double(histogram[c][m]);
-      if (histogram[c][m] != 0) occurring[c].push_back({m, histogram[c][m]});
+      below[c][m + 1] = below[c][m] + histogram[c][m];
     }
+  }
+  auto count = [&](int c, uint64_t lo, uint64_t hi) {
+    const uint64_t size = histogram[c].size();
+    return below[c][size_t(std::min(hi, size))] - below[c][size_t(std::min(lo, size))];
+  };
   Binarization best_binarization;
   double best = -1;
   for (int u = 0; u <= kMaxUnaryCutoff; ++u)
@@ -91,8 +99,14 @@ Binarization choose_binarization(const std::vector<int64_t> histogram_in[3], con
           bits += binary_entropy_bits(at_least - equal, at_least);
           at_least -= equal;
         }
-        for (const auto& [m, n] : occurring[c])
-          if (m >= size_t(u)) bits += double(n) * exp_golomb_bits(m - size_t(u), k);
+        int64_t suffix_bits = 0;
+        for (int j = 0;; ++j) {
+          const uint64_t lo = uint64_t(u) + (((uint64_t{1} << j) - 1) << k);
+          if (lo >= h.size()) break;
+          const uint64_t hi = uint64_t(u) + (((uint64_t{1} << (j + 1)) - 1) << k);
+          suffix_bits += int64_t(2 * j + 1 + k) * count(c, lo, hi);
+        }
+        bits += double(suffix_bits);
       }
       if (best < 0 || bits < best) {
         best = bits;
