@@ -60,8 +60,41 @@ std::vector<std::string> required_points() {
            "cell:predicted:d1", "cell:predicted:d2", "predicted:no_neighbour", "predicted:six_neighbours",
            // version 1.2: the mesh lattice
            "version:1.2", "tools:mesh_lattice_on", "tools:mesh_lattice_off", "mesh_lattice:on", "mesh_lattice:off",
-           "mesh_lattice:below_origin", "mesh_lattice:clip_high"})
+           "mesh_lattice:below_origin", "mesh_lattice:clip_high",
+           // rules of clauses 7 to 10 that only a non-conforming stream (or a level) reaches
+           "intra_order_mode:1_single_vertex", "rule:i_mesh_alignment_bit", "rule:cabac_alignment_bit",
+           "rule:cabac_init_p_mesh", "rule:cabac_init_vertex_map", "rule:end_of_mesh_flag_0",
+           "rule:cabac_trailing_bit", "rule:cabac_trailing_byte", "rule:draco_header_counts",
+           "rule:draco_mesh_for_point_cloud", "rule:draco_point_cloud_for_mesh", "rule:second_sequence_header",
+           "rule:end_of_stream_before_i_mesh", "rule:i_mesh_time", "rule:no_i_mesh_at_start",
+           "rule:verify_missing_hash"})
     out.push_back(p);
+  // Every error class of Table 10-1.
+  for (const char* error_class : {"bad_magic", "unsupported_version", "truncated", "crc_mismatch", "unit_order",
+                                  "out_of_range", "intra_payload", "trailing_data", "hash_mismatch", "limit_exceeded"})
+    out.push_back(std::string("error:") + error_class);
+  // The decisions of the order of detection (clause 10.3) that two readings of the text could
+  // take differently: each is reached by a stream in which both checks fail.
+  for (const char* decision : {
+           "order:magic_before_truncated",          // fewer than 4 bytes: bad_magic, not truncated
+           "order:truncated_before_version",        // 4 or 5 bytes: truncated, whatever version_major is
+           "order:trailing_before_unit_header",     // fewer than 5 bytes after end_of_stream: trailing_data
+           "order:trailing_before_start_check",     // bytes after end_of_stream and no I-mesh at the start
+           "order:crc_before_unit_type",            // a corrupt unit of a type not allowed there: crc_mismatch
+           "order:reserved_type_before_unit_order", // a reserved first unit: out_of_range
+           "order:second_sequence_header_before_payload",
+           "order:sequence_header_elements_before_size",
+           "order:level_frame_count_at_read",
+           "order:i_mesh_index_and_time_after_payload",
+           "order:draco_header_before_decode",      // check 0 before the decoded positions' range
+           "order:alignment_before_trailing",
+           "order:p_mesh_index_after_payload",
+           "order:truncated_before_end_of_mesh_flag",
+           "order:hash_mismatch_at_frame_hash_unit",
+           "order:missing_hash_at_next_mesh",
+           "order:end_of_stream_payload_before_unit_order",
+           "order:end_truncated_before_frame_count"})
+    out.push_back(decision);
   return out;
 }
 

@@ -22,7 +22,7 @@ const char* kUsage =
     "  STREAM                 a d3dmc stream file, or - for standard input\n"
     "  -o, --output PATTERN   write frames as OBJ or PLY, e.g. out/frame_%04d.obj\n"
     "  --canonical FILE       write the canonical output of clause 8.6 (all frame records)\n"
-    "  --verify               fail unless every frame matches its frame_md5\n"
+    "  --verify               fail unless every frame has a frame_md5 and matches it\n"
     "  --trace FILE           print every syntax element to FILE ('-' for stdout)\n"
     "  --start N              start at the first I-mesh whose mesh_index is N or more\n"
     "  --level N              refuse streams beyond level N of clause 10.4 (1, 2 or 3, the default)\n"
@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
     options.check_hashes = !quiet || writing;
     options.compute_md5 = !quiet;
     dec::SequenceHeader sequence;
-    size_t frames = 0, mismatches = 0;
+    size_t frames = 0;
     Md5 stream_hash;
     // Each frame goes to its outputs as it is decoded and is not kept: memory does not grow with
     // the number of frames.
@@ -164,11 +164,10 @@ int main(int argc, char** argv) {
     };
     const dec::FrameSink on_frame = [&](const dec::DecodedFrame& f) {
       ++frames;
-      mismatches += f.hash == dec::HashCheck::mismatch;
       if (!quiet)
         std::fprintf(lines, "frame %6u  time %10u  md5 %s  %s\n", f.frame.mesh_index, f.frame.mesh_time,
                      to_hex(f.md5).c_str(),
-                     f.hash == dec::HashCheck::match ? "hash ok" : f.hash == dec::HashCheck::mismatch ? "HASH MISMATCH" : "no hash");
+                     f.hash == dec::HashCheck::match ? "hash ok" : "no hash");
       if (!quiet) hash_record(f.frame, &stream_hash);
       if (canonical) {
         const std::vector<uint8_t> record = canonical_record(f.frame);
@@ -202,11 +201,6 @@ int main(int argc, char** argv) {
     };
     finish(options.trace, trace_file, trace_path);
     finish(canonical, canonical_file, canonical_path);
-    if (mismatches) {
-      std::fprintf(stderr, "d3dmc-dec: %s: %zu of %zu frames differ from their frame_md5; no output written\n",
-                   stream_path.c_str(), mismatches, frames);
-      return 1;
-    }
     outputs.commit();
     for (const std::string& stale : outputs.removed_stale())
       std::fprintf(stderr, "d3dmc-dec: removed %s, a frame of an earlier output that this stream does not have\n",

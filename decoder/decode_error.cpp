@@ -1,5 +1,6 @@
 #include "decode_error.h"
 
+#include "coverage.h"
 #include "syntax.h"
 
 namespace d3dmc::dec {
@@ -39,6 +40,8 @@ DecodeError::DecodeError(ErrorClass error_class, int64_t unit_index, int unit_ty
       error_class_(error_class),
       unit_index_(unit_index),
       unit_type_(unit_type),
-      byte_offset_(byte_offset) {}
+      byte_offset_(byte_offset) {
+  D3DMC_COVER(std::string("error:") + error_class_name(error_class));
+}
 
 }  // namespace d3dmc::dec

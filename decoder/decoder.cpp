@@ -23,6 +23,9 @@ namespace d3dmc::dec {
 
 namespace {
 
+// 7.3.3: the sequence header payload, 41 bytes in version 1.0, 42 from version 1.1 on.
+uint64_t sequence_header_bits(int version_minor) { return (version_minor >= 1 ? 42 : 41) * 8; }
+
 class StreamDecoder {
  public:
   StreamDecoder(StreamSource& source, const DecoderOptions& options, const FrameSink& sink, const HeaderSink& on_header)
@@ -34,13 +37,19 @@ class StreamDecoder {
     int64_t unit_index = 0;
     bool ended = false;
     while (read_unit(unit_index, offset, ended, &offset, &ended)) ++unit_index;
-    if (!ended)
+    if (!ended) {
+      // 8.1.4: the missing end_of_stream unit is found before the frame count.
+      if (options_.start_mesh_index == 0 && have_sequence_ && frames_output_ + (pending_ ? 1 : 0) != sequence_.frame_count)
+        D3DMC_COVER("order:end_truncated_before_frame_count");
       throw DecodeError(ErrorClass::truncated, unit_index, 0, offset,
                         "the stream ends without an end_of_stream unit");
-    flush_pending(unit_index, offset);
-    if (options_.start_mesh_index > 0 && frames_output_ == 0)
+    }
+    flush_pending(unit_index, offset, true);
+    if (options_.start_mesh_index > 0 && frames_output_ == 0) {
+      D3DMC_COVER("rule:no_i_mesh_at_start");
       throw DecodeError(ErrorClass::out_of_range, unit_index - 1, int(UnitType::end_of_stream), offset,
                         "no I-mesh has a mesh_index of " + std::to_string(options_.start_mesh_index) + " or more");
+    }
     if (options_.start_mesh_index == 0 && frames_output_ != sequence_.frame_count)
       throw DecodeError(ErrorClass::out_of_range, unit_index - 1, int(UnitType::end_of_stream), offset,
                         "decoded " + std::to_string(frames_output_) + " frames, frame_count is " +
@@ -58,15 +67,21 @@ class StreamDecoder {
     const size_t magic_bytes = source_.read(bytes, 4);
     BitReader magic_reader(bytes, magic_bytes);
     const uint64_t magic = magic_reader.read_bits(32);
-    if (magic_reader.error() || magic != kStreamMagic)
+    if (magic_reader.error() || magic != kStreamMagic) {
+      if (magic_bytes < 4) D3DMC_COVER("order:magic_before_truncated");  // 10.3: fewer than 4 bytes
       throw DecodeError(ErrorClass::bad_magic, -1, 0, 0, "stream_magic is not \"D3MC\": not a d3dmc stream");
+    }
     const size_t version_bytes = source_.read(bytes + 4, 2);
     BitReader reader(bytes, 4 + version_bytes);
     reader.read_bits(32);
     trace_.element(0, SyntaxElement::stream_magic, int64_t(magic));
     const uint64_t major = reader.read_bits(8);
     const uint64_t minor = reader.read_bits(8);
-    if (reader.error()) throw DecodeError(ErrorClass::truncated, -1, 0, 4, "the stream ends inside its header");
+    if (reader.error()) {
+      // 10.3: a stream of 4 or 5 bytes is truncated, whatever version_major it has.
+      if (version_bytes == 1 && bytes[4] != kVersionMajor) D3DMC_COVER("order:truncated_before_version");
+      throw DecodeError(ErrorClass::truncated, -1, 0, 4, "the stream ends inside its header");
+    }
     trace_.element(32, SyntaxElement::version_major, int64_t(major));
     trace_.element(40, SyntaxElement::version_minor, int64_t(minor));
     if (major != uint64_t(kVersionMajor) || minor > uint64_t(info(SyntaxElement::version_minor).max))
@@ -108,9 +123,13 @@ class StreamDecoder {
     unit_.resize(kUnitHeaderBytes);
     const size_t header_bytes = source_.read(unit_.data(), kUnitHeaderBytes);
     if (header_bytes == 0) return false;
-    if (already_ended)
+    if (already_ended) {
+      // 10.3: bytes after end_of_stream, before they are read as a unit (or the stream's end checks).
+      if (header_bytes < size_t(kUnitHeaderBytes)) D3DMC_COVER("order:trailing_before_unit_header");
+      if (options_.start_mesh_index > 0 && frames_output_ == 0 && !pending_) D3DMC_COVER("order:trailing_before_start_check");
       throw DecodeError(ErrorClass::trailing_data, unit_index, 0, offset,
                         std::to_string(count_rest(header_bytes)) + " bytes after end_of_stream");
+    }
     if (header_bytes < size_t(kUnitHeaderBytes))
       throw DecodeError(ErrorClass::truncated, unit_index, 0, offset, "the stream ends inside a unit header");
     BitReader header(unit_.data(), kUnitHeaderBytes, offset * 8);
@@ -148,6 +167,10 @@ class StreamDecoder {
     trace_.element(offset * 8, SyntaxElement::unit_type, unit_type);
     trace_.element(offset * 8 + 8, SyntaxElement::unit_size, int64_t(unit_size));
     if (stored_crc != computed_crc) {
+      // 10.3: the CRC is checked before the unit type is looked at.
+      if (unit_type < info(SyntaxElement::unit_type).min || unit_type > info(SyntaxElement::unit_type).max ||
+          (!have_sequence_ && unit_type != int(UnitType::sequence_header)) || (!in_gom_ && unit_type == int(UnitType::p_mesh)))
+        D3DMC_COVER("order:crc_before_unit_type");
       char message[96];
       std::snprintf(message, sizeof message, "unit_crc32 is 0x%08x, the unit's CRC-32 is 0x%08x: the unit is corrupt",
                     stored_crc, computed_crc);
@@ -155,9 +178,11 @@ class StreamDecoder {
     }
     const UnitContext context{unit_index, unit_type, offset};
     const int64_t type_min = info(SyntaxElement::unit_type).min, type_max = info(SyntaxElement::unit_type).max;
-    if (unit_type < type_min || unit_type > type_max)
+    if (unit_type < type_min || unit_type > type_max) {
+      if (!have_sequence_) D3DMC_COVER("order:reserved_type_before_unit_order");
       throw DecodeError(ErrorClass::out_of_range, unit_index, unit_type, offset,
                         "unit_type " + std::to_string(unit_type) + " is reserved");
+    }
     BitReader reader(payload, size_t(unit_size), (offset + kUnitHeaderBytes) * 8);
     try {
       dispatch(UnitType(unit_type), reader, context, ended);
@@ -193,7 +218,13 @@ class StreamDecoder {
       order_error(unit, "the first unit must be a sequence_header");
     switch (type) {
       case UnitType::sequence_header:
-        if (have_sequence_) order_error(unit, "a second sequence_header");
+        if (have_sequence_) {
+          D3DMC_COVER("rule:second_sequence_header");
+          // 10.3: found before its payload is parsed.
+          if (reader.bits_left() != sequence_header_bits(sequence_.version_minor))
+            D3DMC_COVER("order:second_sequence_header_before_payload");
+          order_error(unit, "a second sequence_header");
+        }
         read_sequence_header(reader);
         have_sequence_ = true;
         if (on_header_) on_header_(sequence_);
@@ -201,15 +232,27 @@ class StreamDecoder {
       case UnitType::i_mesh: {
         flush_pending(unit.unit_index, unit.offset);
         LatticeFrame frame;
-        decode_i_mesh(reader, sequence_, options_.limits, trace_, &frame);
+        frame.mesh_index = frames_output_;
+        frame.mesh_time = have_mesh_time_ ? last_mesh_time_ + 1 : 0;
+        try {
+          decode_i_mesh(reader, sequence_, options_.limits, trace_, &frame);
+        } catch (const SyntaxFailure&) {
+          // 10.3: the mesh_index and mesh_time checks of 8.1.3 follow the I-mesh's own.
+          if ((options_.start_mesh_index == 0 && frame.mesh_index != frames_output_) ||
+              (have_mesh_time_ && frame.mesh_time <= last_mesh_time_))
+            D3DMC_COVER("order:i_mesh_index_and_time_after_payload");
+          throw;
+        }
         if (options_.start_mesh_index == 0 && frame.mesh_index != frames_output_)
           throw SyntaxFailure{ErrorClass::out_of_range, "mesh_index is " + std::to_string(frame.mesh_index) +
                                                             ", the mesh's index in the stream is " +
                                                             std::to_string(frames_output_)};
-        if (have_mesh_time_ && frame.mesh_time <= last_mesh_time_)
+        if (have_mesh_time_ && frame.mesh_time <= last_mesh_time_) {
+          D3DMC_COVER("rule:i_mesh_time");
           throw SyntaxFailure{ErrorClass::out_of_range, "mesh_time " + std::to_string(frame.mesh_time) +
                                                             " does not follow the previous mesh time " +
                                                             std::to_string(last_mesh_time_)};
+        }
         have_mesh_time_ = true;
         last_mesh_time_ = frame.mesh_time;
         if (frame.mesh_index >= sequence_.frame_count)
@@ -245,7 +288,13 @@ class StreamDecoder {
         if (reference_.mesh_index != gom_start_index_) references.before_reference = &before_reference_;
         if (sequence_.spatial_prediction_enabled) references.topology = &topology_;
         references.bin_count = options_.bin_count;
-        decode_p_mesh(reader, sequence_, contexts_, trace_, references, &frame);
+        try {
+          decode_p_mesh(reader, sequence_, contexts_, trace_, references, &frame);
+        } catch (const SyntaxFailure&) {
+          // 10.3: the mesh_index of a P-mesh is checked after its payload.
+          if (uint64_t(reference_.mesh_index) + 1 >= sequence_.frame_count) D3DMC_COVER("order:p_mesh_index_after_payload");
+          throw;
+        }
         last_mesh_time_ = frame.mesh_time;
         if (frame.mesh_index >= sequence_.frame_count)
           throw SyntaxFailure{ErrorClass::out_of_range, "more meshes than frame_count"};
@@ -267,18 +316,27 @@ class StreamDecoder {
           pending_hash_ = HashCheck::unchecked;
         } else if (pending_) {
           pending_md5_ = hasher_.frame_md5(*pending_);
-          pending_hash_ = pending_md5_ == stored ? HashCheck::match : HashCheck::mismatch;
-          if (pending_hash_ == HashCheck::mismatch && options_.verify)
+          // 8.6.3: a decoder that compares the hashes rejects a mismatch, verifying or not.
+          if (pending_md5_ != stored) {
+            D3DMC_COVER("order:hash_mismatch_at_frame_hash_unit");
             throw SyntaxFailure{ErrorClass::hash_mismatch, "frame " + std::to_string(pending_->mesh_index) +
                                                                ": decoded MD5 " + to_hex(pending_md5_) +
                                                                ", frame_md5 " + to_hex(stored)};
+          }
+          pending_hash_ = HashCheck::match;
         }
         last_was_mesh_ = false;
         return;
       }
       case UnitType::end_of_stream:
-        if (reader.bits_left() != 0) throw SyntaxFailure{ErrorClass::trailing_data, "end_of_stream has a payload"};
-        if (!in_gom_) order_error(unit, "end_of_stream before any mesh");
+        if (reader.bits_left() != 0) {
+          if (!in_gom_) D3DMC_COVER("order:end_of_stream_payload_before_unit_order");
+          throw SyntaxFailure{ErrorClass::trailing_data, "end_of_stream has a payload"};
+        }
+        if (!in_gom_) {
+          D3DMC_COVER("rule:end_of_stream_before_i_mesh");
+          order_error(unit, "end_of_stream before any mesh");
+        }
         *ended = true;
         break;
     }
@@ -287,6 +345,12 @@ class StreamDecoder {
 
   // 7.3.3 sequence_header( ).
   void read_sequence_header(BitReader& reader) {
+    // 10.3: element by element; a payload too short is found only where an element runs past it.
+    const bool short_payload = reader.bits_left() < sequence_header_bits(sequence_.version_minor);
+    auto range_failure = [&](const std::string& message) {
+      if (short_payload) D3DMC_COVER("order:sequence_header_elements_before_size");
+      return SyntaxFailure{ErrorClass::out_of_range, message};
+    };
     auto read_u = [&](SyntaxElement se) {
       const SyntaxElementInfo& element = info(se);
       const uint64_t position = reader.stream_position();
@@ -294,9 +358,8 @@ class StreamDecoder {
       if (reader.error()) throw SyntaxFailure{ErrorClass::truncated, std::string("unit ends inside ") + element.name};
       trace_.element(position, se, int64_t(value));
       if (int64_t(value) < element.min || int64_t(value) > element.max)
-        throw SyntaxFailure{ErrorClass::out_of_range, std::string(element.name) + " = " + std::to_string(value) +
-                                                          " is outside [" + std::to_string(element.min) + ", " +
-                                                          std::to_string(element.max) + "]"};
+        throw range_failure(std::string(element.name) + " = " + std::to_string(value) + " is outside [" +
+                            std::to_string(element.min) + ", " + std::to_string(element.max) + "]");
       return value;
     };
     auto read_f64 = [&](SyntaxElement se, const std::string& indices) {
@@ -308,21 +371,23 @@ class StreamDecoder {
         std::memcpy(&bits, &value, sizeof bits);
         trace_.element(position, se, int64_t(bits), indices);
       }
-      if (!std::isfinite(value)) throw SyntaxFailure{ErrorClass::out_of_range, std::string(info(se).name) + indices + " is not finite"};
+      if (!std::isfinite(value)) throw range_failure(std::string(info(se).name) + indices + " is not finite");
       return value;
     };
     sequence_.frame_count = uint32_t(read_u(SyntaxElement::frame_count));
-    if (sequence_.frame_count > options_.limits.max_frames)
+    if (sequence_.frame_count > options_.limits.max_frames) {
+      D3DMC_COVER("order:level_frame_count_at_read");  // 10.3: right after its range, before the header's end
       throw SyntaxFailure{ErrorClass::limit_exceeded, "frame_count " + std::to_string(sequence_.frame_count) +
                                                           " exceeds the decoder's limit of " +
                                                           std::to_string(options_.limits.max_frames) + " frames (level " +
                                                           std::to_string(options_.limits.level) + ")"};
+    }
     sequence_.position_bits = int(read_u(SyntaxElement::position_bits));
     D3DMC_COVER("position_bits:" + std::to_string(sequence_.position_bits));
     for (int c = 0; c < 3; ++c)
       sequence_.lattice_origin[c] = read_f64(SyntaxElement::lattice_origin, "[" + std::to_string(c) + "]");
     sequence_.lattice_step = read_f64(SyntaxElement::lattice_step, "");
-    if (!(sequence_.lattice_step > 0)) throw SyntaxFailure{ErrorClass::out_of_range, "lattice_step is not positive"};
+    if (!(sequence_.lattice_step > 0)) throw range_failure("lattice_step is not positive");
     sequence_.time_scale = uint32_t(read_u(SyntaxElement::time_scale));
     if (sequence_.version_minor >= 1) {
       sequence_.spatial_prediction_enabled = read_u(SyntaxElement::spatial_prediction_enabled_flag) != 0;
@@ -342,20 +407,24 @@ class StreamDecoder {
   }
 
   // A decoded mesh is delivered once the unit after it shows whether a frame_hash follows.
-  void flush_pending(int64_t unit_index, uint64_t offset) {
+  void flush_pending(int64_t unit_index, uint64_t offset, bool at_end = false) {
     if (!pending_) return;
     DecodedFrame out;
     out.frame = std::move(*pending_);
     pending_.reset();
     if (pending_hash_ == HashCheck::absent) D3DMC_COVER("frame_hash:absent");
-    if (pending_hash_ == HashCheck::match || pending_hash_ == HashCheck::mismatch) out.md5 = pending_md5_;
+    if (pending_hash_ == HashCheck::match) out.md5 = pending_md5_;
     else if (options_.compute_md5) out.md5 = hasher_.frame_md5(out.frame);
     else out.md5 = Md5Digest{};
     out.hash = pending_hash_;
     pending_hash_ = HashCheck::absent;
-    if (options_.verify && out.hash == HashCheck::absent)
+    if (options_.verify && out.hash == HashCheck::absent) {
+      D3DMC_COVER("rule:verify_missing_hash");
+      // 10.3: found at the unit after the frame, before any check of the end of the stream.
+      if (!at_end) D3DMC_COVER("order:missing_hash_at_next_mesh");
       throw DecodeError(ErrorClass::hash_mismatch, unit_index, 0, offset,
                         "--verify: frame " + std::to_string(out.frame.mesh_index) + " has no frame_hash unit");
+    }
     sink_(out);
     ++frames_output_;
     if (sequence_.temporal_prediction_enabled) before_reference_ = std::move(reference_.positions);

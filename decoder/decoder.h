@@ -26,9 +26,11 @@ struct SequenceHeader {
   bool mesh_lattice_enabled = false;         // 1.2 tool; false in 1.0 and 1.1 streams
 };
 
-// absent: no frame_hash unit follows the frame; unchecked: one does, but hashes were not asked
-// for (DecoderOptions::check_hashes).
-enum class HashCheck { absent, match, mismatch, unchecked };
+// absent: no frame_hash unit follows the frame; match: one does and its frame_md5 is the frame's
+// hash; unchecked: one does, but hashes were not asked for (DecoderOptions::check_hashes). A
+// frame_md5 that differs rejects the stream (hash_mismatch, clause 8.6.3): no such frame is
+// delivered.
+enum class HashCheck { absent, match, unchecked };
 
 struct DecodedFrame {
   LatticeFrame frame;
@@ -38,10 +40,10 @@ struct DecodedFrame {
 
 struct DecoderOptions {
   std::ostream* trace = nullptr;  // 7.5 trace of every syntax element
-  bool verify = false;            // a frame_md5 mismatch is an error
+  bool verify = false;            // every output frame must have a frame_md5 (8.6.3)
   uint32_t start_mesh_index = 0;  // 8.1: decoding starts at the first I-mesh at or after this
   // Hashing is the costliest part of decoding a stream; each is done only when asked for.
-  bool check_hashes = true;       // compare every frame_md5 with the frame's hash (implied by verify)
+  bool check_hashes = true;       // compare every frame_md5 with the frame's hash, a mismatch is an error (implied by verify)
   bool compute_md5 = true;        // DecodedFrame::md5 of every frame (else zeros where not checked)
   uint64_t* bin_count = nullptr;  // when set, the P-meshes' CABAC bins are added to it
   DecoderLimits limits = kDefaultLimits;  // 10.4: what is refused as limit_exceeded

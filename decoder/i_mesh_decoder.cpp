@@ -35,24 +35,37 @@ struct DracoMesh {
   std::vector<Triangle> faces;
 };
 
-// 8.3.1 check 1: the counts the Draco header declares, before Draco allocates anything for them.
+// 8.3.1 check 0: the Draco header (version, encoder type and the counts it declares), before
+// Draco allocates anything for them.
 void check_draco_header(const uint8_t* data, size_t size, uint32_t vertex_count, uint32_t face_count, bool mapped) {
   DracoHeaderCounts declared;
   const std::string problem = read_draco_header(data, size, &declared);
   if (!problem.empty()) fail(ErrorClass::intra_payload, "Draco header: " + problem);
-  if (face_count == 0 && declared.mesh) fail(ErrorClass::intra_payload, "face_count is 0 but the Draco payload is not a point cloud");
-  if (face_count > 0 && !declared.mesh) fail(ErrorClass::intra_payload, "the Draco payload is not a triangular mesh");
-  if (declared.mesh && declared.faces != face_count)
+  if (face_count == 0 && declared.mesh) {
+    D3DMC_COVER("rule:draco_mesh_for_point_cloud");
+    fail(ErrorClass::intra_payload, "face_count is 0 but the Draco payload is not a point cloud");
+  }
+  if (face_count > 0 && !declared.mesh) {
+    D3DMC_COVER("rule:draco_point_cloud_for_mesh");
+    fail(ErrorClass::intra_payload, "the Draco payload is not a triangular mesh");
+  }
+  // From here a failure is a count the header declares: the payload is not decoded (10.3).
+  if (declared.mesh && declared.faces != face_count) {
+    D3DMC_COVER("rule:draco_header_counts");
     fail(ErrorClass::intra_payload, "the Draco header declares " + std::to_string(declared.faces) +
                                         " faces, face_count is " + std::to_string(face_count));
+  }
   const uint64_t most_points = 3 * uint64_t(face_count);
   if (declared.edgebreaker) {
     // Edgebreaker's vertices before splitting and deduplication: every one is a face corner.
-    if (declared.points > most_points || uint64_t(declared.points) + declared.split_symbols > most_points)
+    if (declared.points > most_points || uint64_t(declared.points) + declared.split_symbols > most_points) {
+      D3DMC_COVER("rule:draco_header_counts");
       fail(ErrorClass::intra_payload, "the Draco header declares " + std::to_string(declared.points) + " vertices and " +
                                           std::to_string(declared.split_symbols) + " split vertices, more than 3 x face_count = " +
                                           std::to_string(most_points));
+    }
   } else if (mapped ? declared.points < vertex_count || declared.points > most_points : declared.points != vertex_count) {
+    D3DMC_COVER("rule:draco_header_counts");
     fail(ErrorClass::intra_payload, "the Draco header declares " + std::to_string(declared.points) + " points, vertex_count is " +
                                         std::to_string(vertex_count));
   }
@@ -159,8 +172,21 @@ void decode_i_mesh(BitReader& reader, const SequenceHeader& sequence, const Deco
     std::vector<uint8_t> bytes(draco_size);
     for (uint32_t i = 0; i < draco_size; ++i) bytes[i] = uint8_t(reader.read_bits(8));
     trace.element(position, SyntaxElement::draco_data, draco_size, "[0.." + std::to_string(draco_size) + ")");
-    check_draco_header(bytes.data(), bytes.size(), vertex_count, face_count,
-                       order_mode == IntraOrderMode::edgebreaker_mapped);
+    try {
+      check_draco_header(bytes.data(), bytes.size(), vertex_count, face_count,
+                         order_mode == IntraOrderMode::edgebreaker_mapped);
+    } catch (const SyntaxFailure&) {
+      // Coverage only: a payload that check 0 refuses and whose decoded positions would also be
+      // outside the lattice (check 3) shows that check 0 comes first (10.3).
+      if constexpr (coverage::kEnabled) {
+        try {
+          decode_draco(bytes.data(), bytes.size(), sequence.position_bits - shift, face_count == 0);
+        } catch (const SyntaxFailure& later) {
+          if (later.error_class == ErrorClass::out_of_range) D3DMC_COVER("order:draco_header_before_decode");
+        }
+      }
+      throw;
+    }
     DracoMesh mesh = decode_draco(bytes.data(), bytes.size(), sequence.position_bits - shift, face_count == 0);
     const bool mapped = order_mode == IntraOrderMode::edgebreaker_mapped;
     if (mapped) {
@@ -183,6 +209,7 @@ void decode_i_mesh(BitReader& reader, const SequenceHeader& sequence, const Deco
       // (mode 1) or as the difference from Permutation[ j - 1 ], Permutation[ -1 ] = 0 (mode 3).
       const bool deltas = order_mode == IntraOrderMode::edgebreaker_delta_permuted;
       const int bits = permutation_bits(vertex_count);
+      if (!deltas && bits == 0) D3DMC_COVER("intra_order_mode:1_single_vertex");  // elements of 0 bits
       std::vector<uint32_t> permutation(vertex_count);
       std::vector<bool> seen(vertex_count, false);
       int64_t previous = 0;
@@ -228,7 +255,12 @@ void decode_i_mesh(BitReader& reader, const SequenceHeader& sequence, const Deco
     const uint64_t position = reader.stream_position();
     const uint32_t bit = reader.read_bit();
     trace.element(position, SyntaxElement::alignment_zero_bit, bit);
-    if (bit != 0) fail(ErrorClass::out_of_range, "alignment_zero_bit is 1");
+    if (bit != 0) {
+      D3DMC_COVER("rule:i_mesh_alignment_bit");
+      // 10.3: the alignment bits are checked before the bytes after them.
+      if (reader.bits_left() > (8 - reader.position() % 8) % 8) D3DMC_COVER("order:alignment_before_trailing");
+      fail(ErrorClass::out_of_range, "alignment_zero_bit is 1");
+    }
   }
   if (reader.bits_left() != 0)
     fail(ErrorClass::trailing_data, std::to_string(reader.bits_left() / 8) + " bytes after the I-mesh syntax");

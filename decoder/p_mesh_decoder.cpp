@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "cabac_decoder.h"
+#include "coverage.h"
 #include "syntax.h"
 
 namespace d3dmc::dec {
@@ -128,7 +129,10 @@ class OctreeDecoder {
     root_log2_ = root.log2_size;
     if (header_.octree_max_depth > root_log2_)
       fail(ErrorClass::out_of_range, range_message("octree_max_depth", header_.octree_max_depth, 0, root_log2_));
-    if (!cabac_.init(&reader)) fail(ErrorClass::out_of_range, "CABAC codIOffset is 510 or 511 at initialization");
+    if (!cabac_.init(&reader)) {
+      D3DMC_COVER("rule:cabac_init_p_mesh");
+      fail(ErrorClass::out_of_range, "CABAC codIOffset is 510 or 511 at initialization");
+    }
     // 8.4.3 is tabulated by magnitude as far as the values decoded reach (dequantized()).
     for (int c = 0; c < 3; ++c) {
       dequantized_[c].clear();
@@ -151,14 +155,26 @@ class OctreeDecoder {
     const int end_of_mesh_flag = cabac_.decode_terminate();
     bins_ = cabac_.bin_count();
     trace_.element(position, SyntaxElement::end_of_mesh_flag, end_of_mesh_flag);
-    if (cabac_.read_past_end()) fail(ErrorClass::truncated, "unit ends inside the P-mesh data");
+    if (cabac_.read_past_end()) {
+      // 10.3: bits needed beyond the payload are found before the value of the flag.
+      if (end_of_mesh_flag != 1) D3DMC_COVER("order:truncated_before_end_of_mesh_flag");
+      fail(ErrorClass::truncated, "unit ends inside the P-mesh data");
+    }
     reader.rewind_to(cabac_.consumed_bits());
-    if (end_of_mesh_flag != 1) fail(ErrorClass::out_of_range, "end_of_mesh_flag is 0");
+    if (end_of_mesh_flag != 1) {
+      D3DMC_COVER("rule:end_of_mesh_flag_0");
+      fail(ErrorClass::out_of_range, "end_of_mesh_flag is 0");
+    }
     // 7.3.6: after the terminating bin only zero bits up to the byte boundary remain.
     while (!reader.byte_aligned())
-      if (reader.read_bit() != 0) fail(ErrorClass::trailing_data, "nonzero bit after end_of_mesh_flag");
-    if (reader.bits_left() != 0)
+      if (reader.read_bit() != 0) {
+        D3DMC_COVER("rule:cabac_trailing_bit");
+        fail(ErrorClass::trailing_data, "nonzero bit after end_of_mesh_flag");
+      }
+    if (reader.bits_left() != 0) {
+      D3DMC_COVER("rule:cabac_trailing_byte");
       fail(ErrorClass::trailing_data, std::to_string(reader.bits_left() / 8) + " bytes after end_of_mesh_flag");
+    }
   }
 
  public:
@@ -427,7 +443,10 @@ void decode_p_mesh(BitReader& reader, const SequenceHeader& sequence, ContextTab
     const uint64_t position = reader.stream_position();
     const uint32_t bit = reader.read_bit();
     trace.element(position, SyntaxElement::cabac_alignment_zero_bit, bit);
-    if (bit != 0) fail(ErrorClass::out_of_range, "cabac_alignment_zero_bit is 1");
+    if (bit != 0) {
+      D3DMC_COVER("rule:cabac_alignment_bit");
+      fail(ErrorClass::out_of_range, "cabac_alignment_zero_bit is 1");
+    }
   }
   if (reader.error()) fail(ErrorClass::truncated, "unit ends inside the P-mesh header");
 

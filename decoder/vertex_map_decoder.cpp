@@ -26,7 +26,10 @@ class VertexMapParser {
 
   std::vector<uint32_t> parse() {
     // 8.3.3: the arithmetic decoding engine starts at the byte boundary after draco_data.
-    if (!cabac_.init(&reader_)) fail(ErrorClass::out_of_range, "CABAC codIOffset is 510 or 511 at the vertex map");
+    if (!cabac_.init(&reader_)) {
+      D3DMC_COVER("rule:cabac_init_vertex_map");
+      fail(ErrorClass::out_of_range, "CABAC codIOffset is 510 or 511 at the vertex map");
+    }
     for (uint32_t j = 0; j < point_count_; ++j) model_.assign(j, point(j));
     if (model_.assigned_count() != vertex_count_) {
       uint32_t missing = 0;

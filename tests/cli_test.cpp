@@ -92,7 +92,7 @@ TEST_F(Cli, MalformedInputMeshIsNamedAndNoStreamIsWritten) {
 }
 
 // The decoder hashes what it prints, verifies or writes: quiet and writing nothing, a wrong
-// frame_md5 goes unchecked; printing or --verify finds it.
+// frame_md5 goes unchecked; printing or --verify finds it and rejects the stream (8.6.3).
 TEST_F(Cli, DecoderHashesOnlyWhatItPrintsOrVerifies) {
   const std::string bad = std::string(D3DMC_SOURCE_DIR) + "/conformance/reject/BADHASH_A_1/stream.d3dmc";
   const CommandResult quiet = run(kDecoder + " " + bad + " -q");
@@ -100,8 +100,8 @@ TEST_F(Cli, DecoderHashesOnlyWhatItPrintsOrVerifies) {
   EXPECT_EQ(quiet.output.find("md5"), std::string::npos) << quiet.output;
   const CommandResult printing = run(kDecoder + " " + bad);
   EXPECT_EQ(printing.status, 1) << printing.output;
-  EXPECT_NE(printing.output.find("HASH MISMATCH"), std::string::npos) << printing.output;
-  EXPECT_NE(printing.output.find("differ from their frame_md5"), std::string::npos) << printing.output;
+  EXPECT_NE(printing.output.find("hash_mismatch"), std::string::npos) << printing.output;
+  EXPECT_NE(printing.output.find("no output written"), std::string::npos) << printing.output;
   const CommandResult verify = run(kDecoder + " " + bad + " -q --verify");
   EXPECT_EQ(verify.status, 1) << verify.output;
   EXPECT_NE(verify.output.find("hash_mismatch"), std::string::npos) << verify.output;

@@ -1,7 +1,8 @@
 // The committed conformance suite: every stream decodes to its expected hashes, every reject
-// stream fails with its error class, and over the whole suite the decoder's coverage build
-// reaches every required point (which syntax elements, binarization branches, cell modes by
-// depth and value classes).
+// stream fails with its error class, and over the whole suite (streams and reject streams) the
+// decoder's coverage build reaches every required point (syntax elements, binarization branches,
+// cell modes by depth, value classes, every error class and the decisions of the order of
+// detection of clause 10.3).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -12,6 +13,7 @@
 
 #include "coverage.h"
 #include "decoder.h"
+#include "levels.h"
 
 namespace fs = std::filesystem;
 using namespace d3dmc;
@@ -40,32 +42,50 @@ dec::DecoderOptions options_of(const fs::path& folder) {
   while (args >> word) {
     if (word == "--start") args >> options.start_mesh_index;
     if (word == "--verify") options.verify = true;
+    if (word == "--level") {
+      int level = 0;
+      args >> level;
+      const DecoderLimits* limits = level_limits(level);
+      if (!limits) ADD_FAILURE() << folder << ": decode_args names no level of clause 10.4";
+      else options.limits = *limits;
+    }
   }
   return options;
 }
 
-TEST(ConformanceSuite, StreamsDecodeToTheirExpectedHashesAndCoverEverything) {
+void decode_stream_folder(const fs::path& folder) {
+  const std::string stream = read_all(folder / "stream.d3dmc");
+  std::ostringstream got;
+  Md5 whole;
+  dec::decode_stream(reinterpret_cast<const uint8_t*>(stream.data()), stream.size(), options_of(folder),
+                     [&](const dec::DecodedFrame& f) {
+                       got << "frame " << f.frame.mesh_index << " " << to_hex(f.md5) << "\n";
+                       hash_record(f.frame, &whole);
+                     });
+  got << "stream " << to_hex(whole.finish()) << "\n";
+  EXPECT_EQ(got.str(), read_all(folder / "expected.md5"));
+}
+
+void decode_reject_folder(const fs::path& folder) {
+  const std::string stream = read_all(folder / "stream.d3dmc");
+  std::string expected = read_all(folder / "expected_error");
+  expected.erase(expected.find_last_not_of("\n") + 1);
+  try {
+    dec::decode_stream(reinterpret_cast<const uint8_t*>(stream.data()), stream.size(), options_of(folder),
+                       [](const dec::DecodedFrame&) {});
+    ADD_FAILURE() << "decoded without error";
+  } catch (const dec::DecodeError& error) {
+    EXPECT_EQ(dec::error_class_name(error.error_class()), expected) << error.what();
+  }
+}
+
+TEST(ConformanceSuite, StreamsDecodeToTheirExpectedHashes) {
   const std::vector<fs::path> streams = folders("streams");
   ASSERT_GE(streams.size(), 10u) << "no conformance streams in " << kSuite;
   for (const fs::path& folder : streams) {
     SCOPED_TRACE(folder.filename().string());
-    const std::string stream = read_all(folder / "stream.d3dmc");
-    std::ostringstream got;
-    Md5 whole;
-    dec::decode_stream(reinterpret_cast<const uint8_t*>(stream.data()), stream.size(), options_of(folder),
-                       [&](const dec::DecodedFrame& f) {
-                         got << "frame " << f.frame.mesh_index << " " << to_hex(f.md5) << "\n";
-                         hash_record(f.frame, &whole);
-                       });
-    got << "stream " << to_hex(whole.finish()) << "\n";
-    EXPECT_EQ(got.str(), read_all(folder / "expected.md5"));
+    decode_stream_folder(folder);
   }
-  const std::vector<std::string> reached = dec::coverage::reached();
-  const std::set<std::string> reached_set(reached.begin(), reached.end());
-  std::string missing;
-  for (const std::string& point : dec::coverage::required_points())
-    if (!reached_set.count(point)) missing += " " + point;
-  EXPECT_TRUE(missing.empty()) << "coverage points no conformance stream reaches:" << missing;
 }
 
 TEST(ConformanceSuite, RejectStreamsFailWithTheirErrorClass) {
@@ -73,17 +93,26 @@ TEST(ConformanceSuite, RejectStreamsFailWithTheirErrorClass) {
   ASSERT_GE(rejects.size(), 8u);
   for (const fs::path& folder : rejects) {
     SCOPED_TRACE(folder.filename().string());
-    const std::string stream = read_all(folder / "stream.d3dmc");
-    std::string expected = read_all(folder / "expected_error");
-    expected.erase(expected.find_last_not_of("\n") + 1);
-    try {
-      dec::decode_stream(reinterpret_cast<const uint8_t*>(stream.data()), stream.size(), options_of(folder),
-                         [](const dec::DecodedFrame&) {});
-      ADD_FAILURE() << "decoded without error";
-    } catch (const dec::DecodeError& error) {
-      EXPECT_EQ(dec::error_class_name(error.error_class()), expected) << error.what();
-    }
+    decode_reject_folder(folder);
   }
+}
+
+// Built with the coverage decoder: the whole suite, streams and reject streams, reaches every
+// required point, each error class and each order-of-detection decision included.
+TEST(ConformanceSuite, SuiteReachesEveryCoveragePoint) {
+  ASSERT_TRUE(dec::coverage::kEnabled) << "the test must be built with the coverage decoder";
+  for (const char* kind : {"streams", "reject"})
+    for (const fs::path& folder : folders(kind)) {
+      SCOPED_TRACE(folder.filename().string());
+      if (std::string(kind) == "streams") decode_stream_folder(folder);
+      else decode_reject_folder(folder);
+    }
+  const std::vector<std::string> reached = dec::coverage::reached();
+  const std::set<std::string> reached_set(reached.begin(), reached.end());
+  std::string missing;
+  for (const std::string& point : dec::coverage::required_points())
+    if (!reached_set.count(point)) missing += " " + point;
+  EXPECT_TRUE(missing.empty()) << "coverage points no conformance stream reaches:" << missing;
 }
 
 }  // namespace

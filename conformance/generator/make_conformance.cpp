@@ -21,6 +21,7 @@
 #include "conformance_case.h"
 #include "decoder.h"
 #include "encoder.h"
+#include "errata_cases.h"
 #include "fixed_planner.h"
 #include "octree_plan.h"
 #include "synthetic_meshes.h"
@@ -676,6 +677,7 @@ int main(int argc, char** argv) {
     const CaseBuilders builders{sample, encode, encoded_case, reject_case};
     for (Case& c : vertex_map_cases(builders)) cases.push_back(std::move(c));
     for (Case& c : mesh_lattice_cases(builders)) cases.push_back(std::move(c));
+    for (Case& c : errata_cases(builders)) cases.push_back(std::move(c));
     const fs::path target = check ? fs::temp_directory_path() / ("d3dmc_conformance_check_" + std::to_string(::getpid())) : fs::path(suite);
     if (check) fs::remove_all(target);
     for (const Case& c : cases) {

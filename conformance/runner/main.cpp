@@ -227,7 +227,7 @@ Prepared prepare(const SuiteCase& c) {
     if (!ignored.empty())
       std::fprintf(stderr, "d3dmc-conformance: %s: decode_args '%s' mean nothing to the reference library\n",
                    c.qualified_name().c_str(), ignored.c_str());
-    p.reference = reference_decode(read_binary(p.stream_file), args.start_mesh_index, args.verify);
+    p.reference = reference_decode(read_binary(p.stream_file), args.start_mesh_index, args.verify, args.level);
     p.disagreement = reference_disagreement(c, p);
   } catch (const std::exception& error) {
     p.load_error = error.what();

@@ -1,13 +1,16 @@
 #include "reference.h"
 
 #include "decoder.h"
+#include "levels.h"
 #include "md5.h"
 
 namespace d3dmc::conformance {
 
-ReferenceDecode reference_decode(const std::vector<uint8_t>& stream, uint32_t start_mesh_index, bool verify) {
+ReferenceDecode reference_decode(const std::vector<uint8_t>& stream, uint32_t start_mesh_index, bool verify,
+                                 int level) {
   ReferenceDecode result;
   dec::DecoderOptions options;
+  if (level > 0) options.limits = *level_limits(level);
   options.start_mesh_index = start_mesh_index;
   options.verify = verify;
   options.compute_md5 = true;

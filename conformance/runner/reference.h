@@ -20,6 +20,8 @@ struct ReferenceDecode {
 };
 
 // verify: a frame without a matching frame_md5 rejects the stream (hash_mismatch), as d3dmc-dec --verify.
-ReferenceDecode reference_decode(const std::vector<uint8_t>& stream, uint32_t start_mesh_index, bool verify);
+// level: the decoder level of clause 10.4 (0: the default).
+ReferenceDecode reference_decode(const std::vector<uint8_t>& stream, uint32_t start_mesh_index, bool verify,
+                                 int level = 0);
 
 }  // namespace d3dmc::conformance

@@ -7,6 +7,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "levels.h"
+
 namespace d3dmc::conformance {
 
 namespace fs = std::filesystem;
@@ -140,6 +142,12 @@ ReferenceArgs reference_args(const std::string& decode_args, std::string* ignore
       args.start_mesh_index = number(word.substr(8));
     } else if (word == "--verify") {
       args.verify = true;
+    } else if (word == "--level") {
+      std::string value;
+      words >> value;
+      if (value.size() != 1 || !level_limits(value[0] - '0'))
+        throw std::runtime_error("decode_args: --level needs a level of clause 10.4, not '" + value + "'");
+      args.level = value[0] - '0';
     } else if (ignored) {
       *ignored += (ignored->empty() ? "" : " ") + word;
     }

@@ -44,6 +44,7 @@ std::string read_decode_args(const std::filesystem::path& folder);
 struct ReferenceArgs {
   uint32_t start_mesh_index = 0;
   bool verify = false;
+  int level = 0;  // --level N (clause 10.4); 0: the reference decoder's default
 };
 ReferenceArgs reference_args(const std::string& decode_args, std::string* ignored);
 
