@@ -385,7 +385,10 @@ class Search {
         }
         const int s = geometry_.root_log2 - node.depth;
         double d = 0;
-        for (uint32_t i = node.begin; i < node.end; ++i) {
+        // The distortion only grows: once J reaches the best so far, trilinear cannot be chosen
+        // (consider takes a strictly smaller J), unless the lambda grid needs the whole sum.
+        const bool whole = opts != nullptr;
+        for (uint32_t i = node.begin; i < node.end && (whole || d + lambda * bits < cost); ++i) {
           const uint32_t v = order_[i];
           const int64_t u[3] = {reference_[v][0] - node.origin[0], reference_[v][1] - node.origin[1],
                                 reference_[v][2] - node.origin[2]};
