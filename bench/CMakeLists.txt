@@ -10,3 +10,6 @@ target_compile_definitions(d3dmc-imesh-bench PRIVATE D3DMC_SHARED_DATA="${D3DMC_
 # The hostile cases of the robustness work: exit status, time and peak memory of each.
 add_executable(d3dmc-robustness-bench robustness_bench.cpp)
 target_link_libraries(d3dmc-robustness-bench PRIVATE d3dmc_encoder d3dmc_meshio ZLIB::ZLIB)
+# Long sequences and a large mesh: peak memory and time of the encoder and decoder processes.
+add_executable(d3dmc-scale-bench scale_bench.cpp)
+add_dependencies(d3dmc-scale-bench d3dmc-enc d3dmc-dec)

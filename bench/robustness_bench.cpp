@@ -17,67 +17,17 @@
 #include <string>
 #include <vector>
 
+#include "child_process.h"
 #include "encoder.h"
 #include "mesh_io.h"
 
 namespace fs = std::filesystem;
 using namespace d3dmc;
+using bench::Run;
+using bench::run;
+using bench::measure_main;
 
 namespace {
-
-struct Run {
-  int status;
-  double seconds;
-  double peak_mb;
-};
-
-// Runs argv with stdout and stderr discarded; peak memory from the child's rusage.
-Run measure(const std::vector<std::string>& argv) {
-  const auto start = std::chrono::steady_clock::now();
-  const pid_t pid = fork();
-  if (pid == 0) {
-    const int null = open("/dev/null", O_WRONLY);
-    dup2(null, 1);
-    dup2(null, 2);
-    std::vector<char*> args;
-    for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execv(args[0], args.data());
-    _exit(127);
-  }
-  int status = 0;
-  struct rusage usage {};
-  wait4(pid, &status, 0, &usage);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, seconds, double(usage.ru_maxrss) / 1024.0};
-}
-
-// The same from a fresh, small copy of this program, so that the memory this process holds
-// is not counted in the child (a forked child starts with its parent's pages).
-Run run(const std::vector<std::string>& argv) {
-  int pipe_fds[2];
-  if (pipe(pipe_fds) != 0) return {-1, 0, 0};
-  const pid_t pid = fork();
-  if (pid == 0) {
-    dup2(pipe_fds[1], 1);
-    close(pipe_fds[0]);
-    std::vector<std::string> all = {"/proc/self/exe", "--measure"};
-    all.insert(all.end(), argv.begin(), argv.end());
-    std::vector<char*> args;
-    for (const std::string& a : all) args.push_back(const_cast<char*>(a.c_str()));
-    args.push_back(nullptr);
-    execv(args[0], args.data());
-    _exit(127);
-  }
-  close(pipe_fds[1]);
-  char text[256] = {0};
-  const ssize_t n = read(pipe_fds[0], text, sizeof text - 1);
-  close(pipe_fds[0]);
-  waitpid(pid, nullptr, 0);
-  Run r{-1, 0, 0};
-  if (n > 0) std::sscanf(text, "%d %lf %lf", &r.status, &r.seconds, &r.peak_mb);
-  return r;
-}
 
 void put_be32(std::vector<uint8_t>& out, uint32_t v) {
   for (int i = 0; i < 4; ++i) out.push_back(uint8_t(v >> (24 - 8 * i)));
@@ -148,11 +98,7 @@ std::vector<uint8_t> frame_bomb(const std::vector<uint8_t>& two_frames, uint32_t
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc > 2 && std::string(argv[1]) == "--measure") {
-    const Run r = measure(std::vector<std::string>(argv + 2, argv + argc));
-    std::printf("%d %.6f %.3f\n", r.status, r.seconds, r.peak_mb);
-    return 0;
-  }
+  if (argc > 2 && std::string(argv[1]) == "--measure") return measure_main(argc, argv);
   const std::string self_dir = fs::canonical("/proc/self/exe").parent_path().parent_path().string();
   const std::string decoder = argc > 1 ? argv[1] : self_dir + "/decoder/d3dmc-dec";
   const std::string encoder = argc > 2 ? argv[2] : self_dir + "/encoder/d3dmc-enc";
