@@ -1,0 +1,179 @@
+// OBJ reading: strict, so that no broken line can shift a later index.
+#include "meshio_internal.h"
+
+namespace d3dmc::meshio::detail {
+namespace {
+
+bool is_ignored_obj_keyword(std::string_view keyword) {
+  // Attributes and grouping that do not change the triangle geometry.
+  static constexpr std::string_view ignored[] = {"vt", "vn", "vp", "o", "g", "s", "usemtl", "mtllib", "l"};
+  return std::find(std::begin(ignored), std::end(ignored), keyword) != std::end(ignored);
+}
+
+class ObjReader {
+ public:
+  ObjReader(const std::string& path, const std::string& data) : path_(path), data_(data) {}
+
+  Mesh read() {
+    reserve_from_line_counts();
+    const char* cursor = data_.data();
+    const char* const end = cursor + data_.size();
+    while (cursor != end) {
+      ++line_number_;
+      const char* newline = static_cast<const char*>(std::memchr(cursor, '\n', static_cast<size_t>(end - cursor)));
+      const char* line_end = newline ? newline : end;
+      // A '#' can never be part of data, so everything after it is a comment.
+      const char* comment = static_cast<const char*>(std::memchr(cursor, '#', static_cast<size_t>(line_end - cursor)));
+      read_line(cursor, comment ? comment : line_end);
+      cursor = newline ? newline + 1 : end;
+    }
+    check_forward_references();
+    if (mesh_.positions.empty()) fail(path_ + ": no vertices");
+    return std::move(mesh_);
+  }
+
+ private:
+  [[noreturn]] void fail_here(const std::string& what) const {
+    fail(path_ + ":" + std::to_string(line_number_) + ": " + what);
+  }
+
+  // A quick pass over line starts sizes the arrays once; growing them instead costs more than
+  // the pass, mostly in fresh pages.
+  void reserve_from_line_counts() {
+    size_t vertex_lines = 0;
+    size_t face_lines = 0;
+    const char* cursor = data_.data();
+    const char* const end = cursor + data_.size();
+    while (cursor != end) {
+      if (end - cursor >= 2 && (cursor[1] == ' ' || cursor[1] == '\t')) {
+        vertex_lines += cursor[0] == 'v';
+        face_lines += cursor[0] == 'f';
+      }
+      const char* newline = static_cast<const char*>(std::memchr(cursor, '\n', static_cast<size_t>(end - cursor)));
+      cursor = newline ? newline + 1 : end;
+    }
+    mesh_.positions.reserve(vertex_lines);
+    mesh_.faces.reserve(face_lines);
+  }
+
+  void read_line(const char* begin, const char* end) {
+    Tokenizer tokens(begin, end);
+    std::string_view keyword;
+    if (!tokens.next(keyword)) return;
+    if (keyword == "v") {
+      read_vertex(tokens);
+    } else if (keyword == "f") {
+      read_face(tokens);
+    } else if (!is_ignored_obj_keyword(keyword)) {
+      fail_here("unknown keyword " + quote_token(keyword));
+    }
+  }
+
+  double parse_number(std::string_view token) const {
+    double value = 0.0;
+    switch (parse_double(token, value)) {
+      case NumberStatus::ok:
+        return value;
+      case NumberStatus::out_of_range:
+        fail_here("number out of range " + quote_token(token));
+      case NumberStatus::unparsable:
+        break;
+    }
+    fail_here("unparsable number " + quote_token(token));
+  }
+
+  void read_vertex(Tokenizer& tokens) {
+    std::array<double, 3> position{};
+    std::string_view token;
+    for (int axis = 0; axis < 3; ++axis) {
+      if (!tokens.next(token)) fail_here("vertex needs 3 coordinates, found " + std::to_string(axis));
+      position[axis] = parse_number(token);
+      if (!std::isfinite(position[axis])) fail_here("non-finite coordinate " + quote_token(token));
+    }
+    // A homogeneous w or per-vertex colour may follow; they are dropped but must still be numbers.
+    while (tokens.next(token)) parse_number(token);
+    if (mesh_.positions.size() >= max_vertex_count) fail_here("too many vertices");
+    mesh_.positions.push_back(position);
+  }
+
+  long long parse_index(std::string_view part, std::string_view token, const char* what) const {
+    long long value = 0;
+    if (parse_integer(part, value) != NumberStatus::ok) {
+      fail_here(std::string("unparsable ") + what + " index in face corner " + quote_token(token));
+    }
+    if (value == 0) fail_here(std::string(what) + " index 0 in face corner " + quote_token(token) + " (indices start at 1)");
+    return value;
+  }
+
+  // Accepts "v", "v/t", "v//n" and "v/t/n"; only the vertex index is kept.
+  uint32_t parse_corner(std::string_view token) {
+    const size_t first_slash = token.find('/');
+    const std::string_view vertex_part = token.substr(0, first_slash);
+    const long long raw = parse_index(vertex_part, token, "vertex");
+    if (first_slash != std::string_view::npos) {
+      const std::string_view rest = token.substr(first_slash + 1);
+      const size_t second_slash = rest.find('/');
+      const std::string_view texture_part = rest.substr(0, second_slash);
+      if (second_slash == std::string_view::npos) {
+        parse_index(texture_part, token, "texture");
+      } else {
+        if (!texture_part.empty()) parse_index(texture_part, token, "texture");
+        parse_index(rest.substr(second_slash + 1), token, "normal");
+      }
+    }
+
+    const uint64_t defined = mesh_.positions.size();
+    if (raw < 0) {
+      // Relative indices count back from the last vertex defined so far.
+      if (static_cast<uint64_t>(-(raw + 1)) >= defined) {
+        fail_here("relative vertex index " + std::to_string(raw) + " reaches before the first vertex (" +
+                  std::to_string(defined) + " defined so far)");
+      }
+      return static_cast<uint32_t>(defined - static_cast<uint64_t>(-(raw + 1)) - 1);
+    }
+    const uint64_t index = static_cast<uint64_t>(raw) - 1;
+    if (index >= max_vertex_count) fail_here("vertex index " + std::to_string(raw) + " out of range");
+    // A vertex defined further down is allowed; whether it exists is known only at the end.
+    if (index >= defined) forward_references_.push_back({line_number_, index});
+    return static_cast<uint32_t>(index);
+  }
+
+  void read_face(Tokenizer& tokens) {
+    corners_.clear();
+    std::string_view token;
+    while (tokens.next(token)) corners_.push_back(parse_corner(token));
+    if (corners_.size() < 3) fail_here("face needs at least 3 vertices, found " + std::to_string(corners_.size()));
+    if (const auto repeated = repeated_corner(corners_)) {
+      fail_here("degenerate face: vertex " + std::to_string(*repeated + 1) + " appears more than once");
+    }
+    append_fan(corners_, mesh_.faces);
+  }
+
+  void check_forward_references() {
+    for (const ForwardReference& reference : forward_references_) {
+      if (reference.index >= mesh_.positions.size()) {
+        line_number_ = reference.line;
+        fail_here("vertex index " + std::to_string(reference.index + 1) + " out of range (file has " +
+                  std::to_string(mesh_.positions.size()) + " vertices)");
+      }
+    }
+  }
+
+  struct ForwardReference {
+    int line;
+    uint64_t index;
+  };
+
+  const std::string& path_;
+  const std::string& data_;
+  int line_number_ = 0;
+  Mesh mesh_;
+  std::vector<uint32_t> corners_;
+  std::vector<ForwardReference> forward_references_;
+};
+
+}  // namespace
+
+Mesh read_obj(const std::string& path, const std::string& data) { return ObjReader(path, data).read(); }
+
+}  // namespace d3dmc::meshio::detail
