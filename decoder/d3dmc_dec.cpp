@@ -185,7 +185,8 @@ int main(int argc, char** argv) {
     try {
       sequence = dec::decode_stream(source, options, on_frame, on_header);
     } catch (const dec::DecodeError& error) {
-      std::fprintf(stderr, "d3dmc-dec: %s: %s\n", stream_path.c_str(), error.what());
+      std::fprintf(stderr, "d3dmc-dec: %s: %s\n", meshio::printable(stream_path).c_str(),
+                   meshio::printable(error.what()).c_str());
       std::fprintf(stderr, "d3dmc-dec: %zu frames decoded before the error; no output written\n", frames);
       return 1;
     }
@@ -217,7 +218,7 @@ int main(int argc, char** argv) {
     if (std::ferror(stdout) || std::fflush(stdout) != 0) throw std::runtime_error("cannot write standard output");
     return 0;
   } catch (const std::exception& error) {
-    std::fprintf(stderr, "d3dmc-dec: %s\n", error.what());
+    std::fprintf(stderr, "d3dmc-dec: %s\n", meshio::printable(error.what()).c_str());
     return 2;
   }
 }

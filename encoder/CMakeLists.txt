@@ -14,6 +14,7 @@ add_library(d3dmc_encoder STATIC
   spatial_prediction.cpp
   p_mesh_coder.cpp
   lattice.cpp
+  outliers.cpp
   coding_tools.cpp
   mesh_lattice.cpp
   encoder.cpp

@@ -58,6 +58,13 @@ const char* kUsage =
     "  --times FILE           one mesh time per frame, in ticks of the time scale (uneven timing)\n"
     "  --no-hash              write no frame_hash units\n"
     "  --draco-speed N        Draco encoder speed 0..10 (default 0: the smallest I-meshes)\n"
+    "  --outliers P           coordinates so far from the rest that a lattice over them would put\n"
+    "                         the other vertices on a few points (further from the median than\n"
+    "                         1000 times the largest interquartile range): refuse (default, an\n"
+    "                         error naming the first), fit (warn; the lattice fitted to the rest,\n"
+    "                         outliers clamped onto it) or keep (warn; the lattice over everything)\n"
+    "  --allow-gaps           a frame number missing from the input's sequence is not an error\n"
+    "  --max-frame-size MIB   refuse frame files larger than this (default 512 MiB)\n"
     "  --recon FILE           write the encoder's reconstruction as canonical output (clause 8.6)\n"
     "  --trace FILE           print every syntax element written ('-' for stdout)\n"
     "  -y                     overwrite existing outputs\n"
@@ -123,6 +130,20 @@ void write_bytes(const std::string& target, const std::string& shown, const std:
   if (!out) throw std::runtime_error("cannot write " + shown + ": " + std::strerror(errno));
 }
 
+// Outliers named with their file before the encode: refused, or warned about.
+void check_outliers(const std::vector<meshio::Mesh>& frames, const std::vector<std::string>& files,
+                    enc::OutlierPolicy policy) {
+  const enc::OutlierReport report = enc::find_outliers(frames);
+  if (!report.any()) return;
+  const std::string where = files[report.first.front().frame] + ": " + enc::describe_outliers(report);
+  if (policy == enc::OutlierPolicy::refuse)
+    throw std::runtime_error(where + "; a lattice over it would put the other vertices on a few lattice points "
+                             "(--outliers fit fits the lattice to the rest, --outliers keep keeps it)");
+  std::fprintf(stderr, "d3dmc-enc: warning: %s; %s\n", meshio::printable(where).c_str(),
+               policy == enc::OutlierPolicy::fit ? "the lattice is fitted to the rest and the outliers clamped onto it"
+                                                 : "the lattice spans them");
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -138,6 +159,8 @@ int main(int argc, char** argv) {
     if (!(target.value > 0)) throw std::runtime_error("a target must be positive");
   };
   bool quiet = false;
+  meshio::SequenceOptions sequence_options;
+  meshio::ReadOptions read_options;
   cli::Overwrite overwrite = cli::Overwrite::ask;
   try {
     for (int i = 1; i < argc; ++i) {
@@ -186,7 +209,18 @@ int main(int argc, char** argv) {
       } else if (arg == "--times") times_path = value();
       else if (arg == "--no-hash") config.frame_hash = false;
       else if (arg == "--draco-speed") config.draco_speed = to_int(arg, value());
-      else if (arg == "--recon") recon_path = value();
+      else if (arg == "--outliers") {
+        const std::string policy = value();
+        if (policy == "refuse") config.outliers = enc::OutlierPolicy::refuse;
+        else if (policy == "fit") config.outliers = enc::OutlierPolicy::fit;
+        else if (policy == "keep") config.outliers = enc::OutlierPolicy::keep;
+        else throw std::runtime_error("--outliers is refuse, fit or keep, not '" + policy + "'");
+      } else if (arg == "--allow-gaps") sequence_options.allow_gaps = true;
+      else if (arg == "--max-frame-size") {
+        const double mib = to_double(arg, value());
+        if (!(mib > 0) || mib > 1e9) throw std::runtime_error("--max-frame-size needs a size in MiB above 0");
+        read_options.max_file_bytes = uint64_t(mib * double(1 << 20));
+      } else if (arg == "--recon") recon_path = value();
       else if (arg == "--trace") trace_path = value();
       else if (arg == "-y") overwrite = cli::Overwrite::yes;
       else if (arg == "-n") overwrite = cli::Overwrite::no;
@@ -205,14 +239,14 @@ int main(int argc, char** argv) {
     if (targets == 1 && (config.mode == enc::Mode::direct || config.mode == enc::Mode::fixed))
       throw std::runtime_error(std::string("a target needs an RDO mode; ") + enc::mode_name(config.mode) + " has no lambda");
   } catch (const std::exception& error) {
-    std::fprintf(stderr, "d3dmc-enc: %s\n%s", error.what(), kUsage);
+    std::fprintf(stderr, "d3dmc-enc: %s\n%s", meshio::printable(error.what()).c_str(), kUsage);
     return 2;
   }
 
   cli::install_signal_cleanup();
   try {
     const auto start = std::chrono::steady_clock::now();
-    const std::vector<std::string> files = meshio::list_sequence(input);
+    const std::vector<std::string> files = meshio::list_sequence(input, sequence_options);
     std::vector<std::string> inputs = files;
     if (!times_path.empty()) inputs.push_back(times_path);
     // Every output is checked before the encode starts and written only when all are complete.
@@ -233,7 +267,8 @@ int main(int argc, char** argv) {
     }
     std::vector<meshio::Mesh> frames;
     frames.reserve(files.size());
-    for (const std::string& file : files) frames.push_back(meshio::read_mesh(file));
+    for (const std::string& file : files) frames.push_back(meshio::read_mesh(file, read_options));
+    check_outliers(frames, files, config.outliers);
     if (!times_path.empty()) config.mesh_times = read_times(times_path);
     // On a terminal, a progress line for encodes that take more than a moment.
     const bool terminal = isatty(STDERR_FILENO) && !quiet;
@@ -275,7 +310,8 @@ int main(int argc, char** argv) {
         result = enc::encode_to_target(frames, config, target, options, &outcome);
       } catch (const enc::TargetNotMet& error) {
         if (printed) std::fprintf(stderr, "\n");
-        std::fprintf(stderr, "d3dmc-enc: %s; no stream written (--best-effort writes the closest)\n", error.what());
+        std::fprintf(stderr, "d3dmc-enc: %s; no stream written (--best-effort writes the closest)\n",
+                     meshio::printable(error.what()).c_str());
         return 1;
       }
       if (printed) std::fprintf(stderr, "\n");
@@ -318,7 +354,7 @@ int main(int argc, char** argv) {
     if (std::fflush(stdout) != 0 || std::ferror(stdout)) throw std::runtime_error("cannot write standard output");
     return 0;
   } catch (const std::exception& error) {
-    std::fprintf(stderr, "d3dmc-enc: %s\n", error.what());
+    std::fprintf(stderr, "d3dmc-enc: %s\n", meshio::printable(error.what()).c_str());
     return 1;
   }
 }

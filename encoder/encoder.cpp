@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <optional>
 #include <sstream>
@@ -82,6 +83,27 @@ void validate(const std::vector<meshio::Mesh>& frames, const EncoderConfig& conf
   }
 }
 
+// A bounding box wider than a double holds (coordinates near -+1.7e308) has no lattice step.
+void check_extent(const std::vector<meshio::Mesh>& frames, const Lattice& lattice) {
+  if (std::isfinite(lattice.step)) return;
+  static constexpr const char* axis_names[] = {"x", "y", "z"};
+  for (int c = 0; c < 3; ++c) {
+    double lo = frames[0].positions[0][c], hi = lo;
+    for (const meshio::Mesh& frame : frames)
+      for (const auto& x : frame.positions) {
+        lo = std::min(lo, x[c]);
+        hi = std::max(hi, x[c]);
+      }
+    if (!std::isfinite(hi - lo)) {
+      char text[160];
+      std::snprintf(text, sizeof text, "the %s coordinates run from %.6g to %.6g, a range wider than a double holds",
+                    axis_names[c], lo, hi);
+      throw EncodeError(text);
+    }
+  }
+  throw EncodeError("the lattice step is not finite");
+}
+
 // 8.3.4 mirrored: the fine lattice coordinate of a coarse one.
 int32_t intra_position(int32_t coarse, int shift, int position_bits) {
   const int64_t lattice_max = (int64_t{1} << position_bits) - 1;
@@ -148,7 +170,12 @@ int position_bits_for(const EncoderConfig& config) {
 EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const EncoderConfig& config) {
   validate(frames, config);
   const int position_bits = position_bits_for(config);
-  const Lattice lattice = Lattice::fit(frames, position_bits);
+  const OutlierReport outliers = config.outliers == OutlierPolicy::keep ? OutlierReport{} : find_outliers(frames);
+  if (outliers.any() && config.outliers == OutlierPolicy::refuse)
+    throw EncodeError(describe_outliers(outliers) +
+                      "; a lattice over it would put the other vertices on a few lattice points");
+  const Lattice lattice = Lattice::fit(frames, position_bits, config.outliers == OutlierPolicy::fit ? &outliers : nullptr);
+  check_extent(frames, lattice);
   auto mesh_time = [&](size_t i) { return config.mesh_times.empty() ? uint32_t(i) : config.mesh_times[i]; };
 
   Tracer trace(config.trace);

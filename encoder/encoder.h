@@ -12,6 +12,7 @@
 #include "mesh_io.h"
 #include "metrics.h"
 #include "octree_plan.h"
+#include "outliers.h"
 #include "rd_planner.h"
 #include "syntax.h"
 
@@ -77,6 +78,7 @@ struct EncoderConfig {
   bool frame_hash = true;         // write a frame_hash unit after every mesh
   bool measure_quality = true;    // EncodeResult::quality: d_m, Hausdorff, D_A, KG against the input
   int draco_speed = 0;            // Draco encoder speed, 0 (smallest, decodes as fast) .. 10
+  OutlierPolicy outliers = OutlierPolicy::refuse;  // coordinates that would collapse the lattice (outliers.h)
   bool squared_error = true;      // RDO: D sums squared vertex errors (what KG and RMSE measure);
                                   // false: Euclidean errors, the paper's d_m-like criterion
   std::ostream* trace = nullptr;  // 7.5 trace of every syntax element written

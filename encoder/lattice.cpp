@@ -5,15 +5,22 @@
 
 namespace d3dmc::enc {
 
-Lattice Lattice::fit(const std::vector<meshio::Mesh>& frames, int bits) {
+Lattice Lattice::fit(const std::vector<meshio::Mesh>& frames, int bits, const OutlierReport* within) {
   double lo[3], hi[3];
-  for (int c = 0; c < 3; ++c) lo[c] = hi[c] = frames.at(0).positions.at(0)[c];
+  bool first = true;
   for (const meshio::Mesh& frame : frames)
-    for (const auto& x : frame.positions)
+    for (const auto& x : frame.positions) {
+      if (within && !within->inside(x)) continue;
+      if (first) {
+        for (int c = 0; c < 3; ++c) lo[c] = hi[c] = x[c];
+        first = false;
+      }
       for (int c = 0; c < 3; ++c) {
         lo[c] = std::min(lo[c], x[c]);
         hi[c] = std::max(hi[c], x[c]);
       }
+    }
+  if (first) for (int c = 0; c < 3; ++c) lo[c] = hi[c] = frames.at(0).positions.at(0)[c];
   Lattice lattice;
   lattice.bits = bits;
   double extent = 0;

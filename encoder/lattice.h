@@ -6,6 +6,7 @@
 
 #include "canonical.h"
 #include "mesh_io.h"
+#include "outliers.h"
 
 namespace d3dmc::enc {
 
@@ -16,7 +17,8 @@ struct Lattice {
   double step = 1;
   int bits = 0;
 
-  static Lattice fit(const std::vector<meshio::Mesh>& frames, int bits);
+  // With `within`, only the vertices inside its bounds count (OutlierPolicy::fit).
+  static Lattice fit(const std::vector<meshio::Mesh>& frames, int bits, const OutlierReport* within = nullptr);
   // The nearest lattice point, clamped to [0, 2^bits - 1].
   LatticePoint to_lattice(const std::array<double, 3>& x) const;
   std::array<double, 3> to_input(const LatticePoint& p) const {

@@ -71,7 +71,57 @@ bool is_existing_file(const std::string& path) {
   return fs::is_regular_file(path, ignored);
 }
 
-std::vector<std::string> list_folder(const std::string& folder) {
+// A file name as text, a number (the last run of digits of its stem) and more text.
+struct NumberedName {
+  std::string before;
+  std::string after;  // the rest of the stem; the extension may differ between frames
+  unsigned long long number = 0;
+};
+
+std::optional<NumberedName> split_number(const std::string& name) {
+  const std::string stem = fs::path(name).stem().string();
+  const size_t last = stem.find_last_of("0123456789");
+  if (last == std::string::npos) return std::nullopt;
+  size_t first = last;
+  while (first > 0 && std::isdigit(static_cast<unsigned char>(stem[first - 1]))) --first;
+  if (last + 1 - first > 18) return std::nullopt;
+  return NumberedName{stem.substr(0, first), stem.substr(last + 1), std::stoull(stem.substr(first, last + 1 - first))};
+}
+
+std::string missing_frames_text(unsigned long long from, unsigned long long to) {
+  return from == to ? "frame " + std::to_string(from) + " is missing"
+                    : "frames " + std::to_string(from) + " to " + std::to_string(to) + " are missing";
+}
+
+// Names that differ only in one number are frames in the order of that number (frame_9.obj
+// before frame_10.obj), and the numbers must run without a gap (unless allowed) or a repeat.
+// Returns false when the names are not numbered that way: they are then taken in name order.
+bool order_by_frame_number(const std::string& folder, std::vector<std::string>& names, bool allow_gaps) {
+  if (names.size() < 2) return false;
+  std::vector<std::pair<unsigned long long, std::string>> numbered;
+  std::optional<NumberedName> first;
+  for (const std::string& name : names) {
+    const auto split = split_number(name);
+    if (!split) return false;
+    if (!first) first = split;
+    if (split->before != first->before || split->after != first->after) return false;
+    numbered.emplace_back(split->number, name);
+  }
+  std::sort(numbered.begin(), numbered.end());
+  for (size_t i = 1; i < numbered.size(); ++i) {
+    const auto& [previous, previous_name] = numbered[i - 1];
+    const auto& [number, name] = numbered[i];
+    if (number == previous)
+      fail(folder + ": " + previous_name + " and " + name + " are both frame " + std::to_string(number));
+    if (number != previous + 1 && !allow_gaps)
+      fail(folder + ": " + missing_frames_text(previous + 1, number - 1) + " (" + previous_name + " is followed by " +
+           name + "); --allow-gaps takes the frames there are, in order");
+  }
+  for (size_t i = 0; i < names.size(); ++i) names[i] = numbered[i].second;
+  return true;
+}
+
+std::vector<std::string> list_folder(const std::string& folder, const SequenceOptions& options) {
   std::vector<std::string> names;
   std::error_code error;
   for (fs::directory_iterator it(folder, error), end; !error && it != end; it.increment(error)) {
@@ -81,34 +131,84 @@ std::vector<std::string> list_folder(const std::string& folder) {
   }
   if (error) fail(folder + ": cannot list folder: " + error.message());
   if (names.empty()) fail(folder + ": folder has no .obj or .ply files");
-  // Plain name order: frame numbers must be zero-padded to sort in frame order.
   std::sort(names.begin(), names.end());
+  order_by_frame_number(folder, names, options.allow_gaps);
   std::vector<std::string> paths;
   paths.reserve(names.size());
   for (const std::string& name : names) paths.push_back((fs::path(folder) / name).string());
   return paths;
 }
 
+// The files of a pattern, for any index, in index order (none when the conversion is in a
+// folder name).
+std::vector<std::pair<long long, std::string>> pattern_entries(const FramePattern& pattern) {
+  if (pattern.suffix.find('/') != std::string::npos) return {};
+  const size_t slash = pattern.prefix.rfind('/');
+  const std::string folder = slash == std::string::npos ? "." : pattern.prefix.substr(0, slash + 1);
+  const std::string name_prefix = slash == std::string::npos ? pattern.prefix : pattern.prefix.substr(slash + 1);
+  std::vector<std::pair<long long, std::string>> found;
+  std::error_code error;
+  for (fs::directory_iterator it(folder, error), end; !error && it != end; it.increment(error)) {
+    std::error_code kind_error;
+    if (it->is_directory(kind_error)) continue;
+    const std::string name = it->path().filename().string();
+    if (name.size() <= name_prefix.size() + pattern.suffix.size() || name.compare(0, name_prefix.size(), name_prefix) != 0 ||
+        name.compare(name.size() - pattern.suffix.size(), pattern.suffix.size(), pattern.suffix) != 0)
+      continue;
+    std::string number = name.substr(name_prefix.size(), name.size() - name_prefix.size() - pattern.suffix.size());
+    const size_t first = number.find_first_not_of(' ');
+    if (first == std::string::npos || number.size() - first > 10 ||
+        number.find_first_not_of("0123456789", first) != std::string::npos)
+      continue;
+    const long long index = std::stoll(number.substr(first));
+    if (index > std::numeric_limits<int>::max()) continue;
+    const std::string path = expand(pattern, int(index));
+    if (fs::path(path).filename().string() != name) continue;
+    found.emplace_back(index, path);
+  }
+  std::sort(found.begin(), found.end());
+  return found;
+}
+
+std::vector<std::string> list_pattern(const std::string& input, const FramePattern& pattern,
+                                      const SequenceOptions& options) {
+  int index = 0;
+  if (!is_existing_file(expand(pattern, index))) index = 1;
+  if (!is_existing_file(expand(pattern, index))) {
+    if (options.allow_gaps) {
+      std::vector<std::string> frames;
+      for (auto& [number, path] : pattern_entries(pattern))
+        if (is_existing_file(path)) frames.push_back(path);
+      if (!frames.empty()) return frames;
+    }
+    fail(input + ": no first frame (neither " + expand(pattern, 0) + " nor " + expand(pattern, 1) + " exists)");
+  }
+  const int first_index = index;
+  std::vector<std::string> frames;
+  for (std::string frame = expand(pattern, index); is_existing_file(frame); frame = expand(pattern, ++index)) {
+    frames.push_back(frame);
+    if (index == std::numeric_limits<int>::max()) return frames;
+  }
+  // `index` is the first one missing: a file of the pattern beyond it is a gap.
+  std::vector<std::pair<long long, std::string>> later;
+  for (auto& entry : pattern_entries(pattern))
+    if (entry.first > index && is_existing_file(entry.second)) later.push_back(std::move(entry));
+  if (later.empty()) return frames;
+  if (!options.allow_gaps)
+    fail(input + ": " + missing_frames_text(index, later.front().first - 1) + " (no " + expand(pattern, index) +
+         ") but " + later.front().second +
+         (later.size() > 1 ? " and " + std::to_string(later.size() - 1) + " more exist" : " exists") + "; --allow-gaps takes the frames there are, in order");
+  for (auto& [number, path] : later)
+    if (number >= first_index) frames.push_back(path);
+  return frames;
+}
+
 }  // namespace
 
-std::vector<std::string> list_sequence(const std::string& input) {
+std::vector<std::string> list_sequence(const std::string& input, const SequenceOptions& options) {
   std::error_code ignored;
-  if (fs::is_directory(input, ignored)) return list_folder(input);
-
-  if (const auto pattern = parse_frame_pattern(input)) {
-    int index = 0;
-    if (!is_existing_file(expand(*pattern, index))) index = 1;
-    if (!is_existing_file(expand(*pattern, index))) {
-      fail(input + ": no first frame (neither " + expand(*pattern, 0) + " nor " + expand(*pattern, 1) + " exists)");
-    }
-    std::vector<std::string> frames;
-    for (std::string frame = expand(*pattern, index); is_existing_file(frame); frame = expand(*pattern, ++index)) {
-      frames.push_back(frame);
-      if (index == std::numeric_limits<int>::max()) break;
-    }
-    return frames;
-  }
-
+  if (fs::is_directory(input, ignored)) return list_folder(input, options);
+  if (const auto pattern = parse_frame_pattern(input)) return list_pattern(input, *pattern, options);
   if (is_existing_file(input)) return {input};
   fail(input + ": no such file, folder or frame pattern");
 }
@@ -122,33 +222,8 @@ std::string format_pattern(const std::string& pattern, int index) {
 std::vector<std::string> pattern_files(const std::string& pattern) {
   const auto parsed = parse_frame_pattern(pattern);
   if (!parsed) fail("frame pattern '" + pattern + "': no %d conversion");
-  if (parsed->suffix.find('/') != std::string::npos) return {};
-  const size_t slash = parsed->prefix.rfind('/');
-  const std::string folder = slash == std::string::npos ? "." : parsed->prefix.substr(0, slash + 1);
-  const std::string name_prefix = slash == std::string::npos ? parsed->prefix : parsed->prefix.substr(slash + 1);
-  std::vector<std::pair<long long, std::string>> found;
-  std::error_code error;
-  for (fs::directory_iterator it(folder, error), end; !error && it != end; it.increment(error)) {
-    std::error_code kind_error;
-    if (it->is_directory(kind_error)) continue;
-    const std::string name = it->path().filename().string();
-    if (name.size() <= name_prefix.size() + parsed->suffix.size() || name.compare(0, name_prefix.size(), name_prefix) != 0 ||
-        name.compare(name.size() - parsed->suffix.size(), parsed->suffix.size(), parsed->suffix) != 0)
-      continue;
-    std::string number = name.substr(name_prefix.size(), name.size() - name_prefix.size() - parsed->suffix.size());
-    const size_t first = number.find_first_not_of(' ');
-    if (first == std::string::npos || number.size() - first > 10 ||
-        number.find_first_not_of("0123456789", first) != std::string::npos)
-      continue;
-    const long long index = std::stoll(number.substr(first));
-    if (index > std::numeric_limits<int>::max()) continue;
-    const std::string path = expand(*parsed, int(index));
-    if (fs::path(path).filename().string() != name) continue;
-    found.emplace_back(index, path);
-  }
-  std::sort(found.begin(), found.end());
   std::vector<std::string> paths;
-  for (auto& [index, path] : found) paths.push_back(path);
+  for (auto& [index, path] : pattern_entries(*parsed)) paths.push_back(std::move(path));
   return paths;
 }
 

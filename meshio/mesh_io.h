@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace d3dmc::meshio {
@@ -21,9 +22,16 @@ class MeshIoError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+struct ReadOptions {
+  // A file larger than this is refused before it is read (a frame of the largest level-2
+  // sequence, 1 M vertices and 2 M faces, is far below it as OBJ).
+  uint64_t max_file_bytes = uint64_t{512} << 20;
+};
+
 // Reads one .obj or .ply file (by extension, case-insensitive). Vertex order, face order and
-// each face's first corner are kept.
-Mesh read_mesh(const std::string& path);
+// each face's first corner are kept. The file is read in chunks; an OBJ file with a NUL byte
+// is refused at the chunk that holds it, a file above options.max_file_bytes before reading.
+Mesh read_mesh(const std::string& path, const ReadOptions& options = {});
 
 // Parses the contents of a .obj or .ply file (format by the extension of `name`, which also
 // names the file in error messages).
@@ -32,11 +40,23 @@ Mesh parse_mesh(const std::string& name, const std::string& data);
 // Writes .obj or .ply (by extension); coordinates with enough digits to round-trip a double.
 void write_mesh(const std::string& path, const Mesh& mesh);
 
+struct SequenceOptions {
+  bool allow_gaps = false;  // a frame number missing from a numbered sequence is not an error
+};
+
 // The frames named by an input argument, in frame order:
-//  - a folder: its .obj and .ply files sorted by name;
+//  - a folder: its .obj and .ply files. When their names differ only in one number (frame_1.obj,
+//    frame_0002.ply, ...), in the order of that number; a number missing between the first and
+//    the last, or one given twice, is an error (a gap is not with options.allow_gaps). Otherwise
+//    sorted by name;
 //  - a printf-style pattern with one integer conversion ("walk/frame_%04d.obj"): consecutive
-//    indices from the first that exists (0 or 1) up to the last consecutive one.
-std::vector<std::string> list_sequence(const std::string& input);
+//    indices from the first that exists (0 or 1); a file of the pattern beyond the first missing
+//    index is an error (with options.allow_gaps, every file of the pattern in index order).
+std::vector<std::string> list_sequence(const std::string& input, const SequenceOptions& options = {});
+
+// Error text with its control bytes (NUL, CR, escape, ...) and DEL written as \xNN, so that
+// a message quoting a binary file stays one readable line.
+std::string printable(std::string_view text);
 
 // The file name of frame `index` under a printf-style pattern.
 std::string format_pattern(const std::string& pattern, int index);

@@ -29,9 +29,9 @@ namespace fs = std::filesystem;
 inline std::string system_error_text(int error_number) { return std::strerror(error_number); }
 
 inline std::string quote_token(std::string_view text) {
-  // Keeps messages readable when a token is long binary garbage.
+  // Keeps messages readable when a token is long binary garbage: cut, control bytes escaped.
   constexpr size_t max_shown = 40;
-  std::string shown(text.substr(0, max_shown));
+  std::string shown = printable(text.substr(0, max_shown));
   if (text.size() > max_shown) shown += "...";
   return "'" + shown + "'";
 }

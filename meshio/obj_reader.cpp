@@ -15,12 +15,16 @@ class ObjReader {
   ObjReader(const std::string& path, const std::string& data) : path_(path), data_(data) {}
 
   Mesh read() {
+    // Lines end in LF or CR LF (the CR is then blank space); a file with CRs and no LF at all
+    // has the classic Mac OS line endings, CR alone.
+    const size_t size = data_.size();
+    if (size > 0 && !std::memchr(data_.data(), '\n', size) && std::memchr(data_.data(), '\r', size)) newline_ = '\r';
     reserve_from_line_counts();
     const char* cursor = data_.data();
     const char* const end = cursor + data_.size();
     while (cursor != end) {
       ++line_number_;
-      const char* newline = static_cast<const char*>(std::memchr(cursor, '\n', static_cast<size_t>(end - cursor)));
+      const char* newline = static_cast<const char*>(std::memchr(cursor, newline_, static_cast<size_t>(end - cursor)));
       const char* line_end = newline ? newline : end;
       // A '#' can never be part of data, so everything after it is a comment.
       const char* comment = static_cast<const char*>(std::memchr(cursor, '#', static_cast<size_t>(line_end - cursor)));
@@ -49,7 +53,7 @@ class ObjReader {
         vertex_lines += cursor[0] == 'v';
         face_lines += cursor[0] == 'f';
       }
-      const char* newline = static_cast<const char*>(std::memchr(cursor, '\n', static_cast<size_t>(end - cursor)));
+      const char* newline = static_cast<const char*>(std::memchr(cursor, newline_, static_cast<size_t>(end - cursor)));
       cursor = newline ? newline + 1 : end;
     }
     mesh_.positions.reserve(vertex_lines);
@@ -166,6 +170,7 @@ class ObjReader {
 
   const std::string& path_;
   const std::string& data_;
+  char newline_ = '\n';
   int line_number_ = 0;
   Mesh mesh_;
   std::vector<uint32_t> corners_;

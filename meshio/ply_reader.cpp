@@ -95,6 +95,10 @@ PlyHeader parse_ply_header(const std::string& path, const std::string& data) {
     fail(path + ":" + std::to_string(line_number) + ": " + what);
   };
 
+  // The header is ASCII lines ending in LF (or CR LF); a first line ended by a CR alone has
+  // the classic Mac OS line endings, which the PLY format does not allow.
+  if (data.size() > 4 && data.compare(0, 4, "ply\r") == 0 && data[4] != '\n')
+    fail(path + ":1: PLY header lines end in CR alone (classic Mac OS line endings); PLY needs LF or CR LF");
   for (;;) {
     if (cursor == end) fail(path + ": PLY header has no end_header line");
     ++line_number;

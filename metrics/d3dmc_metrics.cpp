@@ -28,7 +28,9 @@ const char* kUsage =
     "  --bytes N        coded size in bytes, for the rate figures\n"
     "  --stream FILE    take the coded size from this file instead\n"
     "  --json FILE      also write the results as JSON ('-' for stdout)\n"
-    "  --per-frame      add the per-frame values to the summary and the JSON\n";
+    "  --per-frame      add the per-frame values to the summary and the JSON\n"
+    "  --allow-gaps     a frame number missing from a sequence is not an error\n"
+    "  --max-frame-size MIB  refuse frame files larger than this (default 512 MiB)\n";
 
 struct Options {
   std::string original, reconstructed, times_path, stream_path, json_path;
@@ -36,6 +38,8 @@ struct Options {
   bool have_bytes = false;
   uint64_t bytes = 0;
   bool per_frame = false;
+  meshio::SequenceOptions sequence;
+  meshio::ReadOptions read;
 };
 
 double to_double(const std::string& option, const std::string& text) {
@@ -83,6 +87,12 @@ Options parse_arguments(int argc, char** argv, bool& help) {
     } else if (arg == "--stream") o.stream_path = value();
     else if (arg == "--json") o.json_path = value();
     else if (arg == "--per-frame") o.per_frame = true;
+    else if (arg == "--allow-gaps") o.sequence.allow_gaps = true;
+    else if (arg == "--max-frame-size") {
+      const double mib = to_double(arg, value());
+      if (!(mib > 0) || mib > 1e9) throw std::runtime_error("--max-frame-size needs a size in MiB above 0");
+      o.read.max_file_bytes = uint64_t(mib * double(1 << 20));
+    }
     else if (arg == "-h" || arg == "--help") {
       help = true;
       return o;
@@ -274,13 +284,13 @@ int main(int argc, char** argv) {
       return 0;
     }
   } catch (const std::exception& error) {
-    std::fprintf(stderr, "d3dmc-metrics: %s\n%s", error.what(), kUsage);
+    std::fprintf(stderr, "d3dmc-metrics: %s\n%s", meshio::printable(error.what()).c_str(), kUsage);
     return 2;
   }
 
   try {
-    const std::vector<std::string> original = meshio::list_sequence(o.original);
-    const std::vector<std::string> reconstructed = meshio::list_sequence(o.reconstructed);
+    const std::vector<std::string> original = meshio::list_sequence(o.original, o.sequence);
+    const std::vector<std::string> reconstructed = meshio::list_sequence(o.reconstructed, o.sequence);
     if (original.size() != reconstructed.size())
       throw std::runtime_error("frame counts differ: " + o.original + " has " + std::to_string(original.size()) +
                                " frames, " + o.reconstructed + " has " + std::to_string(reconstructed.size()));
@@ -305,8 +315,8 @@ int main(int argc, char** argv) {
     // One frame pair in memory at a time.
     metrics::SequenceComparer comparer;
     for (size_t n = 0; n < original.size(); ++n) {
-      const meshio::Mesh a = meshio::read_mesh(original[n]);
-      const meshio::Mesh b = meshio::read_mesh(reconstructed[n]);
+      const meshio::Mesh a = meshio::read_mesh(original[n], o.read);
+      const meshio::Mesh b = meshio::read_mesh(reconstructed[n], o.read);
       try {
         comparer.add_frame(a.positions, b.positions, times[n]);
       } catch (const std::invalid_argument& error) {
@@ -337,7 +347,7 @@ int main(int argc, char** argv) {
     if (!o.json_path.empty()) write_text(o.json_path, to_json(o, m, rate));
     return 0;
   } catch (const std::exception& error) {
-    std::fprintf(stderr, "d3dmc-metrics: error: %s\n", error.what());
+    std::fprintf(stderr, "d3dmc-metrics: error: %s\n", meshio::printable(error.what()).c_str());
     return 1;
   }
 }
