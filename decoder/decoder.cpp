@@ -32,11 +32,34 @@ class StreamDecoder {
       : source_(source), options_(options), sink_(sink), on_header_(on_header), trace_(options.trace) {}
 
   SequenceHeader run() {
-    read_stream_header();
-    uint64_t offset = 6;  // stream_magic, version_major, version_minor
-    int64_t unit_index = 0;
-    bool ended = false;
-    while (read_unit(unit_index, offset, ended, &offset, &ended)) ++unit_index;
+    while (step()) {
+    }
+    return sequence_;
+  }
+
+  // Reads and decodes the next unit (the stream header first); at the end of the data, makes
+  // the end-of-stream checks. Returns false once the stream has ended and passed them.
+  bool step() {
+    if (finished_) return false;
+    if (!started_) {
+      started_ = true;
+      read_stream_header();
+      return true;
+    }
+    if (read_unit(unit_index_, offset_, ended_, &offset_, &ended_)) {
+      ++unit_index_;
+      return true;
+    }
+    finish(unit_index_, offset_, ended_);
+    finished_ = true;
+    return false;
+  }
+
+  bool have_sequence() const { return have_sequence_; }
+  const SequenceHeader& sequence() const { return sequence_; }
+
+ private:
+  void finish(int64_t unit_index, uint64_t offset, bool ended) {
     if (!ended) {
       // 8.1.4: the missing end_of_stream unit is found before the frame count.
       if (options_.start_mesh_index == 0 && have_sequence_ && frames_output_ + (pending_ ? 1 : 0) != sequence_.frame_count)
@@ -56,10 +79,8 @@ class StreamDecoder {
                             std::to_string(sequence_.frame_count));
     if (!have_sequence_)
       throw DecodeError(ErrorClass::unit_order, 0, 0, 6, "no sequence_header");
-    return sequence_;
   }
 
- private:
   // 7.3.1 d3dmc_stream( ): stream_magic, version_major, version_minor. The magic is checked as
   // soon as its 4 bytes are read.
   void read_stream_header() {
@@ -432,10 +453,15 @@ class StreamDecoder {
   }
 
   StreamSource& source_;
+  bool started_ = false;
+  bool finished_ = false;
+  uint64_t offset_ = 6;  // after stream_magic, version_major, version_minor
+  int64_t unit_index_ = 0;
+  bool ended_ = false;
   std::vector<uint8_t> unit_;  // the unit being decoded: header, payload, CRC
-  const DecoderOptions& options_;
-  const FrameSink& sink_;
-  const HeaderSink& on_header_;
+  const DecoderOptions options_;
+  const FrameSink sink_;
+  const HeaderSink on_header_;
   Tracer trace_;
   SequenceHeader sequence_;
   bool have_sequence_ = false;
@@ -462,6 +488,22 @@ class StreamDecoder {
 SequenceHeader decode_stream(StreamSource& source, const DecoderOptions& options, const FrameSink& sink,
                              const HeaderSink& on_header) {
   return StreamDecoder(source, options, sink, on_header).run();
+}
+
+struct IncrementalDecoder::State {
+  StreamDecoder decoder;
+};
+
+IncrementalDecoder::IncrementalDecoder(StreamSource& source, const DecoderOptions& options, FrameSink sink,
+                                       HeaderSink on_header)
+    : state_(new State{StreamDecoder(source, options, sink, on_header)}) {}
+
+IncrementalDecoder::~IncrementalDecoder() = default;
+
+bool IncrementalDecoder::step() { return state_->decoder.step(); }
+
+const SequenceHeader* IncrementalDecoder::header() const {
+  return state_->decoder.have_sequence() ? &state_->decoder.sequence() : nullptr;
 }
 
 SequenceHeader decode_stream(const uint8_t* data, size_t size, const DecoderOptions& options, const FrameSink& sink) {

@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <ostream>
 
 #include "canonical.h"
@@ -63,6 +64,25 @@ using HeaderSink = std::function<void(const SequenceHeader&)>;
 // frame in order. Throws DecodeError (and what the source or the sinks throw).
 SequenceHeader decode_stream(StreamSource& source, const DecoderOptions& options, const FrameSink& sink,
                              const HeaderSink& on_header = nullptr);
+
+// The same, one unit at a time, for callers that pull frames: each step() reads and decodes one
+// unit (the first reads the stream header) and calls the sinks for what it completes; a frame
+// is delivered at the unit after it, the last one at the end of the data. step() returns false
+// once the stream has ended and passed the end-of-stream checks; errors are thrown as by
+// decode_stream. The source must outlive the decoder.
+class IncrementalDecoder {
+ public:
+  IncrementalDecoder(StreamSource& source, const DecoderOptions& options, FrameSink sink, HeaderSink on_header = nullptr);
+  ~IncrementalDecoder();
+  IncrementalDecoder(const IncrementalDecoder&) = delete;
+  IncrementalDecoder& operator=(const IncrementalDecoder&) = delete;
+  bool step();
+  const SequenceHeader* header() const;  // once the sequence_header unit is decoded, else null
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 // The same for a stream in memory.
 SequenceHeader decode_stream(const uint8_t* data, size_t size, const DecoderOptions& options,
