@@ -12,7 +12,15 @@ find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
 find_package(draco CONFIG REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)
-find_package(GTest CONFIG REQUIRED)
+# BUILD_TESTING (on by default): the test suite, which needs GoogleTest; off, the codec, its
+# tools and the library build without it.
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest CONFIG REQUIRED)
+endif()
+include(GNUInstallDirs)
+# Every library position independent: they are linked into the shared library too.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 
 # Draco's CMake package names its static target draco::draco_static and its include dir
 # only through the target; link the static library so the binaries stand alone.
@@ -51,11 +59,14 @@ add_subdirectory(decoder)
 add_subdirectory(encoder)
 add_subdirectory(eval)
 add_subdirectory(conformance/generator)
+add_subdirectory(api)
 
-enable_testing()
-add_subdirectory(tests)
+if(BUILD_TESTING)
+  add_subdirectory(tests)
+endif()
 add_subdirectory(conformance)
 add_subdirectory(bench)
 add_subdirectory(fuzz)
 
 include(cmake/CheckDecoderIndependence.cmake)
+include(cmake/Install.cmake)

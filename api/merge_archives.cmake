@@ -1,0 +1,16 @@
+# cmake -DAR=ar -DOUTPUT=libx.a -DINPUTS="a.a,b.a" -P merge_archives.cmake: one archive holding
+# every member of the inputs.
+string(REPLACE "," ";" INPUTS "${INPUTS}")
+get_filename_component(dir "${OUTPUT}" DIRECTORY)
+file(MAKE_DIRECTORY "${dir}")
+file(REMOVE "${OUTPUT}")
+set(script "create ${OUTPUT}\n")
+foreach(input IN LISTS INPUTS)
+  string(APPEND script "addlib ${input}\n")
+endforeach()
+string(APPEND script "save\nend\n")
+file(WRITE "${OUTPUT}.mri" "${script}")
+execute_process(COMMAND "${AR}" -M INPUT_FILE "${OUTPUT}.mri" RESULT_VARIABLE result ERROR_VARIABLE error)
+if(NOT result EQUAL 0)
+  message(FATAL_ERROR "merging ${OUTPUT} failed: ${error}")
+endif()
