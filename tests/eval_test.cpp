@@ -18,6 +18,7 @@
 #include "encoder.h"
 #include "pchip.h"
 #include "results_csv.h"
+#include "results_page.h"
 #include "svg_plot.h"
 #include "sweep.h"
 
@@ -502,4 +503,27 @@ TEST(SvgPlot, TicksFollowTheAxisKind) {
   // One decade only: 1-2-5 steps.
   EXPECT_EQ(axis_ticks(3, 40, true), (std::vector<double>{5, 10, 20}));
   EXPECT_EQ(axis_ticks(0, 30, false), (std::vector<double>{0, 5, 10, 15, 20, 25, 30}));
+}
+
+// The results page says what its own run had: the coders, baselines and sequences of its CTC,
+// and no machine or wall time it was not given.
+TEST(ResultsPage, DescribesItsOwnRunOnly) {
+  const Ctc ctc = parse_ctc("[ctc]\nanchor = direct\n[sequence fox]\npath = x\n"
+                            "[config direct]\ncodec = d3dmc\nmode = direct\nknob = qbits\npoints = 8\n"
+                            "[config zlib]\ncodec = zlib\nknob = qbits\npoints = 10\n",
+                            "mine.ctc", "");
+  PageInfo info;
+  info.command = "make-page";
+  info.ctc_path = "mine.ctc";
+  const std::string page = render_results_page(ctc, {}, {}, {}, info);
+  EXPECT_NE(page.find("1 d3dmc coder and 1 baseline on 1 sequence (fox)"), std::string::npos) << page;
+  EXPECT_EQ(page.find("five"), std::string::npos);
+  EXPECT_EQ(page.find("Machine"), std::string::npos);
+  EXPECT_EQ(page.find("Wall time"), std::string::npos);
+
+  info.machine = "2 cores";
+  info.wall_seconds = 75;
+  const std::string timed = render_results_page(ctc, {}, {}, {}, info);
+  EXPECT_NE(timed.find("- Machine: 2 cores."), std::string::npos);
+  EXPECT_NE(timed.find("- Wall time: "), std::string::npos);
 }
