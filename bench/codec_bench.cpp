@@ -4,6 +4,8 @@
 // hash, the whole decoder process beside its core, and a rate target's search against one
 // encode at the lambda it ends with.
 //   d3dmc-bench [SEQUENCE_FOLDER] [repeats]
+// Without a folder it takes horse-gallop from the shared sequences, or, where they are absent
+// (a fresh clone), the bundled sample, and says so.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -16,6 +18,8 @@
 #include "decoder.h"
 #include "encoder.h"
 #include "mesh_io.h"
+#include "syntax.h"
+#include "version.h"
 
 using namespace d3dmc;
 
@@ -38,11 +42,67 @@ double best_of(int repeats, F&& run) {
   return times[times.size() / 2];
 }
 
+const char* kUsage =
+    "usage: d3dmc-bench [SEQUENCE_FOLDER] [REPEATS]\n"
+    "  SEQUENCE_FOLDER  frames to encode and decode in every mode (default: horse-gallop of the\n"
+    "                   shared sequences, or the bundled sample samples/fox-walk without them)\n"
+    "  REPEATS          timed runs of each measurement, the median is printed (default 3)\n"
+    "  --dry-run        say which sequence and repeats would be benchmarked, and stop\n"
+    "  --version        print the version and the stream versions it writes and reads\n"
+    "The shared sequences are looked for in D3DMC_SHARED_DATA when that is set, else in the\n"
+    "folder the build was configured with.\n"
+    "Exit status: 0 done, 1 a run failed, 2 usage error or a sequence that cannot be read.\n";
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string folder = argc > 1 ? argv[1] : std::string(D3DMC_SHARED_DATA) + "/horse-gallop";
-  const int repeats = argc > 2 ? std::max(1, std::atoi(argv[2])) : 3;
+  std::vector<std::string> positional;
+  bool dry_run = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg == "--dry-run") {
+      dry_run = true;
+      continue;
+    }
+    if (arg == "-h" || arg == "--help") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    if (arg == "--version") {
+      cli::print_version("d3dmc-bench", "writes and reads", kVersionMinor);
+      return 0;
+    }
+    if (arg.size() > 1 && arg[0] == '-') {
+      std::fprintf(stderr, "d3dmc-bench: unknown option %s\n%s", arg.c_str(), kUsage);
+      return 2;
+    }
+    positional.push_back(arg);
+  }
+  if (positional.size() > 2) {
+    std::fprintf(stderr, "d3dmc-bench: more than a folder and a repeat count given\n%s", kUsage);
+    return 2;
+  }
+  const char* shared = std::getenv("D3DMC_SHARED_DATA");
+  std::string folder = positional.size() > 0 ? positional[0]
+                                             : std::string(shared && *shared ? shared : D3DMC_SHARED_DATA) + "/horse-gallop";
+  if (positional.empty() && !std::filesystem::is_directory(folder)) {
+    std::fprintf(stderr, "d3dmc-bench: %s is absent; benchmarking the bundled sample instead\n", folder.c_str());
+    folder = std::string(D3DMC_SAMPLE_DIR) + "/fox-walk";
+  }
+  int repeats = 3;
+  if (positional.size() > 1) {
+    const std::string& text = positional[1];
+    if (text.empty() || text.size() > 4 || text.find_first_not_of("0123456789") != std::string::npos ||
+        std::atoi(text.c_str()) < 1) {
+      std::fprintf(stderr, "d3dmc-bench: REPEATS is a count from 1 to 9999, not '%s'\n", text.c_str());
+      return 2;
+    }
+    repeats = std::atoi(text.c_str());
+  }
+  if (dry_run) {
+    std::printf("would benchmark %s, median of %d runs\n", folder.c_str(), repeats);
+    return 0;
+  }
   std::vector<meshio::Mesh> frames;
   try {
     for (const std::string& f : meshio::list_sequence(folder)) frames.push_back(meshio::read_mesh(f));

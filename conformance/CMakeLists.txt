@@ -6,7 +6,7 @@ add_executable(d3dmc-conformance
   runner/reference.cpp
   runner/report.cpp
   runner/suite.cpp)
-target_link_libraries(d3dmc-conformance PRIVATE d3dmc_decoder d3dmc_syntax)
+target_link_libraries(d3dmc-conformance PRIVATE d3dmc_decoder d3dmc_syntax d3dmc_cli)
 # The defaults: this folder as the suite, the d3dmc-dec of this build as the decoder.
 target_compile_definitions(d3dmc-conformance PRIVATE
   D3DMC_CONFORMANCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"

@@ -1,4 +1,5 @@
 // d3dmc-dec: the normative decoder's command line.
+#include <cctype>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -11,6 +12,8 @@
 #include "decoder.h"
 #include "mesh_io.h"
 #include "output_files.h"
+#include "syntax.h"
+#include "version.h"
 
 namespace {
 
@@ -28,14 +31,34 @@ const char* kUsage =
     "  --level N              refuse streams beyond level N of clause 10.4 (1, 2 or 3, the default)\n"
     "  -y                     overwrite existing outputs (and remove stale frames of the pattern)\n"
     "  -n                     never overwrite existing outputs (the default without a terminal)\n"
-    "  -q, --quiet            print no per-frame lines; no frame or stream hash is computed\n"
+    "  -q, --quiet            print nothing but errors; no frame or stream hash is computed\n"
     "                         (frame hashes still are with --verify, -o or --canonical)\n"
+    "  --version              print the decoder's version and the stream versions it reads\n"
     "  --coverage FILE        (coverage builds) add the coverage points reached to FILE\n"
     "Prints one line per frame: index, time, MD5 of its canonical record, hash check, and the\n"
     "stream MD5 (of the canonical output) after the last frame (on stderr when an output is\n"
     "standard output). Outputs are written only when the whole stream decodes and\n"
     "every frame_md5 matches: all of them, or none.\n"
-    "Exit status: 0 decoded, 1 the stream is not conforming (or beyond --level), 2 usage or file error.\n";
+    "Every option is checked before the stream is read.\n"
+    "Exit status: 0 decoded, 1 the stream is not conforming (or beyond --level), 2 usage error\n"
+    "(an unknown option, a bad or out-of-range value) or a file that cannot be read or written.\n";
+
+// A frame pattern is refused before any decoding: it must number the frames and name a format.
+std::string pattern_problem(const std::string& pattern) {
+  if (pattern == "-" || cli::is_stdout_path(pattern))
+    return "frames cannot be written to standard output; give a file pattern such as out/frame_%04d.obj";
+  try {
+    const std::string first = meshio::format_pattern(pattern, 0);
+    if (first == meshio::format_pattern(pattern, 1)) return "'" + pattern + "' does not number the frames";
+    std::string extension = fs::path(first).extension().string();
+    for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+    if (extension != ".obj" && extension != ".ply")
+      return "'" + pattern + "': frames are written as .obj or .ply, not '" + extension + "'";
+  } catch (const std::exception& error) {
+    return error.what();
+  }
+  return "";
+}
 
 meshio::Mesh to_mesh(const LatticeFrame& frame, const dec::SequenceHeader& sequence) {
   meshio::Mesh mesh;
@@ -98,6 +121,9 @@ int main(int argc, char** argv) {
     else if (arg == "-h" || arg == "--help") {
       std::fputs(kUsage, stdout);
       return 0;
+    } else if (arg == "--version") {
+      cli::print_version("d3dmc-dec", "reads", kVersionMinor);
+      return 0;
     } else if (arg.size() > 1 && arg[0] == '-') {
       std::fprintf(stderr, "d3dmc-dec: unknown option %s\n%s", arg.c_str(), kUsage);
       return 2;
@@ -110,6 +136,13 @@ int main(int argc, char** argv) {
   if (stream_path.empty()) {
     std::fputs(kUsage, stderr);
     return 2;
+  }
+  if (!output_pattern.empty()) {
+    const std::string problem = pattern_problem(output_pattern);
+    if (!problem.empty()) {
+      std::fprintf(stderr, "d3dmc-dec: -o: %s\n", problem.c_str());
+      return 2;
+    }
   }
   cli::install_signal_cleanup();
   try {
@@ -205,8 +238,7 @@ int main(int argc, char** argv) {
     for (const std::string& stale : outputs.removed_stale())
       std::fprintf(stderr, "d3dmc-dec: removed %s, a frame of an earlier output that this stream does not have\n",
                    stale.c_str());
-    if (quiet) std::fprintf(lines, "%zu frames\n", frames);
-    else std::fprintf(lines, "%zu frames, stream md5 %s\n", frames, to_hex(stream_hash.finish()).c_str());
+    if (!quiet) std::fprintf(lines, "%zu frames, stream md5 %s\n", frames, to_hex(stream_hash.finish()).c_str());
     std::fflush(lines);
     if (std::ferror(stdout) || std::fflush(stdout) != 0) throw std::runtime_error("cannot write standard output");
     return 0;

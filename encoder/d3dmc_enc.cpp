@@ -15,6 +15,8 @@
 #include "mesh_io.h"
 #include "output_files.h"
 #include "report.h"
+#include "syntax.h"
+#include "version.h"
 
 #include <unistd.h>
 
@@ -62,8 +64,31 @@ const char* kUsage =
     "  --trace FILE           print every syntax element written ('-' for stdout)\n"
     "  -y                     overwrite existing outputs\n"
     "  -n                     never overwrite existing outputs (the default without a terminal)\n"
-    "  -q, --quiet            print only the summary\n"
-    "Outputs (stream, --recon, --stats, --trace) are written together once the encode succeeds.\n";
+    "  -q, --quiet            print nothing but errors\n"
+    "  --version              print the encoder's version and the stream versions it writes\n"
+    "Outputs (stream, --recon, --stats, --trace) are written together once the encode succeeds;\n"
+    "'-' is standard output (the report then goes to standard error). Every option is checked\n"
+    "before the input is read; an option that has no effect with the others is warned about.\n"
+    "Exit status: 0 encoded, 1 the input cannot be coded or a target is not met, 2 usage error\n"
+    "(an unknown option, a bad or out-of-range value, options that exclude each other).\n";
+
+// Options given that have no effect with the others, one warning each.
+std::vector<std::string> ineffective_options(const enc::EncoderConfig& config, const std::vector<std::string>& given) {
+  std::vector<std::string> warnings;
+  auto was_given = [&](const char* option) {
+    for (const std::string& g : given)
+      if (g == option) return true;
+    return false;
+  };
+  const bool rdo = config.mode != enc::Mode::direct && config.mode != enc::Mode::fixed;
+  const std::string mode = std::string("--mode ") + enc::mode_name(config.mode);
+  if (was_given("--threshold") && config.mode != enc::Mode::fixed)
+    warnings.push_back("--threshold has no effect with " + mode + " (only --mode fixed uses it)");
+  if (!rdo)
+    for (const char* option : {"--lambda", "--rd-error"})
+      if (was_given(option)) warnings.push_back(std::string(option) + " has no effect with " + mode + " (no RD search)");
+  return warnings;
+}
 
 int to_int(const std::string& option, const std::string& text) {
   size_t used = 0;
@@ -139,9 +164,11 @@ int main(int argc, char** argv) {
   };
   bool quiet = false;
   cli::Overwrite overwrite = cli::Overwrite::ask;
+  std::vector<std::string> given;
   try {
     for (int i = 1; i < argc; ++i) {
       const std::string arg = argv[i];
+      given.push_back(arg);
       auto value = [&]() -> std::string {
         if (i + 1 >= argc) throw std::runtime_error(arg + " needs a value");
         return argv[++i];
@@ -194,7 +221,10 @@ int main(int argc, char** argv) {
       else if (arg == "-h" || arg == "--help") {
         std::fputs(kUsage, stdout);
         return 0;
-      } else if (!arg.empty() && arg[0] == '-') throw std::runtime_error("unknown option " + arg);
+      } else if (arg == "--version") {
+        cli::print_version("d3dmc-enc", "writes", kVersionMinor);
+        return 0;
+      } else if (arg.size() > 1 && arg[0] == '-') throw std::runtime_error("unknown option " + arg);
       else if (input.empty()) input = arg;
       else throw std::runtime_error("more than one input given: " + arg);
     }
@@ -204,11 +234,30 @@ int main(int argc, char** argv) {
     if (best_effort && targets == 0) throw std::runtime_error("--best-effort needs a target");
     if (targets == 1 && (config.mode == enc::Mode::direct || config.mode == enc::Mode::fixed))
       throw std::runtime_error(std::string("a target needs an RDO mode; ") + enc::mode_name(config.mode) + " has no lambda");
+    // Ranges, checked here so that they are usage errors found before any input is read.
+    const int max_qbits = max_quant_bits(config.tools.any() ? 1 : 0);
+    if (config.mv_quant_bits != 0 && (config.mv_quant_bits < kMinQuantBits || config.mv_quant_bits > max_qbits))
+      throw std::runtime_error("--qbits is " + std::to_string(kMinQuantBits) + " to " + std::to_string(max_qbits) +
+                               (config.tools.any() ? "" : " with --tools paper") + ", not " +
+                               std::to_string(config.mv_quant_bits));
+    if (config.position_bits > kMaxPositionBits)
+      throw std::runtime_error("--position-bits is 1 to " + std::to_string(kMaxPositionBits) + " or auto, not " +
+                               std::to_string(config.position_bits));
+    if (!(config.lambda >= 0)) throw std::runtime_error("--lambda must not be negative");
+    if (config.threads < 0) throw std::runtime_error("--threads must not be negative (0: every core)");
+    if (config.gom_length < 0) throw std::runtime_error("--gom must not be negative (0: until connectivity changes)");
+    if (config.draco_speed < 0 || config.draco_speed > 10)
+      throw std::runtime_error("--draco-speed is 0 to 10, not " + std::to_string(config.draco_speed));
+    if (config.fixed_threshold < 0) throw std::runtime_error("--threshold must not be negative");
+    if (output == input) throw std::runtime_error("-o " + output + " is the input");
   } catch (const std::exception& error) {
     std::fprintf(stderr, "d3dmc-enc: %s\n%s", error.what(), kUsage);
     return 2;
   }
 
+  if (!quiet)
+    for (const std::string& warning : ineffective_options(config, given))
+      std::fprintf(stderr, "d3dmc-enc: warning: %s\n", warning.c_str());
   cli::install_signal_cleanup();
   try {
     const auto start = std::chrono::steady_clock::now();
@@ -279,7 +328,7 @@ int main(int argc, char** argv) {
         return 1;
       }
       if (printed) std::fprintf(stderr, "\n");
-      if (!outcome.met) std::fprintf(stderr, "d3dmc-enc: warning: %s; the closest encode is written\n", outcome.advice.c_str());
+      if (!outcome.met && !quiet) std::fprintf(stderr, "d3dmc-enc: warning: %s; the closest encode is written\n", outcome.advice.c_str());
       config.lambda = outcome.lambda;
     } else {
       result = enc::encode_sequence(frames, config);
@@ -309,6 +358,7 @@ int main(int argc, char** argv) {
     }
     outputs.commit();
     FILE* report = outputs.uses_stdout() ? stderr : stdout;
+    if (quiet) return 0;
     std::fprintf(report, "%s: %s, lambda %g, %d position bits, %.2f s\n", output.c_str(), enc::mode_name(config.mode),
                 config.lambda, result.position_bits, seconds);
     if (target.kind != enc::Target::none)

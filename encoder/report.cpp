@@ -1,5 +1,6 @@
 #include "report.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace d3dmc::enc {
@@ -126,15 +127,55 @@ void write_json(std::ostream& out, const EncodeResult& result, const EncoderConf
 }
 
 void write_csv(std::ostream& out, const EncodeResult& result) {
+  // The per-mesh rows, then one "sequence" row of sums (counts, bytes, bits) and the sequence's
+  // measures. Per-mesh Hausdorff and RMSE, and the area distance from the previous frame, come
+  // with the quality measures (empty without them); D_A and KG are of the sequence only.
   out << "index,type,bytes,mv_quant_bits,cells,zero,direct,mean,trilinear,bits_intra,bits_header,bits_structure,"
-         "bits_modes,bits_vectors,order_bytes,d_m,max_error,predicted,temporal_prediction_weight,mesh_lattice\n";
-  for (const MeshStats& m : result.meshes)
+         "bits_modes,bits_vectors,order_bytes,d_m,max_error,predicted,temporal_prediction_weight,mesh_lattice,"
+         "hausdorff,rmse,area_from_previous,D_A,karni_gotsman\n";
+  const metrics::SequenceMetrics& q = result.quality;
+  auto per_frame = [&](const std::vector<double>& values, size_t i) {
+    return result.quality_measured && i < values.size() ? json_number(values[i]) : std::string();
+  };
+  MeshStats sum;
+  for (size_t i = 0; i < result.meshes.size(); ++i) {
+    const MeshStats& m = result.meshes[i];
     out << m.mesh_index << "," << (m.intra ? "I" : "P") << "," << m.bytes << "," << m.mv_quant_bits << "," << m.leaf_cells
         << "," << m.zero_cells << "," << m.mode_cells[0] << "," << m.mode_cells[1] << "," << m.mode_cells[2] << ","
         << json_number(m.bits_intra) << "," << json_number(m.bits_header) << "," << json_number(m.bits_structure) << ","
         << json_number(m.bits_modes) << "," << json_number(m.bits_vectors) << "," << m.order_bytes << ","
         << json_number(m.mean_error) << "," << json_number(m.max_error) << "," << m.mode_cells[3] << ","
-        << m.temporal_weight << "," << (m.mesh_lattice ? 1 : 0) << "\n";
+        << m.temporal_weight << "," << (m.mesh_lattice ? 1 : 0) << "," << per_frame(q.frame_hausdorff, i) << ","
+        << per_frame(q.frame_rmse, i) << "," << (i > 0 ? per_frame(q.interval_area, i - 1) : std::string()) << ",,\n";
+    sum.bytes += m.bytes;
+    sum.leaf_cells += m.leaf_cells;
+    sum.zero_cells += m.zero_cells;
+    for (int k = 0; k < 4; ++k) sum.mode_cells[k] += m.mode_cells[k];
+    sum.bits_intra += m.bits_intra;
+    sum.bits_header += m.bits_header;
+    sum.bits_structure += m.bits_structure;
+    sum.bits_modes += m.bits_modes;
+    sum.bits_vectors += m.bits_vectors;
+    sum.order_bytes += m.order_bytes;
+    sum.mean_error += m.mean_error;
+    sum.max_error = std::max(sum.max_error, m.max_error);
+    sum.temporal_weight += m.temporal_weight > 0 ? 1 : 0;
+    sum.mesh_lattice = sum.mesh_lattice || m.mesh_lattice;
+  }
+  const size_t n = result.meshes.size();
+  const double d_m = result.quality_measured ? q.mean_distance : (n ? sum.mean_error / double(n) : 0);
+  const auto measured = [&](double value) { return result.quality_measured ? json_number(value) : std::string(); };
+  // The sequence row: mv_quant_bits empty, temporal_prediction_weight the count of extrapolated
+  // P-meshes, mesh_lattice the count of snapped ones.
+  size_t lattice_meshes = 0;
+  for (const MeshStats& m : result.meshes) lattice_meshes += m.mesh_lattice ? 1 : 0;
+  out << "sequence,all," << sum.bytes << ",," << sum.leaf_cells << "," << sum.zero_cells << "," << sum.mode_cells[0] << ","
+      << sum.mode_cells[1] << "," << sum.mode_cells[2] << "," << json_number(sum.bits_intra) << ","
+      << json_number(sum.bits_header) << "," << json_number(sum.bits_structure) << "," << json_number(sum.bits_modes)
+      << "," << json_number(sum.bits_vectors) << "," << sum.order_bytes << "," << json_number(d_m) << ","
+      << json_number(result.quality_measured ? q.max_error : sum.max_error) << "," << sum.mode_cells[3] << ","
+      << sum.temporal_weight << "," << lattice_meshes << "," << measured(q.hausdorff) << "," << measured(q.rmse) << ","
+      << measured(q.area_sum) << "," << measured(q.area_normalized) << "," << measured(q.karni_gotsman) << "\n";
 }
 
 }  // namespace d3dmc::enc

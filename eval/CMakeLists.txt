@@ -31,10 +31,10 @@ target_link_libraries(d3dmc_eval
   PRIVATE ${D3DMC_DRACO} meshoptimizer::meshoptimizer ZLIB::ZLIB Threads::Threads)
 
 add_executable(d3dmc-sweep d3dmc_sweep.cpp)
-target_link_libraries(d3dmc-sweep PRIVATE d3dmc_eval)
+target_link_libraries(d3dmc-sweep PRIVATE d3dmc_eval d3dmc_cli)
 
 add_executable(d3dmc-report d3dmc_report.cpp)
-target_link_libraries(d3dmc-report PRIVATE d3dmc_eval)
+target_link_libraries(d3dmc-report PRIVATE d3dmc_eval d3dmc_cli)
 
 add_executable(d3dmc-proposal d3dmc_proposal.cpp)
-target_link_libraries(d3dmc-proposal PRIVATE d3dmc_eval)
+target_link_libraries(d3dmc-proposal PRIVATE d3dmc_eval d3dmc_cli)

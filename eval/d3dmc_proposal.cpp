@@ -10,6 +10,8 @@
 #include <set>
 #include <string>
 
+#include "syntax.h"
+#include "version.h"
 #include "ctc_config.h"
 #include "proposal.h"
 #include "proposal_page.h"
@@ -69,6 +71,9 @@ int main(int argc, char** argv) {
     };
     if (arg == "-h" || arg == "--help") {
       std::fputs(kUsage, stdout);
+      return 0;
+    } else if (arg == "--version") {
+      d3dmc::cli::print_version("d3dmc-proposal", "writes and reads", d3dmc::kVersionMinor);
       return 0;
     } else if (arg == "-o" || arg == "--output") output = value();
     else if (arg == "--from-csv") from_csv = value();

@@ -6,6 +6,8 @@
 #include <set>
 #include <string>
 
+#include "syntax.h"
+#include "version.h"
 #include "bd_table.h"
 #include "ctc_config.h"
 #include "rd_plots.h"
@@ -62,6 +64,9 @@ int main(int argc, char** argv) {
     };
     if (arg == "-h" || arg == "--help") {
       std::fputs(kUsage, stdout);
+      return 0;
+    } else if (arg == "--version") {
+      d3dmc::cli::print_version("d3dmc-report", "writes and reads", d3dmc::kVersionMinor);
       return 0;
     } else if (arg == "--plots") plots_dir = value();
     else if (arg == "--page") page_path = value();

@@ -6,6 +6,8 @@
 #include <iostream>
 #include <string>
 
+#include "syntax.h"
+#include "version.h"
 #include "bd_table.h"
 #include "ctc_config.h"
 #include "results_csv.h"
@@ -46,6 +48,9 @@ int main(int argc, char** argv) {
     };
     if (arg == "-h" || arg == "--help") {
       std::fputs(kUsage, stdout);
+      return 0;
+    } else if (arg == "--version") {
+      d3dmc::cli::print_version("d3dmc-sweep", "writes and reads", d3dmc::kVersionMinor);
       return 0;
     } else if (arg == "-o" || arg == "--output") {
       output = value();

@@ -5,4 +5,4 @@ target_compile_features(d3dmc_metrics PUBLIC cxx_std_17)
 target_link_libraries(d3dmc_metrics PUBLIC d3dmc_meshio)
 
 add_executable(d3dmc-metrics d3dmc_metrics.cpp)
-target_link_libraries(d3dmc-metrics PRIVATE d3dmc_metrics d3dmc_meshio)
+target_link_libraries(d3dmc-metrics PRIVATE d3dmc_metrics d3dmc_meshio d3dmc_cli)

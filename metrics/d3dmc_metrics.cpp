@@ -1,7 +1,10 @@
 // d3dmc-metrics: distortion and rate of a reconstructed mesh sequence against its original.
+#include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -14,6 +17,7 @@
 
 #include "mesh_io.h"
 #include "metrics.h"
+#include "version.h"
 
 namespace {
 
@@ -28,7 +32,11 @@ const char* kUsage =
     "  --bytes N        coded size in bytes, for the rate figures\n"
     "  --stream FILE    take the coded size from this file instead\n"
     "  --json FILE      also write the results as JSON ('-' for stdout)\n"
-    "  --per-frame      add the per-frame values to the summary and the JSON\n";
+    "  --per-frame      add the per-frame values to the summary and the JSON\n"
+    "  --version        print the version\n"
+    "Both sequences must keep the same vertex order (vertex i is compared with vertex i); a\n"
+    "decoded stream that was coded with --no-preserve-order is refused.\n"
+    "Exit status: 0 measured, 1 sequences that cannot be read or compared, 2 usage error.\n";
 
 struct Options {
   std::string original, reconstructed, times_path, stream_path, json_path;
@@ -86,6 +94,9 @@ Options parse_arguments(int argc, char** argv, bool& help) {
     else if (arg == "-h" || arg == "--help") {
       help = true;
       return o;
+    } else if (arg == "--version") {
+      d3dmc::cli::print_version("d3dmc-metrics");
+      std::exit(0);
     } else if (arg.size() > 1 && arg[0] == '-') throw std::runtime_error("unknown option " + arg);
     else positional.push_back(arg);
   }
@@ -123,6 +134,28 @@ std::vector<double> read_times(const std::string& path) {
   }
   if (in.bad()) throw std::runtime_error("cannot read " + path);
   return times;
+}
+
+// The triangles of a mesh as a sorted list of sorted vertex triples: equal for two meshes whose
+// faces join the same vertex indices, whatever the face order and first corners.
+std::vector<std::array<uint32_t, 3>> triangle_set(const meshio::Mesh& mesh) {
+  std::vector<std::array<uint32_t, 3>> set = mesh.faces;
+  for (auto& t : set) std::sort(t.begin(), t.end());
+  std::sort(set.begin(), set.end());
+  return set;
+}
+
+// Vertex i is compared with vertex i: that is meaningful only when both sequences join the same
+// vertex indices into faces. A decoder output of a stream coded with --no-preserve-order has its
+// vertices in another order (and so different faces on the same indices).
+void check_same_vertex_order(const meshio::Mesh& a, const meshio::Mesh& b, const std::string& a_path,
+                             const std::string& b_path) {
+  if (a.positions.size() != b.positions.size() || a.faces.empty() || b.faces.empty()) return;
+  if (triangle_set(a) == triangle_set(b)) return;
+  throw std::runtime_error(
+      b_path + " does not join the same vertices into faces as " + a_path +
+      ": its vertices are in another order (a stream coded with --no-preserve-order decodes in Draco's order), "
+      "so vertex i cannot be compared with vertex i. Measure a stream coded with the order kept (the default)");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -304,9 +337,16 @@ int main(int argc, char** argv) {
 
     // One frame pair in memory at a time.
     metrics::SequenceComparer comparer;
+    std::vector<std::array<uint32_t, 3>> faces_a, faces_b;  // of the last frames checked
     for (size_t n = 0; n < original.size(); ++n) {
       const meshio::Mesh a = meshio::read_mesh(original[n]);
       const meshio::Mesh b = meshio::read_mesh(reconstructed[n]);
+      // Checked at the first frame and wherever either side's faces change.
+      if (n == 0 || a.faces != faces_a || b.faces != faces_b) {
+        check_same_vertex_order(a, b, original[n], reconstructed[n]);
+        faces_a = a.faces;
+        faces_b = b.faces;
+      }
       try {
         comparer.add_frame(a.positions, b.positions, times[n]);
       } catch (const std::invalid_argument& error) {

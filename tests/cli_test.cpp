@@ -135,7 +135,8 @@ TEST_F(Cli, TargetsAreMetOrFailAndStatisticsSaySo) {
 }
 
 TEST_F(Cli, BadOptionsAreRejected) {
-  EXPECT_EQ(run(kEncoder + " " + kSample + " -o " + path("s.d3dmc") + " --qbits 4").status, 1);
+  // A value out of range is a usage error, as a value that does not parse.
+  EXPECT_EQ(run(kEncoder + " " + kSample + " -o " + path("s.d3dmc") + " --qbits 4").status, 2);
   EXPECT_EQ(run(kEncoder + " " + kSample + " -o " + path("s.d3dmc") + " --mode bogus").status, 2);
   EXPECT_EQ(run(kDecoder + " --bogus").status, 2);
 }

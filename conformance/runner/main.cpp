@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "syntax.h"
+#include "version.h"
 #include "md5.h"
 #include "process.h"
 #include "records.h"
@@ -80,6 +82,9 @@ Options parse_options(int argc, char** argv) {
     else if (arg == "--list") options.list = true;
     else if (arg == "-h" || arg == "--help") {
       std::fputs(kUsage, stdout);
+      std::exit(0);
+    } else if (arg == "--version") {
+      d3dmc::cli::print_version("d3dmc-conformance", "tests decoders of", d3dmc::kVersionMinor);
       std::exit(0);
     } else usage_error("unknown argument " + arg);
   }
