@@ -2,7 +2,7 @@
 # a CMake package (find_package(d3dmc)) and a pkg-config file (d3dmc.pc).
 include(CMakePackageConfigHelpers)
 
-install(TARGETS d3dmc-enc d3dmc-dec d3dmc-metrics RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS d3dmc-enc d3dmc-dec d3dmc-info d3dmc-metrics RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS d3dmc EXPORT d3dmcTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
   INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -28,3 +28,7 @@ target_link_libraries(d3dmc_decoder_coverage PUBLIC d3dmc_syntax PRIVATE ${D3DMC
 
 add_executable(d3dmc-dec-coverage d3dmc_dec.cpp)
 target_link_libraries(d3dmc-dec-coverage PRIVATE d3dmc_decoder_coverage d3dmc_meshio d3dmc_cli)
+
+# What a stream holds, from its units and headers alone.
+add_executable(d3dmc-info d3dmc_info.cpp)
+target_link_libraries(d3dmc-info PRIVATE d3dmc_decoder d3dmc_cli ZLIB::ZLIB)

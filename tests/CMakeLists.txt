@@ -69,7 +69,7 @@ foreach(target stream p_mesh i_mesh obj ply)
     COMMAND replay_${target} ${PROJECT_SOURCE_DIR}/fuzz/regressions/${target} ${PROJECT_SOURCE_DIR}/conformance)
 endforeach()
 d3dmc_test(cli_conventions_test)
-add_dependencies(cli_conventions_test d3dmc-enc d3dmc-dec d3dmc-metrics d3dmc-bench d3dmc-conformance
+add_dependencies(cli_conventions_test d3dmc-enc d3dmc-dec d3dmc-metrics d3dmc-bench d3dmc-info d3dmc-conformance
                  d3dmc-sweep d3dmc-report d3dmc-proposal)
 d3dmc_test(api_test)
 target_link_libraries(api_test PRIVATE d3dmc)

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -24,6 +25,7 @@ namespace {
 
 const std::string kMetrics = std::string(D3DMC_BINARY_DIR) + "/metrics/d3dmc-metrics";
 const std::string kBench = std::string(D3DMC_BINARY_DIR) + "/bench/d3dmc-bench";
+const std::string kInfo = std::string(D3DMC_BINARY_DIR) + "/decoder/d3dmc-info";
 
 class CliConventions : public testing::Test {
  protected:
@@ -49,7 +51,7 @@ class CliConventions : public testing::Test {
 
 TEST_F(CliConventions, EveryToolPrintsItsVersion) {
   const std::string bin = D3DMC_BINARY_DIR;
-  for (const std::string& tool : {kEncoder, kDecoder, kMetrics, kBench, bin + "/conformance/d3dmc-conformance",
+  for (const std::string& tool : {kEncoder, kDecoder, kMetrics, kBench, kInfo, bin + "/conformance/d3dmc-conformance",
                                   bin + "/eval/d3dmc-sweep", bin + "/eval/d3dmc-report", bin + "/eval/d3dmc-proposal"}) {
     const CommandResult r = run(tool + " --version");
     EXPECT_EQ(r.status, 0) << tool << ": " << r.output;
@@ -145,6 +147,31 @@ TEST_F(CliConventions, MetricsRefusesAnOutputInAnotherVertexOrder) {
   r = run(kMetrics + " " + kSample + " " + path("k/f_%04d.obj"));
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("d_m:"), std::string::npos) << r.output;
+}
+
+TEST_F(CliConventions, InfoDescribesTheStreamFromItsHeaders) {
+  const std::string s = path("gom.d3dmc");
+  ASSERT_EQ(run(kEncoder + " " + kSample + " -q --mode direct --gom 8 -o " + s).status, 0);
+  const CommandResult r = run(kInfo + " " + s + " --units");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("frames:          22\n"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("size:            " + std::to_string(fs::file_size(s)) + " bytes"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("GOMs:            3\n"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("GOM 2: meshes 16-21 (6), 290 vertices"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("I-meshes: 3,"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("P-meshes: 19,"), std::string::npos) << r.output;
+  // A corrupt byte in a unit: named by unit and offset, status 1.
+  std::string bytes;
+  {
+    std::ifstream in(s, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  bytes[bytes.size() / 2] ^= 0x10;
+  std::ofstream(path("bad.d3dmc"), std::ios::binary) << bytes;
+  const CommandResult bad = run(kInfo + " " + path("bad.d3dmc"));
+  EXPECT_EQ(bad.status, 1) << bad.output;
+  EXPECT_NE(bad.output.find("corrupt"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("unit "), std::string::npos) << bad.output;
 }
 
 std::vector<std::string> split(const std::string& line) {
