@@ -6,7 +6,8 @@
 #   scripts/results.sh
 # D3DMC_SHARED_DATA=DIR points at the real sequences when they are not in ../shared/data, and
 # D3DMC_SHARED_ANCHORS=DIR at the FAMC anchors when they are not in ../shared/anchors.
-# Without the shared sequences (a fresh clone) the same conditions run on the bundled samples/
+# Without the shared sequences (a fresh clone, or D3DMC_SHARED_DATA naming a folder that does
+# not exist) the same conditions run on the bundled samples/
 # only, and the page goes to build/sample-results/ instead of docs/ (which keeps the page of the
 # full run); the FAMC comparison of scripts/proposal.sh, which needs the anchors, is skipped.
 set -euo pipefail
@@ -23,22 +24,24 @@ start=$(now)
 
 data_root=()
 proposal_link=(--proposal-link proposal.md)
-if [ -n "${D3DMC_SHARED_DATA:-}" ]; then
-  data_root=(--data-root "$D3DMC_SHARED_DATA")
-elif [ ! -d ../shared/data ]; then
-  # The sequences of the CTC that samples/ has, with its data root pointed there.
+shared=${D3DMC_SHARED_DATA:-../shared/data}
+if [ -d "$shared" ]; then
+  if [ -n "${D3DMC_SHARED_DATA:-}" ]; then data_root=(--data-root "$D3DMC_SHARED_DATA"); fi
+else
+  # The sequences of the CTC that samples/ has, with its data root pointed there (relative to
+  # the CTC written in build/sample-results/).
   out=build/sample-results
   mkdir -p "$out"
   sample_ctc=$out/main-samples.ctc
   awk -v samples="$(pwd)/samples" '
     /^\[sequence / { name = $2; sub(/\]$/, "", name); skip = system("test -d \"" samples "/" name "\"") != 0 }
     /^\[/ && !/^\[sequence / { skip = 0 }
-    /^data_root *=/ { print "data_root = " samples; next }
+    /^data_root *=/ { print "data_root = ../../samples"; next }
     /^title *=/ { print "title = the conditions of main.ctc on the bundled samples only"; next }
     !skip { print }' "$ctc" > "$sample_ctc"
   kept=$(grep -c '^\[sequence ' "$sample_ctc" || true)
   if [ "$kept" -eq 0 ]; then echo "results.sh: no sequence of $ctc is in samples/" >&2; exit 1; fi
-  echo "== ../shared/data is absent: running $ctc on the bundled samples only ($(grep '^\[sequence ' "$sample_ctc" | tr -d '[]' | cut -d' ' -f2 | tr '\n' ' '))"
+  echo "== $shared is absent: running $ctc on the bundled samples only ($(grep '^\[sequence ' "$sample_ctc" | tr -d '[]' | cut -d' ' -f2 | tr '\n' ' '))"
   echo "   the page goes to $out/results.md; docs/results.md is left as it is"
   ctc=$sample_ctc
   csv=$out/results.csv

@@ -17,7 +17,7 @@ endfunction()
 
 run("${CMAKE_COMMAND}" --install "${BINARY_DIR}" --prefix "${prefix}")
 foreach(file include/d3dmc/decoder.h include/d3dmc/encoder.h include/d3dmc/d3dmc.h include/d3dmc/version.h
-             bin/d3dmc-dec bin/d3dmc-enc)
+             bin/d3dmc-dec bin/d3dmc-enc bin/d3dmc-info bin/d3dmc-metrics)
   if(NOT EXISTS "${prefix}/${file}")
     message(FATAL_ERROR "cmake --install did not install ${file}")
   endif()
