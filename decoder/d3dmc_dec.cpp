@@ -235,6 +235,7 @@ int main(int argc, char** argv) {
     finish(options.trace, trace_file, trace_path);
     finish(canonical, canonical_file, canonical_path);
     outputs.commit();
+    // Said even with -q: files were removed.
     for (const std::string& stale : outputs.removed_stale())
       std::fprintf(stderr, "d3dmc-dec: removed %s, a frame of an earlier output that this stream does not have\n",
                    stale.c_str());

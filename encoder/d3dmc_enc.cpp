@@ -250,6 +250,8 @@ int main(int argc, char** argv) {
       throw std::runtime_error("--draco-speed is 0 to 10, not " + std::to_string(config.draco_speed));
     if (config.fixed_threshold < 0) throw std::runtime_error("--threshold must not be negative");
     if (output == input) throw std::runtime_error("-o " + output + " is the input");
+    if (input == "-")
+      throw std::runtime_error("the input is a sequence of frames, a folder or a pattern; standard input cannot hold one");
   } catch (const std::exception& error) {
     std::fprintf(stderr, "d3dmc-enc: %s\n%s", error.what(), kUsage);
     return 2;

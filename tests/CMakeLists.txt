@@ -74,11 +74,15 @@ add_dependencies(cli_conventions_test d3dmc-enc d3dmc-dec d3dmc-metrics d3dmc-be
 d3dmc_test(api_test)
 target_link_libraries(api_test PRIVATE d3dmc)
 # The installed package (cmake --install to a prefix in the build tree) builds and runs examples/.
-add_test(NAME installed_package_examples
-  COMMAND ${CMAKE_COMMAND} -DBINARY_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-          -DDECODER=$<TARGET_FILE:d3dmc-dec> -DSTREAM=${PROJECT_SOURCE_DIR}/conformance/streams/GOM_B_1/stream.d3dmc
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)
-set_tests_properties(installed_package_examples PROPERTIES RUN_SERIAL TRUE)
+# Not in sanitizer builds: programs built without the sanitizers cannot load an instrumented
+# library (api_test runs the library under them).
+if(NOT D3DMC_SANITIZE)
+  add_test(NAME installed_package_examples
+    COMMAND ${CMAKE_COMMAND} -DBINARY_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+            -DDECODER=$<TARGET_FILE:d3dmc-dec> -DSTREAM=${PROJECT_SOURCE_DIR}/conformance/streams/GOM_B_1/stream.d3dmc
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)
+  set_tests_properties(installed_package_examples PROPERTIES RUN_SERIAL TRUE)
+endif()
 # BUILD_TESTING=OFF: the codec, its tools and the library configure without GoogleTest.
 add_test(NAME configures_without_googletest
   COMMAND ${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR} -B ${PROJECT_BINARY_DIR}/configure-without-gtest

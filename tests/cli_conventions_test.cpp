@@ -71,6 +71,7 @@ TEST_F(CliConventions, RangeErrorsAreUsageErrorsFoundBeforeTheInputIsRead) {
     EXPECT_EQ(r.status, 2) << option << ": " << r.output;
     EXPECT_EQ(r.output.find("no-such-folder"), std::string::npos) << option << ": " << r.output;
   }
+  EXPECT_EQ(run(kEncoder + " - -o " + path("x.d3dmc")).status, 2);
   EXPECT_FALSE(fs::exists(path("x.d3dmc")));
   EXPECT_EQ(run(kDecoder + " " + stream() + " --level 9").status, 2);
   EXPECT_EQ(run(kDecoder + " " + stream() + " --start x").status, 2);
