@@ -94,4 +94,16 @@ endif()
 # The encoder API: a sequence encoded, decoded and checked by the example, and by d3dmc-dec.
 run("${work}/examples/encode_wave" "${work}/wave.d3dmc")
 run("${DECODER}" "${work}/wave.d3dmc" --verify -q)
+
+# The installed Python module finds the installed library by itself.
+if(PYTHON)
+  file(GLOB_RECURSE module "${prefix}/*/d3dmc.py")
+  if(NOT module)
+    message(FATAL_ERROR "cmake --install did not install the Python module d3dmc.py")
+  endif()
+  get_filename_component(module_dir "${module}" DIRECTORY)
+  set(ENV{PYTHONPATH} "${module_dir}")
+  unset(ENV{D3DMC_LIBRARY})
+  run("${PYTHON}" "${SOURCE_DIR}/tests/python_test.py" "${DECODER}" "${STREAM}")
+endif()
 message(STATUS "installed package: examples built and run")
