@@ -17,7 +17,7 @@ endfunction()
 
 run("${CMAKE_COMMAND}" --install "${BINARY_DIR}" --prefix "${prefix}")
 foreach(file include/d3dmc/decoder.h include/d3dmc/encoder.h include/d3dmc/d3dmc.h include/d3dmc/version.h
-             bin/d3dmc-dec bin/d3dmc-enc)
+             bin/d3dmc-dec bin/d3dmc-enc bin/d3dmc-info bin/d3dmc-metrics)
   if(NOT EXISTS "${prefix}/${file}")
     message(FATAL_ERROR "cmake --install did not install ${file}")
   endif()
@@ -94,4 +94,16 @@ endif()
 # The encoder API: a sequence encoded, decoded and checked by the example, and by d3dmc-dec.
 run("${work}/examples/encode_wave" "${work}/wave.d3dmc")
 run("${DECODER}" "${work}/wave.d3dmc" --verify -q)
+
+# The installed Python module finds the installed library by itself.
+if(PYTHON)
+  file(GLOB_RECURSE module "${prefix}/*/d3dmc.py")
+  if(NOT module)
+    message(FATAL_ERROR "cmake --install did not install the Python module d3dmc.py")
+  endif()
+  get_filename_component(module_dir "${module}" DIRECTORY)
+  set(ENV{PYTHONPATH} "${module_dir}")
+  unset(ENV{D3DMC_LIBRARY})
+  run("${PYTHON}" "${SOURCE_DIR}/tests/python_test.py" "${DECODER}" "${STREAM}")
+endif()
 message(STATUS "installed package: examples built and run")
