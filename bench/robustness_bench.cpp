@@ -2,6 +2,9 @@
 // exit status, the wall time and the peak resident memory of the child process. Ratios are to
 // the decode of a valid stream of the same mesh, measured in the same run.
 //   d3dmc-robustness-bench [DECODER [ENCODER]]   (default: the tools of this build)
+// One case gives --canonical /dev/null. Decoders older than the output rules of this build
+// renamed a temporary over their output, so as root such a decoder replaces /dev/null with a
+// regular file: measure other builds as an unprivileged user.
 #include <fcntl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
