@@ -239,6 +239,8 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
   size_t gom_vertex_count = 0;
   int meshes_in_gom = 0;
   Neighbourhood neighbourhood;  // the GOM's, with spatial prediction
+  std::vector<double> grid_lattice;  // rate control: the grid's lambdas in lattice units, for every P-mesh
+  for (double lambda : config.lambda_grid) grid_lattice.push_back(lambda * double((int64_t{1} << position_bits) - 1));
   for (size_t i = 0; i < frames.size(); ++i) {
     const meshio::Mesh& input = frames[i];
     const uint64_t start = stream.bytes().size();
@@ -350,8 +352,6 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
       params.max_quant_bits = max_quant_bits(version_minor);
       params.squared_error = config.squared_error;
       if (meshes_in_gom >= 2) params.before_reference = &result.reconstruction[result.reconstruction.size() - 2].positions;
-      std::vector<double> grid_lattice;  // rate control: the grid's lambdas in lattice units
-      for (double lambda : config.lambda_grid) grid_lattice.push_back(lambda * double((int64_t{1} << position_bits) - 1));
       if (!grid_lattice.empty()) params.lambda_grid = &grid_lattice;
       PMeshCoded coded = encode_p_mesh(reference.positions, current, params, contexts, stream.next_payload_bit(), trace.on());
       stream.add_unit(UnitType::p_mesh, coded.payload, coded.trace);
