@@ -61,6 +61,12 @@ std::vector<std::string> required_points() {
            // version 1.2: the mesh lattice
            "version:1.2", "tools:mesh_lattice_on", "tools:mesh_lattice_off", "mesh_lattice:on", "mesh_lattice:off",
            "mesh_lattice:below_origin", "mesh_lattice:clip_high",
+           // version 1.3: the residual tools
+           "version:1.3", "tools:residual_context_on", "tools:residual_context_off", "tools:residual_prediction_on",
+           "tools:residual_prediction_off", "residual_context:class_0", "residual_context:class_1",
+           "residual_context:class_2", "residual_context:class_3", "residual_context:class_4",
+           "residual_prediction:weight_0", "residual_prediction:weight_1", "residual_prediction:weight_2",
+           "residual_prediction:weight_3",
            // rules of clauses 7 to 10 that only a non-conforming stream (or a level) reaches
            "intra_order_mode:1_single_vertex", "rule:i_mesh_alignment_bit", "rule:cabac_alignment_bit",
            "rule:cabac_init_p_mesh", "rule:cabac_init_vertex_map", "rule:end_of_mesh_flag_0",

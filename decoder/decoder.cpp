@@ -415,7 +415,15 @@ class StreamDecoder {
       sequence_.temporal_prediction_enabled = read_u(SyntaxElement::temporal_prediction_enabled_flag) != 0;
       if (sequence_.version_minor >= 2) {
         sequence_.mesh_lattice_enabled = read_u(SyntaxElement::mesh_lattice_enabled_flag) != 0;
-        read_u(SyntaxElement::reserved_zero_5bits);
+        if (sequence_.version_minor >= 3) {
+          sequence_.residual_context_enabled = read_u(SyntaxElement::residual_context_enabled_flag) != 0;
+          sequence_.residual_prediction_enabled = read_u(SyntaxElement::residual_prediction_enabled_flag) != 0;
+          read_u(SyntaxElement::reserved_zero_3bits);
+          D3DMC_COVER(std::string("tools:residual_context_") + (sequence_.residual_context_enabled ? "on" : "off"));
+          D3DMC_COVER(std::string("tools:residual_prediction_") + (sequence_.residual_prediction_enabled ? "on" : "off"));
+        } else {
+          read_u(SyntaxElement::reserved_zero_5bits);
+        }
         D3DMC_COVER(std::string("tools:mesh_lattice_") + (sequence_.mesh_lattice_enabled ? "on" : "off"));
       } else {
         read_u(SyntaxElement::reserved_zero_6bits);

@@ -1,6 +1,7 @@
 #include "p_mesh_decoder.h"
 
 #include <algorithm>
+#include <array>
 #include <vector>
 
 #include "cabac_decoder.h"
@@ -30,6 +31,8 @@ struct PMeshHeader {
   int mv_unary_cutoff = 0;
   int mv_eg_order = 0;
   bool spatial_prediction = false;  // spatial_prediction_enabled_flag of the sequence
+  bool residual_context = false;    // residual_context_enabled_flag of the sequence (9.3.2)
+  int residual_prediction_weight = 0;  // 8.4.7: quarters of the neighbours' mean residual added
   int residual_unary_cutoff = 0;
   int residual_eg_order = 0;
   bool mesh_lattice_flag = false;   // 8.4.8: positions snapped to the mesh lattice
@@ -96,6 +99,9 @@ struct Workspace {
   std::vector<int64_t> dequantized[3];  // by component and magnitude, filled up to the largest seen
   std::vector<uint8_t> known;  // spatial prediction: the vertex's motion is decoded
   std::vector<LatticePoint> extrapolated;  // temporal prediction: the extrapolated reference
+  std::vector<uint8_t> has_residual;  // residual contexts (9.3.2): the vertex's mv_residual is decoded
+  std::vector<std::array<int64_t, 3>> residual_level;  // and its magnitudes
+  std::vector<std::array<int64_t, 3>> residual_value;  // and its dequantized values
 };
 
 Workspace& workspace() {
@@ -113,6 +119,9 @@ class OctreeDecoder {
         child_(w_.child),
         dequantized_(w_.dequantized),
         known_(w_.known),
+        has_residual_(w_.has_residual),
+        residual_level_(w_.residual_level),
+        residual_value_(w_.residual_value),
         header_(header),
         contexts_(contexts),
         trace_(trace),
@@ -149,6 +158,12 @@ class OctreeDecoder {
     child_.resize(count);
     output_.resize(count);
     if (header_.spatial_prediction) known_.assign(count, 1);
+    track_residuals_ = header_.residual_context || header_.residual_prediction_weight > 0;
+    if (track_residuals_) {
+      has_residual_.assign(count, 0);
+      residual_level_.resize(count);
+      residual_value_.resize(count);
+    }
     cell(0, root_origin_, 0, count);
     if (header_.spatial_prediction) predicted_vertices();
     const uint64_t position = cabac_.bin_count();
@@ -206,12 +221,13 @@ class OctreeDecoder {
 
   // One ae(v) motion value of component c, binarized UEGk (9.2.3). index: the vertex of a
   // direct_mv or the corner of a corner_mv, -1 for mean_mv (for the trace).
-  int64_t decode_mv(SyntaxElement se, int c, int64_t index) {
+  // context_class: of an mv_residual (9.3.2), 0 otherwise.
+  int64_t decode_mv(SyntaxElement se, int c, int64_t index, int context_class = 0, int64_t* level = nullptr) {
     const uint64_t position = cabac_.bin_count();
     int64_t q = 0;
     const bool residual = se == SyntaxElement::mv_residual;
     ContextState* prefix =
-        &contexts_[(residual ? kCtxResidualPrefix : kCtxMvPrefix) + kMvPrefixContextsPerComponent * c];
+        &contexts_[residual ? residual_prefix_context(context_class, c) : kCtxMvPrefix + kMvPrefixContextsPerComponent * c];
     if (!decode_uegk(cabac_, prefix, residual ? header_.residual_unary_cutoff : header_.mv_unary_cutoff,
                      residual ? header_.residual_eg_order : header_.mv_eg_order, &q))
       fail(ErrorClass::out_of_range, std::string(info(se).name) + ": Exp-Golomb prefix longer than " +
@@ -221,6 +237,7 @@ class OctreeDecoder {
     if (q < -max_coded_ || q > max_coded_)
       fail(ErrorClass::out_of_range, range_message(info(se).name, q, -max_coded_, max_coded_));
     if (q == max_coded_ || q == -max_coded_) D3DMC_COVER("uegk:magnitude_max");
+    if (level) *level = q < 0 ? -q : q;
     return q < 0 ? -dequantized(c, -q) : dequantized(c, q);
   }
 
@@ -341,16 +358,54 @@ class OctreeDecoder {
       }
       if (n == 0) D3DMC_COVER("predicted:no_neighbour");
       if (n >= 6) D3DMC_COVER("predicted:six_neighbours");
+      // 8.4.7 and 9.3.2: the neighbours decoded before v in predicted cells, their mv_residual
+      // magnitudes (context classes) and dequantized residuals (residual prediction).
+      int context_class[3] = {0, 0, 0};
+      int64_t correction[3] = {0, 0, 0};
+      if (track_residuals_) {
+        int64_t count = 0, magnitude_sum[3] = {0, 0, 0}, residual_sum[3] = {0, 0, 0};
+        for (uint32_t k = t.first[v]; k < t.first[v + 1]; ++k) {
+          const uint32_t u = t.neighbours[k];
+          if (!has_residual_[u]) continue;
+          ++count;
+          for (int c = 0; c < 3; ++c) {
+            magnitude_sum[c] += residual_level_[u][c];
+            residual_sum[c] += residual_value_[u][c];
+          }
+        }
+        for (int c = 0; c < 3; ++c) {
+          if (header_.residual_context) {
+            context_class[c] = residual_context_class(count, magnitude_sum[c]);
+            D3DMC_COVER("residual_context:class_" + std::to_string(context_class[c]));
+          }
+          const int64_t w = header_.residual_prediction_weight;
+          if (w > 0 && count > 0) {
+            const int64_t a = w * residual_sum[c];
+            const int64_t magnitude = ((a < 0 ? -a : a) + 2 * count) / (4 * count);
+            correction[c] = a < 0 ? -magnitude : magnitude;
+          }
+        }
+      }
       std::array<int64_t, 3> d{0, 0, 0};
+      std::array<int64_t, 3> level{0, 0, 0}, residual{0, 0, 0};
       for (int c = 0; c < 3; ++c) {
         if (n > 0) {
           const int64_t magnitude = ((sum[c] < 0 ? -sum[c] : sum[c]) + (n >> 1)) / n;
           d[c] = sum[c] < 0 ? -magnitude : magnitude;
         }
-        if (header_.mv_range[c] > 0) d[c] += decode_mv(SyntaxElement::mv_residual, c, v);
+        d[c] += correction[c];
+        if (header_.mv_range[c] > 0) {
+          residual[c] = decode_mv(SyntaxElement::mv_residual, c, v, context_class[c], &level[c]);
+          d[c] += residual[c];
+        }
       }
       reconstruct(v, d);
       known_[v] = 1;
+      if (track_residuals_) {
+        has_residual_[v] = 1;
+        residual_level_[v] = level;
+        residual_value_[v] = residual;
+      }
     }
   }
 
@@ -385,6 +440,10 @@ class OctreeDecoder {
   std::vector<uint8_t>& child_;
   std::vector<int64_t>* dequantized_;
   std::vector<uint8_t>& known_;
+  std::vector<uint8_t>& has_residual_;                  // 9.3.2: v's mv_residual is decoded
+  std::vector<std::array<int64_t, 3>>& residual_level_;  // and the magnitudes of its components
+  std::vector<std::array<int64_t, 3>>& residual_value_;  // and its dequantized residual
+  bool track_residuals_ = false;
   const PMeshHeader& header_;
   ContextTable& contexts_;
   Tracer& trace_;
@@ -435,9 +494,14 @@ void decode_p_mesh(BitReader& reader, const SequenceHeader& sequence, ContextTab
   header.mv_unary_cutoff = int(header_reader.read(SyntaxElement::mv_unary_cutoff, kMaxUnaryCutoff));
   header.mv_eg_order = int(header_reader.read(SyntaxElement::mv_eg_order, kMaxEgOrder));
   header.spatial_prediction = sequence.spatial_prediction_enabled;
+  header.residual_context = sequence.residual_context_enabled && sequence.spatial_prediction_enabled;
   if (header.spatial_prediction) {
     header.residual_unary_cutoff = int(header_reader.read(SyntaxElement::residual_unary_cutoff, kMaxUnaryCutoff));
     header.residual_eg_order = int(header_reader.read(SyntaxElement::residual_eg_order, kMaxEgOrder));
+    if (sequence.residual_prediction_enabled) {
+      header.residual_prediction_weight = int(header_reader.read(SyntaxElement::residual_prediction_weight, 3));
+      D3DMC_COVER("residual_prediction:weight_" + std::to_string(header.residual_prediction_weight));
+    }
   }
   while (!reader.byte_aligned()) {
     const uint64_t position = reader.stream_position();

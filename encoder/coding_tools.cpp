@@ -19,6 +19,12 @@ const std::vector<ToolInfo>& coding_tool_table() {
       {"lattice", "mesh lattice: a P-mesh whose input lies on a grid of its own (as per-frame quantized formats "
        "store it) is snapped to that grid, its motion coded in grid steps, where that lowers D + lambda R",
        &CodingTools::mesh_lattice},
+      {"residual-contexts", "(version 1.3) the contexts of a predicted vertex's residual chosen by the magnitudes of "
+       "the residuals of its neighbours coded before it, in five classes",
+       &CodingTools::residual_context},
+      {"residual-prediction", "(version 1.3) a predicted vertex's prediction plus 0, 1/4, 1/2 or 3/4 of the mean "
+       "residual of its neighbours coded before it, the share chosen per P-mesh",
+       &CodingTools::residual_prediction},
   };
   return table;
 }
@@ -26,6 +32,12 @@ const std::vector<ToolInfo>& coding_tool_table() {
 CodingTools CodingTools::all() {
   CodingTools tools;
   for (const ToolInfo& t : coding_tool_table()) tools.*t.flag = true;
+  return tools;
+}
+
+CodingTools CodingTools::up_to_version_1_2() {
+  CodingTools tools = all();
+  tools.residual_context = tools.residual_prediction = false;
   return tools;
 }
 

@@ -189,7 +189,12 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
   // The mesh lattice alone, unused, needs no tool of version 1.1 either.
   CodingTools tools_v1_1 = config.tools;
   tools_v1_1.mesh_lattice = false;
-  const int version_minor = std::max(lattice_enabled ? 2 : tools_v1_1.any() ? 1 : 0,
+  tools_v1_1.residual_context = false;
+  tools_v1_1.residual_prediction = false;
+  // The residual tools serve only with spatial prediction (the residuals they code).
+  const bool residual_context = config.tools.residual_context && config.tools.spatial_prediction;
+  const bool residual_prediction = config.tools.residual_prediction && config.tools.spatial_prediction;
+  const int version_minor = std::max(residual_context || residual_prediction ? 3 : lattice_enabled ? 2 : tools_v1_1.any() ? 1 : 0,
                                      config.overrides ? config.overrides->min_version_minor : 0);
   StreamWriter stream(trace, version_minor);
   {
@@ -214,7 +219,12 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
     if (version_minor >= 1) {
       element(SyntaxElement::spatial_prediction_enabled_flag, config.tools.spatial_prediction);
       element(SyntaxElement::temporal_prediction_enabled_flag, config.tools.temporal_prediction);
-      if (version_minor >= 2) {
+      if (version_minor >= 3) {
+        element(SyntaxElement::mesh_lattice_enabled_flag, lattice_enabled);
+        element(SyntaxElement::residual_context_enabled_flag, residual_context);
+        element(SyntaxElement::residual_prediction_enabled_flag, residual_prediction);
+        element(SyntaxElement::reserved_zero_3bits, 0);
+      } else if (version_minor >= 2) {
         element(SyntaxElement::mesh_lattice_enabled_flag, lattice_enabled);
         element(SyntaxElement::reserved_zero_5bits, 0);
       } else {
@@ -349,6 +359,8 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
       params.overrides = config.overrides;
       if (config.tools.spatial_prediction) params.neighbourhood = &neighbourhood;
       params.temporal_enabled = config.tools.temporal_prediction;
+      params.residual_context = residual_context;
+      params.residual_prediction = residual_prediction;
       params.max_quant_bits = max_quant_bits(version_minor);
       params.squared_error = config.squared_error;
       if (meshes_in_gom >= 2) params.before_reference = &result.reconstruction[result.reconstruction.size() - 2].positions;

@@ -39,13 +39,17 @@ struct CodingTools {
   bool order_map = false;            // I-mesh: the vertex order kept by a CABAC-coded point-to-vertex map
   bool intra_shift = false;          // I-mesh: coded on a coarser lattice where that lowers J
   bool mesh_lattice = false;         // P-mesh: snapped to the input's own per-frame grid (version 1.2)
+  bool residual_context = false;     // mv_residual contexts chosen by the neighbours' residuals (version 1.3)
+  bool residual_prediction = false;  // a share of the neighbours' residuals added to the prediction (1.3)
 
   static CodingTools paper() { return CodingTools{}; }
   static CodingTools all();
+  static CodingTools up_to_version_1_2();  // every tool of versions 1.1 and 1.2 (all but the residual tools)
   bool any() const;                  // some tool is on (version 1.1 or 1.2; the lattice alone may go unused)
   bool operator==(const CodingTools& o) const {
     return spatial_prediction == o.spatial_prediction && temporal_prediction == o.temporal_prediction &&
-           order_map == o.order_map && intra_shift == o.intra_shift && mesh_lattice == o.mesh_lattice;
+           order_map == o.order_map && intra_shift == o.intra_shift && mesh_lattice == o.mesh_lattice &&
+           residual_context == o.residual_context && residual_prediction == o.residual_prediction;
   }
 };
 

@@ -110,6 +110,9 @@ struct StreamOverrides {
   // 1/256 lattice units), whatever its input.
   std::function<bool(uint32_t mesh_index, int64_t origin[3], int64_t period[3])> mesh_lattice;
   int min_version_minor = 0;  // the stream's version_minor is at least this (1.2 without the lattice)
+  // With the residual-prediction tool: residual_prediction_weight of each P-mesh (0..3), or -1
+  // for the encoder's choice.
+  std::function<int(uint32_t mesh_index)> residual_weight;
 };
 
 }  // namespace d3dmc::enc

@@ -1,6 +1,7 @@
 #include "p_mesh_coder.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <sstream>
 
@@ -48,7 +49,8 @@ class TreeWriter {
   // 7.3.10 predicted_vertices( ).
   void predicted(const PredictedVertices& p) {
     for (size_t i = 0; i < p.vertices.size(); ++i)
-      vector(SyntaxElement::mv_residual, p.residuals[i], trace_.on() ? "[" + std::to_string(p.vertices[i]) + "]" : "");
+      vector(SyntaxElement::mv_residual, p.residuals[i], trace_.on() ? "[" + std::to_string(p.vertices[i]) + "]" : "",
+             p.classes.empty() ? nullptr : &p.classes[i]);
   }
 
   void cell(const CellPlan& plan, int depth) {
@@ -98,12 +100,15 @@ class TreeWriter {
     if (trace_.on()) trace_.element(position, se, value, "[d" + std::to_string(depth) + "]");
   }
 
-  void vector(SyntaxElement se, const Values& q, const std::string& indices) {
+  // classes: an mv_residual's context class per component (9.3.2), or null for class 0.
+  void vector(SyntaxElement se, const Values& q, const std::string& indices,
+              const std::array<uint8_t, 3>* classes = nullptr) {
     const bool residual = se == SyntaxElement::mv_residual;
     const Binarization& binarization_ = residual ? residual_binarization_ : this->binarization_;
     for (int c = 0; c < 3; ++c) {
       if (quantizer_.range[c] == 0) continue;
-      ContextState* prefix = &contexts_[(residual ? kCtxResidualPrefix : kCtxMvPrefix) + kMvPrefixContextsPerComponent * c];
+      ContextState* prefix = &contexts_[residual ? residual_prefix_context(classes ? (*classes)[c] : 0, c)
+                                                 : kCtxMvPrefix + kMvPrefixContextsPerComponent * c];
       const int64_t magnitude = std::abs(q[c]);
       for (int64_t i = 0; i < std::min<int64_t>(magnitude + 1, binarization_.unary_cutoff); ++i)
         stats_.bits_vectors += bin_bits(prefix[i], i < magnitude);
@@ -150,6 +155,7 @@ double rd_lambda(const PMeshParams& params) {
 struct Planned {
   std::vector<Motion> motion;
   std::vector<Motion> residuals;  // open-loop residuals, with spatial prediction
+  int residual_weight = 0;        // residual_prediction_weight they were estimated with
   CellPlan plan;
   Quantizer quantizer;
   int max_depth = 0;
@@ -233,7 +239,25 @@ Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<
     }
     if (params.neighbourhood) {
       out.residuals = open_loop_residuals(*params.neighbourhood, motion);
+      if (params.residual_prediction) {
+        // The residual prediction weight whose open-loop residuals promise the fewest bits.
+        double least = 0;
+        std::vector<Motion> best;
+        for (int w = 0; w < 4; ++w) {
+          std::vector<Motion> weighted = weighted_residuals(*params.neighbourhood, out.residuals, w);
+          double bits = 0;
+          for (const Motion& m : weighted)
+            for (int c = 0; c < 3; ++c) bits += std::log2(1.0 + double(std::abs(m[c])));
+          if (w == 0 || bits < least) {
+            least = bits;
+            best = std::move(weighted);
+            out.residual_weight = w;
+          }
+        }
+        out.residuals = std::move(best);
+      }
       rd.predicted_residuals = &out.residuals;
+      if (params.residual_context) rd.residual_classes = params.neighbourhood;
     }
     if (quant_bits == 0 && params.mode == Mode::direct) quant_bits = 8;
     rd.max_quant_bits = params.max_quant_bits;
@@ -363,8 +387,38 @@ PMeshCoded code_p_mesh(const std::vector<LatticePoint>& previous, const std::vec
     const ValueRates rates(contexts, choose_binarization(residual_histogram, coded), quantizer.max_coded, coded,
                            kCtxResidualPrefix);
     const double lambda = rdo ? rd_lambda(params) : 0;
+    std::vector<ValueRates> class_rates;
+    if (params.residual_context) {
+      const Binarization residual_guess = choose_binarization(residual_histogram, coded);
+      for (int k = 0; k < kResidualContextClasses; ++k)
+        class_rates.emplace_back(contexts, residual_guess, quantizer.max_coded, coded, residual_prefix_context(k, 0));
+    }
+    // Residual prediction: the weight whose coding of the predicted vertices has the least J.
+    out.residual_weight = planned.residual_weight;
+    const std::vector<LatticePoint> octree_reconstruction = out.reconstruction;
     predicted = code_predicted_vertices(*params.neighbourhood, marks, reference, motion, quantizer, rates, lambda,
-                                        params.squared_error, params.position_bits, &out.reconstruction, snap);
+                                        params.squared_error, params.position_bits, &out.reconstruction, snap,
+                                        params.residual_context ? &class_rates : nullptr, out.residual_weight);
+    const int forced_weight = overrides && overrides->residual_weight ? overrides->residual_weight(params.mesh_index) : -1;
+    if (params.residual_prediction && forced_weight >= 0) {
+      out.residual_weight = forced_weight;
+      out.reconstruction = octree_reconstruction;
+      predicted = code_predicted_vertices(*params.neighbourhood, marks, reference, motion, quantizer, rates, lambda,
+                                          params.squared_error, params.position_bits, &out.reconstruction, snap,
+                                          params.residual_context ? &class_rates : nullptr, forced_weight);
+    } else if (params.residual_prediction && rdo)
+      for (int w = 0; w < 4; ++w) {
+        if (w == planned.residual_weight) continue;
+        std::vector<LatticePoint> reconstruction = octree_reconstruction;
+        PredictedVertices candidate = code_predicted_vertices(
+            *params.neighbourhood, marks, reference, motion, quantizer, rates, lambda, params.squared_error,
+            params.position_bits, &reconstruction, snap, params.residual_context ? &class_rates : nullptr, w);
+        if (candidate.cost < predicted.cost) {
+          predicted = std::move(candidate);
+          out.reconstruction = std::move(reconstruction);
+          out.residual_weight = w;
+        }
+      }
     for (int c = 0; c < 3; ++c) residual_histogram[c].assign(1, 0);
     for (const Values& q : predicted.residuals) count_magnitudes(q, residual_histogram);
     residual_binarization = choose_binarization(residual_histogram, coded);
@@ -402,6 +456,7 @@ PMeshCoded code_p_mesh(const std::vector<LatticePoint>& previous, const std::vec
   if (params.neighbourhood) {
     header_element(SyntaxElement::residual_unary_cutoff, uint64_t(residual_binarization.unary_cutoff));
     header_element(SyntaxElement::residual_eg_order, uint64_t(residual_binarization.eg_order));
+    if (params.residual_prediction) header_element(SyntaxElement::residual_prediction_weight, uint64_t(out.residual_weight));
   }
   while (!writer.byte_aligned()) header_element(SyntaxElement::cabac_alignment_zero_bit, 0);
   out.bits_header = double(writer.position());

@@ -276,6 +276,17 @@ class Search {
     }
     const Binarization binarization = choose_binarization(histogram, coded);
     PerVertex out{binarization, ValueRates(contexts_, binarization, quantizer.max_coded, coded, prefix_offset), {}, {}, {}};
+    // Residual contexts: each vertex's classes from the quantized values of its neighbours
+    // earlier in the prediction order.
+    const Neighbourhood* nb = prefix_offset == kCtxResidualPrefix ? params_.residual_classes : nullptr;
+    std::vector<ValueRates> class_rates;
+    std::vector<uint32_t> position;
+    if (nb) {
+      for (int k = 0; k < kResidualContextClasses; ++k)
+        class_rates.emplace_back(contexts_, binarization, quantizer.max_coded, coded, residual_prefix_context(k, 0));
+      position.assign(values.size(), 0);
+      for (size_t i = 0; i < count; ++i) position[order_[i]] = uint32_t(i);
+    }
     out.cost.assign(count + 1, 0);
     out.distortion.assign(count + 1, 0);
     if (params_.lambda_grid) out.bits.assign(count + 1, 0);
@@ -293,8 +304,19 @@ class Search {
         }
       }
       const double dist = error_measure(e[0], e[1], e[2]);
-      const double bits =
-          out.rates.bits(0, quantized[i][0]) + out.rates.bits(1, quantized[i][1]) + out.rates.bits(2, quantized[i][2]);
+      double bits = 0;
+      if (nb) {
+        int64_t n = 0, sum[3] = {0, 0, 0};
+        for (uint32_t k = nb->first[v]; k < nb->first[v + 1]; ++k) {
+          const uint32_t u = nb->neighbours[k];
+          if (nb->rank[u] > nb->rank[v]) continue;
+          ++n;
+          for (int c = 0; c < 3; ++c) sum[c] += std::abs(quantized[position[u]][c]);
+        }
+        for (int c = 0; c < 3; ++c) bits += class_rates[size_t(residual_context_class(n, sum[c]))].bits(c, quantized[i][c]);
+      } else {
+        bits = out.rates.bits(0, quantized[i][0]) + out.rates.bits(1, quantized[i][1]) + out.rates.bits(2, quantized[i][2]);
+      }
       out.distortion[i + 1] = out.distortion[i] + dist;
       out.cost[i + 1] = out.cost[i] + dist + params_.lambda * bits;
       if (params_.lambda_grid) out.bits[i + 1] = out.bits[i] + bits;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "contexts.h"
+#include "neighbourhood.h"
 #include "octree_plan.h"
 #include "rate_model.h"
 
@@ -29,6 +30,9 @@ struct RdParams {
   // Spatial prediction enabled: each vertex's estimated residual (open_loop_residuals), and
   // predicted cells are considered (with RdModes::all).
   const std::vector<Motion>* predicted_residuals = nullptr;
+  // Residual contexts (version 1.3): the GOM's neighbourhood, from which the residuals' context
+  // classes are estimated (every neighbour earlier in the prediction order counted as predicted).
+  const Neighbourhood* residual_classes = nullptr;
   // The one quantizer to use (mv_quant_bits of fixed_quant_bits), instead of the search over
   // quantizations; and the mesh lattice the decoder snaps to (8.4.8), which the distortion of
   // direct and predicted coding then sees.

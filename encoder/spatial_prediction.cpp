@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "contexts.h"
 #include "mesh_lattice.h"
 
 namespace d3dmc::enc {
@@ -22,18 +23,62 @@ std::vector<Motion> open_loop_residuals(const Neighbourhood& n, const std::vecto
   return residual;
 }
 
+std::vector<Motion> weighted_residuals(const Neighbourhood& n, const std::vector<Motion>& residuals, int weight) {
+  if (weight == 0) return residuals;
+  std::vector<Motion> out(residuals.size());
+  for (uint32_t v = 0; v < residuals.size(); ++v) {
+    int64_t sum[3] = {0, 0, 0}, count = 0;
+    for (uint32_t k = n.first[v]; k < n.first[v + 1]; ++k) {
+      const uint32_t u = n.neighbours[k];
+      if (n.rank[u] > n.rank[v]) continue;
+      ++count;
+      for (int c = 0; c < 3; ++c) sum[c] += residuals[u][c];
+    }
+    for (int c = 0; c < 3; ++c) out[v][c] = residuals[v][c] - (count ? rounded_mean(weight * sum[c], 4 * count) : 0);
+  }
+  return out;
+}
+
 PredictedVertices code_predicted_vertices(const Neighbourhood& n, const std::vector<uint8_t>& predicted,
                                           const std::vector<LatticePoint>& reference,
                                           const std::vector<Motion>& motion, const Quantizer& quantizer,
                                           const ValueRates& rates, double lambda, bool squared_error,
                                           int position_bits,
-                                          std::vector<LatticePoint>* recon, const MeshLattice* snap) {
+                                          std::vector<LatticePoint>* recon, const MeshLattice* snap,
+                                          const std::vector<ValueRates>* class_rates, int residual_weight) {
   const int64_t lattice_max = (int64_t{1} << position_bits) - 1;
   std::vector<uint8_t> known(predicted.size());
   for (size_t v = 0; v < known.size(); ++v) known[v] = !predicted[v];
+  const bool track = class_rates || residual_weight > 0;
+  std::vector<uint8_t> has_residual(track ? predicted.size() : 0, 0);
+  std::vector<Values> levels(track ? predicted.size() : 0);
+  std::vector<Motion> dequantized(track ? predicted.size() : 0);
   PredictedVertices out;
   for (const uint32_t v : n.order) {
     if (known[v]) continue;
+    // 9.3.2 mirrored: the context classes from the neighbours coded before v in predicted cells.
+    const ValueRates* component_rates[3] = {&rates, &rates, &rates};
+    std::array<uint8_t, 3> classes{0, 0, 0};
+    int64_t correction[3] = {0, 0, 0};
+    if (track) {
+      int64_t count = 0, magnitude_sum[3] = {0, 0, 0}, residual_sum[3] = {0, 0, 0};
+      for (uint32_t k = n.first[v]; k < n.first[v + 1]; ++k) {
+        const uint32_t u = n.neighbours[k];
+        if (!has_residual[u]) continue;
+        ++count;
+        for (int c = 0; c < 3; ++c) {
+          magnitude_sum[c] += std::abs(levels[u][c]);
+          residual_sum[c] += dequantized[u][c];
+        }
+      }
+      for (int c = 0; c < 3; ++c) {
+        if (class_rates) {
+          classes[c] = uint8_t(residual_context_class(count, magnitude_sum[c]));
+          component_rates[c] = &(*class_rates)[classes[c]];
+        }
+        if (residual_weight > 0 && count > 0) correction[c] = rounded_mean(residual_weight * residual_sum[c], 4 * count);
+      }
+    }
     int64_t sum[3] = {0, 0, 0}, count = 0;
     for (uint32_t k = n.first[v]; k < n.first[v + 1]; ++k) {
       const uint32_t u = n.neighbours[k];
@@ -45,7 +90,7 @@ PredictedVertices code_predicted_vertices(const Neighbourhood& n, const std::vec
     int32_t candidates[3][2];
     int choices[3];
     for (int c = 0; c < 3; ++c) {
-      prediction[c] = rounded_mean(sum[c], count);
+      prediction[c] = rounded_mean(sum[c], count) + correction[c];
       int32_t q = quantizer.quantize(double(motion[v][c] - prediction[c]), c);
       if (snap)
         q = snapped_value(*snap, quantizer, c, q, reference[v][c] + prediction[c], int64_t(reference[v][c]) + motion[v][c]);
@@ -70,7 +115,8 @@ PredictedVertices code_predicted_vertices(const Neighbourhood& n, const std::vec
             const double err = double(p[c] - reference[v][c] - motion[v][c]);
             error2 += err * err;
           }
-          const double cost = (squared_error ? error2 : std::sqrt(error2)) + lambda * (rates.bits(0, q[0]) + rates.bits(1, q[1]) + rates.bits(2, q[2]));
+          const double cost = (squared_error ? error2 : std::sqrt(error2)) + lambda * (component_rates[0]->bits(0, q[0]) + component_rates[1]->bits(1, q[1]) +
+                                                                               component_rates[2]->bits(2, q[2]));
           if (cost < best_cost) {
             best_cost = cost;
             best = q;
@@ -78,9 +124,18 @@ PredictedVertices code_predicted_vertices(const Neighbourhood& n, const std::vec
           }
         }
     (*recon)[v] = best_point;
+    out.cost += best_cost;
     known[v] = 1;
     out.vertices.push_back(v);
     out.residuals.push_back(best);
+    if (track) {
+      for (int c = 0; c < 3; ++c)
+        if (quantizer.range[c] == 0) best[c] = 0;  // not coded: magnitude 0 (9.3.2)
+      has_residual[v] = 1;
+      levels[v] = best;
+      for (int c = 0; c < 3; ++c) dequantized[v][c] = quantizer.range[c] > 0 ? quantizer.dequantize(best[c], c) : 0;
+      if (class_rates) out.classes.push_back(classes);
+    }
   }
   return out;
 }

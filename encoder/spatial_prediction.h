@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <array>
 #include <vector>
 
 #include "neighbourhood.h"
@@ -23,9 +24,16 @@ inline int64_t rounded_mean(int64_t sum, int64_t n) {
 // motion of its neighbours earlier in the prediction order (those a decoder always has).
 std::vector<Motion> open_loop_residuals(const Neighbourhood& neighbourhood, const std::vector<Motion>& motion);
 
+// The open-loop residuals with residual prediction (8.4.7, version 1.3): each minus weight / 4 of
+// the rounded mean of the residuals of its neighbours earlier in the prediction order.
+std::vector<Motion> weighted_residuals(const Neighbourhood& neighbourhood, const std::vector<Motion>& residuals, int weight);
+
 struct PredictedVertices {
   std::vector<uint32_t> vertices;  // in prediction order
   std::vector<Values> residuals;   // mv_residual, as coded
+  // With residual contexts (version 1.3): the context class of each component (9.3.2).
+  std::vector<std::array<uint8_t, 3>> classes;
+  double cost = 0;  // their summed distortion + lambda * rate, as estimated
 };
 
 // Codes the vertices marked in predicted, in prediction order, against recon, which holds the
@@ -33,12 +41,16 @@ struct PredictedVertices {
 // rounded quantization or one step nearer zero per component, whichever has the least
 // distortion + lambda * rate (rates: at the states the mesh starts with). snap: the P-mesh's
 // mesh lattice (8.4.8), or null; then the rounded value is the one whose snapped position lands
-// nearest (snapped_value).
+// nearest (snapped_value). class_rates: with residual contexts, the rates of each context class
+// (9.3.2), which then replace rates and give PredictedVertices::classes. residual_weight:
+// residual_prediction_weight (8.4.7).
 PredictedVertices code_predicted_vertices(const Neighbourhood& neighbourhood, const std::vector<uint8_t>& predicted,
                                           const std::vector<LatticePoint>& reference,
                                           const std::vector<Motion>& motion, const Quantizer& quantizer,
                                           const ValueRates& rates, double lambda, bool squared_error,
                                           int position_bits,
-                                          std::vector<LatticePoint>* recon, const MeshLattice* snap = nullptr);
+                                          std::vector<LatticePoint>* recon, const MeshLattice* snap = nullptr,
+                                          const std::vector<ValueRates>* class_rates = nullptr,
+                                          int residual_weight = 0);
 
 }  // namespace d3dmc::enc

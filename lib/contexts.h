@@ -30,9 +30,28 @@ inline constexpr int kCtxMvPrefix = kCtxCellMode + kCellModeContexts;  // + 16 *
 // Version 1.1 (spatial prediction): the third cell_mode bin and the mv_residual prefixes.
 inline constexpr int kCtxCellModeBin2 = kCtxMvPrefix + 3 * kMvPrefixContextsPerComponent;
 inline constexpr int kCtxResidualPrefix = kCtxCellModeBin2 + 1;  // + 16 * c + binIdx
-inline constexpr int kContextCount = kCtxResidualPrefix + 3 * kMvPrefixContextsPerComponent;
+// Version 1.3 (residual contexts): the mv_residual prefixes of context classes 1 .. 4; class 0
+// is kCtxResidualPrefix. + 48 * ( class - 1 ) + 16 * c + binIdx.
+inline constexpr int kResidualContextClasses = 5;
+inline constexpr int kCtxResidualClassPrefix = kCtxResidualPrefix + 3 * kMvPrefixContextsPerComponent;
+inline constexpr int kContextCount =
+    kCtxResidualClassPrefix + (kResidualContextClasses - 1) * 3 * kMvPrefixContextsPerComponent;
 
-inline constexpr int kContextSetCount = 6;
+// 9.3.2 (version 1.3, residual_context_enabled_flag): the context class of component c of an
+// mv_residual from its n neighbours decoded before it in predicted cells and the sum of the
+// magnitudes of their mv_residual in c: 0 without such a neighbour, else by their mean
+// magnitude: below 1, below 2.5, below 6, or more.
+inline constexpr int residual_context_class(int64_t n, int64_t sum) {
+  return n == 0 ? 0 : 2 * sum < 2 * n ? 1 : 2 * sum < 5 * n ? 2 : sum < 6 * n ? 3 : 4;
+}
+// The first context of the mv_residual prefixes of component c in a context class.
+inline constexpr int residual_prefix_context(int context_class, int c) {
+  return (context_class == 0 ? kCtxResidualPrefix
+                             : kCtxResidualClassPrefix + 3 * kMvPrefixContextsPerComponent * (context_class - 1)) +
+         kMvPrefixContextsPerComponent * c;
+}
+
+inline constexpr int kContextSetCount = 7;
 extern const ContextSet kContextSets[kContextSetCount];
 
 using ContextTable = std::array<ContextState, kContextCount>;

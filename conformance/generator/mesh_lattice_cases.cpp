@@ -35,7 +35,7 @@ std::vector<Case> mesh_lattice_cases(const CaseBuilders& build) {
   std::vector<Case> out;
   {
     enc::EncoderConfig c;
-    c.tools = enc::CodingTools::all();
+    c.tools = enc::CodingTools::up_to_version_1_2();
     c.lambda = 1.5e-4;
     out.push_back(build.encoded_case(
         "MESHLAT_A_1",
@@ -67,7 +67,7 @@ std::vector<Case> mesh_lattice_cases(const CaseBuilders& build) {
       return true;
     };
     enc::EncoderConfig c;
-    c.tools = enc::CodingTools::all();
+    c.tools = enc::CodingTools::up_to_version_1_2();
     c.position_bits = bits;
     c.overrides = &overrides;
     out.push_back(build.encoded_case(
@@ -84,7 +84,7 @@ std::vector<Case> mesh_lattice_cases(const CaseBuilders& build) {
     enc::StreamOverrides overrides;
     overrides.min_version_minor = 2;
     enc::EncoderConfig c;
-    c.tools = enc::CodingTools::all();
+    c.tools = enc::CodingTools::up_to_version_1_2();
     c.overrides = &overrides;
     out.push_back(build.encoded_case(
         "MESHLAT_C_1",
@@ -102,7 +102,7 @@ std::vector<Case> mesh_lattice_cases(const CaseBuilders& build) {
       return true;
     };
     enc::EncoderConfig c;
-    c.tools = enc::CodingTools::all();
+    c.tools = enc::CodingTools::up_to_version_1_2();
     c.position_bits = bits;
     c.overrides = &overrides;
     c.measure_quality = false;

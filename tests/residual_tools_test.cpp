@@ -1,0 +1,61 @@
+// The residual tools of version 1.3: the context classes of clause 9.3.2 as the spec's example
+// gives them, and residual prediction decoded to the encoder's reconstruction at every weight.
+#include <gtest/gtest.h>
+
+#include "contexts.h"
+#include "decode_frames.h"
+#include "encoder.h"
+#include "test_sequences.h"
+
+using namespace d3dmc;
+
+namespace {
+
+std::vector<meshio::Mesh> sample(size_t n) { return test::load_frames(std::string(D3DMC_SAMPLE_DIR) + "/fox-walk", n); }
+
+TEST(ResidualContexts, ClassesFollowTheMeanMagnitudeOfTheNeighbours) {
+  EXPECT_EQ(residual_context_class(0, 0), 0) << "no neighbour with a residual";
+  EXPECT_EQ(residual_context_class(2, 5), 3) << "the example of clause 9.3.2: mean 2.5";
+  EXPECT_EQ(residual_context_class(2, 1), 1);
+  EXPECT_EQ(residual_context_class(2, 2), 2) << "mean 1 is not below 1";
+  EXPECT_EQ(residual_context_class(2, 4), 2);
+  EXPECT_EQ(residual_context_class(1, 5), 3);
+  EXPECT_EQ(residual_context_class(1, 6), 4) << "mean 6 is not below 6";
+  // The classes lie in context rows of their own, after those of version 1.2.
+  EXPECT_EQ(residual_prefix_context(0, 1), kCtxResidualPrefix + kMvPrefixContextsPerComponent);
+  EXPECT_EQ(residual_prefix_context(1, 0), 107);
+  EXPECT_EQ(residual_prefix_context(4, 2) + kMvPrefixContextsPerComponent, kContextCount);
+}
+
+TEST(ResidualPrediction, EveryWeightDecodesToTheReconstruction) {
+  const std::vector<meshio::Mesh> frames = sample(5);
+  std::vector<std::vector<uint8_t>> streams;
+  for (int weight = 0; weight < 4; ++weight) {
+    enc::StreamOverrides overrides;
+    overrides.residual_weight = [weight](uint32_t) { return weight; };
+    enc::EncoderConfig config;
+    config.tools = enc::CodingTools::paper();
+    config.tools.spatial_prediction = config.tools.residual_prediction = config.tools.residual_context = true;
+    config.overrides = &overrides;
+    config.lambda = 5e-6;
+    config.measure_quality = false;
+    const enc::EncodeResult result = enc::encode_sequence(frames, config);
+    EXPECT_EQ(result.stream[5], 3) << "version_minor";
+    const std::vector<dec::DecodedFrame> decoded = test::decode(result.stream, test::verifying());
+    ASSERT_EQ(decoded.size(), frames.size());
+    for (size_t i = 0; i < decoded.size(); ++i)
+      ASSERT_EQ(decoded[i].frame.positions, result.reconstruction[i].positions) << "weight " << weight << " frame " << i;
+    streams.push_back(result.stream);
+  }
+  for (int weight = 1; weight < 4; ++weight) EXPECT_NE(streams[size_t(weight)], streams[0]) << "weight " << weight;
+}
+
+TEST(ResidualTools, WithoutSpatialPredictionTheStreamStaysVersion11) {
+  enc::EncoderConfig config = {};
+  config.tools = enc::CodingTools::all();
+  config.tools.spatial_prediction = false;
+  config.measure_quality = false;
+  EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 1) << "the residual tools code nothing without it";
+}
+
+}  // namespace
