@@ -9,6 +9,9 @@ endif()
 add_compile_options(-Wall -Wextra)
 
 find_package(ZLIB REQUIRED)
+# Compressed frames (.xz) for meshio; glTF input and output use the header-only tinygltf and
+# nlohmann-json (found by their headers, meshio/CMakeLists.txt).
+find_package(LibLZMA REQUIRED)
 find_package(Threads REQUIRED)
 find_package(draco CONFIG REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)

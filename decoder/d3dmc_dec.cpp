@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "coverage.h"
+#include "animation_io.h"
 #include "decoder.h"
 #include "mesh_io.h"
 #include "output_files.h"
@@ -23,7 +24,14 @@ using namespace d3dmc;
 const char* kUsage =
     "usage: d3dmc-dec STREAM [options]\n"
     "  STREAM                 a d3dmc stream file, or - for standard input\n"
-    "  -o, --output PATTERN   write frames as OBJ or PLY, e.g. out/frame_%04d.obj\n"
+    "  -o, --output OUT       by its extension: frames as OBJ or PLY under a pattern such as\n"
+    "                         out/frame_%04d.obj, or one file of all frames: .glb/.gltf (glTF 2.0,\n"
+    "                         the first frame and the others as morph targets, float positions),\n"
+    "                         .pc2 or .mdd (point caches, float positions, no faces)\n"
+    "  --ply ENCODING         PLY frames: double (default; binary, exact), float (binary), ascii\n"
+    "  --normals              add vertex normals computed from the faces (OBJ, PLY, glTF)\n"
+    "  --unweld MAP           write frames over the original vertices and faces of a welded input,\n"
+    "                         from the map d3dmc-enc --weld-map wrote\n"
     "  --canonical FILE       write the canonical output of clause 8.6 (all frame records)\n"
     "  --verify               fail unless every frame has a frame_md5 and matches it\n"
     "  --trace FILE           print every syntax element to FILE ('-' for stdout)\n"
@@ -47,13 +55,15 @@ const char* kUsage =
 std::string pattern_problem(const std::string& pattern) {
   if (pattern == "-" || cli::is_stdout_path(pattern))
     return "frames cannot be written to standard output; give a file pattern such as out/frame_%04d.obj";
+  if (meshio::is_animation_output(pattern)) return "";
   try {
     const std::string first = meshio::format_pattern(pattern, 0);
     if (first == meshio::format_pattern(pattern, 1)) return "'" + pattern + "' does not number the frames";
     std::string extension = fs::path(first).extension().string();
     for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
     if (extension != ".obj" && extension != ".ply")
-      return "'" + pattern + "': frames are written as .obj or .ply, not '" + extension + "'";
+      return "'" + pattern + "': frames are written as .obj or .ply (or all in one .glb, .gltf, .pc2 or .mdd), not '" +
+             extension + "'";
   } catch (const std::exception& error) {
     return error.what();
   }
@@ -73,7 +83,9 @@ meshio::Mesh to_mesh(const LatticeFrame& frame, const dec::SequenceHeader& seque
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string stream_path, output_pattern, canonical_path, trace_path, coverage_path;
+  std::string stream_path, output_pattern, canonical_path, trace_path, coverage_path, unweld_path;
+  meshio::WriteOptions write_options;
+  bool ply_given = false;
   dec::DecoderOptions options;
   cli::Overwrite overwrite = cli::Overwrite::ask;
   bool quiet = false;
@@ -88,6 +100,19 @@ int main(int argc, char** argv) {
     };
     if (arg == "-o" || arg == "--output") output_pattern = value();
     else if (arg == "--canonical") canonical_path = value();
+    else if (arg == "--ply") {
+      const std::string encoding = value();
+      ply_given = true;
+      if (encoding == "double") write_options.ply = meshio::PlyEncoding::binary_double;
+      else if (encoding == "float") write_options.ply = meshio::PlyEncoding::binary_float;
+      else if (encoding == "ascii") write_options.ply = meshio::PlyEncoding::ascii;
+      else {
+        std::fprintf(stderr, "d3dmc-dec: --ply is double, float or ascii, not '%s'\n", encoding.c_str());
+        return 2;
+      }
+    }
+    else if (arg == "--normals") write_options.normals = true;
+    else if (arg == "--unweld") unweld_path = value();
     else if (arg == "--verify") options.verify = true;
     else if (arg == "--trace") trace_path = value();
     else if (arg == "--start") {
@@ -144,10 +169,31 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
+  const bool one_file = !output_pattern.empty() && meshio::is_animation_output(output_pattern);
+  {
+    std::string extension = fs::path(output_pattern).extension().string();
+    for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
+    const char* problem = nullptr;
+    if (ply_given && extension != ".ply") problem = "--ply is for PLY frames (-o out/frame_%04d.ply)";
+    else if (write_options.normals && (extension == ".pc2" || extension == ".mdd" || output_pattern.empty()))
+      problem = "--normals is for OBJ, PLY or glTF output";
+    else if (!unweld_path.empty() && output_pattern.empty()) problem = "--unweld needs -o";
+    if (problem) {
+      std::fprintf(stderr, "d3dmc-dec: %s\n", problem);
+      return 2;
+    }
+  }
   cli::install_signal_cleanup();
   try {
     dec::FileSource source(stream_path);
-    cli::OutputSet outputs(overwrite, {stream_path});
+    std::vector<std::string> inputs{stream_path};
+    if (!unweld_path.empty()) inputs.push_back(unweld_path);
+    cli::OutputSet outputs(overwrite, inputs);
+    const meshio::WeldMap weld = unweld_path.empty() ? meshio::WeldMap{} : meshio::read_weld_map(unweld_path);
+    // One file of all frames is written when the last is decoded; frames are kept until then.
+    const std::string one_file_target = one_file ? outputs.add(output_pattern, true) : "";
+    std::vector<meshio::Mesh> kept_frames;
+    std::vector<double> kept_times;
     std::ofstream trace_file, canonical_file;
     std::ostream* canonical = nullptr;
     if (!trace_path.empty()) {
@@ -193,7 +239,7 @@ int main(int argc, char** argv) {
     // the number of frames.
     const dec::HeaderSink on_header = [&](const dec::SequenceHeader& header) {
       sequence = header;
-      if (!output_pattern.empty()) outputs.add_pattern(output_pattern);
+      if (!output_pattern.empty() && !one_file) outputs.add_pattern(output_pattern);
     };
     const dec::FrameSink on_frame = [&](const dec::DecodedFrame& f) {
       ++frames;
@@ -208,10 +254,17 @@ int main(int argc, char** argv) {
         if (!*canonical) throw std::runtime_error("cannot write " + canonical_path + ": " + std::strerror(errno));
       }
       if (!output_pattern.empty()) {
-        const std::string path = meshio::format_pattern(output_pattern, int(f.frame.mesh_index));
-        const std::string target = outputs.add(path, true);
-        if (target == "-") throw std::runtime_error("frames cannot be written to standard output; give a file pattern");
-        meshio::write_mesh(target, to_mesh(f.frame, sequence));
+        meshio::Mesh mesh = to_mesh(f.frame, sequence);
+        if (!weld.empty()) mesh = meshio::unweld(mesh, weld);
+        if (one_file) {
+          kept_frames.push_back(std::move(mesh));
+          kept_times.push_back(double(f.frame.mesh_time) / double(sequence.time_scale));
+        } else {
+          const std::string path = meshio::format_pattern(output_pattern, int(f.frame.mesh_index));
+          const std::string target = outputs.add(path, true);
+          if (target == "-") throw std::runtime_error("frames cannot be written to standard output; give a file pattern");
+          meshio::write_mesh(target, mesh, write_options);
+        }
       }
     };
     try {
@@ -233,6 +286,7 @@ int main(int argc, char** argv) {
       }
       if (!ok) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
     };
+    if (one_file) meshio::write_animation(one_file_target, kept_frames, kept_times, write_options);
     finish(options.trace, trace_file, trace_path);
     finish(canonical, canonical_file, canonical_path);
     outputs.commit();

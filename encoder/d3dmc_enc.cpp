@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "canonical.h"
+#include "enc_input.h"
 #include "encoder.h"
 #include "mesh_io.h"
 #include "output_files.h"
@@ -27,7 +28,19 @@ using namespace d3dmc;
 
 const char* kUsage =
     "usage: d3dmc-enc INPUT -o STREAM [options]\n"
-    "  INPUT                  a folder of .obj/.ply frames, or a pattern like walk/frame_%04d.obj\n"
+    "  INPUT                  a folder of frames, a pattern like walk/frame_%04d.obj, or an animation\n"
+    "                         file. Frames are .obj or .ply, either may end in .gz or .xz; a folder's\n"
+    "                         frames are its mesh files numbered alike (frame_0000.obj, frame_0001.obj,\n"
+    "                         ...), in number order; other mesh files there are skipped and named.\n"
+    "                         Animation files: .glb/.gltf (morph targets and skins baked at --fps),\n"
+    "                         .md2 (frames in file order), .pc2/.mdd point caches (with --base)\n"
+    "  --clip NAME|N          glTF: the animation to bake, by name or index (default: the first)\n"
+    "  --no-weld              glTF: keep the file's vertices (by default vertices that coincide in\n"
+    "                         every frame, the seams of texture coordinates and normals, are merged)\n"
+    "  --weld-map FILE        glTF: write the map from the file's vertices to the welded ones, for\n"
+    "                         d3dmc-dec --unweld\n"
+    "  --base MESH            .pc2/.mdd: the OBJ or PLY mesh whose faces the point cache moves\n"
+    "  -v, --verbose          list every file read and skipped, and what an animation reader did\n"
     "  -o, --output STREAM    the d3dmc stream to write\n"
     "  --mode MODE            rdo (default): the RD-optimized octree with all cell modes;\n"
     "                         rdo-ti, rdo-ti-direct: RDO with trilinear only / trilinear and direct;\n"
@@ -56,7 +69,8 @@ const char* kUsage =
     "  --threshold X          fixed mode: mean error allowed per cell, input units (default: one step)\n"
     "  --gom N                meshes per group of meshes (default: until connectivity changes)\n"
     "  --no-preserve-order    let the decoder output vertices in Draco's order (fewer bits)\n"
-    "  --fps N                frames per second, the time scale (default 30)\n"
+    "  --fps N                frames per second, the time scale (default 30); the rate a glTF\n"
+    "                         animation is baked at; MDD frame times are rounded to it\n"
     "  --times FILE           one mesh time per frame, in ticks of the time scale (uneven timing)\n"
     "  --no-hash              write no frame_hash units\n"
     "  --draco-speed N        Draco encoder speed 0..10 (default 0: the smallest I-meshes)\n"
@@ -172,7 +186,9 @@ void check_outliers(const std::vector<meshio::Mesh>& frames, const std::vector<s
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string input, output, recon_path, trace_path, times_path, stats_path;
+  std::string input, output, recon_path, trace_path, times_path, stats_path, weld_map_path;
+  bool verbose = false;
+  enc_cli::InputOptions input_options;
   enc::EncoderConfig config;
   enc::Target target;
   int targets = 0;
@@ -243,6 +259,11 @@ int main(int argc, char** argv) {
         else if (policy == "keep") config.outliers = enc::OutlierPolicy::keep;
         else throw std::runtime_error("--outliers is refuse, fit or keep, not '" + policy + "'");
       } else if (arg == "--allow-gaps") sequence_options.allow_gaps = true;
+      else if (arg == "--clip") input_options.animation.clip = value();
+      else if (arg == "--no-weld") input_options.animation.weld = false;
+      else if (arg == "--weld-map") weld_map_path = value();
+      else if (arg == "--base") input_options.animation.base_mesh = value();
+      else if (arg == "-v" || arg == "--verbose") verbose = true;
       else if (arg == "--max-frame-size") {
         const double mib = to_double(arg, value());
         if (!(mib > 0) || mib > 1e9) throw std::runtime_error("--max-frame-size needs a size in MiB above 0");
@@ -284,6 +305,17 @@ int main(int argc, char** argv) {
       throw std::runtime_error("--draco-speed is 0 to 10, not " + std::to_string(config.draco_speed));
     if (config.fixed_threshold < 0) throw std::runtime_error("--threshold must not be negative");
     if (output == input) throw std::runtime_error("-o " + output + " is the input");
+    const bool gltf_input = [&] {
+      std::string e = fs::path(input).extension().string();
+      for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
+      return e == ".glb" || e == ".gltf";
+    }();
+    if (!gltf_input) {
+      if (!input_options.animation.clip.empty()) throw std::runtime_error("--clip is for a glTF input (.glb, .gltf)");
+      if (!input_options.animation.weld) throw std::runtime_error("--no-weld is for a glTF input (.glb, .gltf)");
+      if (!weld_map_path.empty()) throw std::runtime_error("--weld-map is for a glTF input (.glb, .gltf)");
+    }
+    if (!weld_map_path.empty() && !input_options.animation.weld) throw std::runtime_error("--weld-map and --no-weld exclude each other");
     if (input == "-")
       throw std::runtime_error("the input is a sequence of frames, a folder or a pattern; standard input cannot hold one");
   } catch (const std::exception& error) {
@@ -297,9 +329,30 @@ int main(int argc, char** argv) {
   cli::install_signal_cleanup();
   try {
     const auto start = std::chrono::steady_clock::now();
-    const std::vector<std::string> files = meshio::list_sequence(input, sequence_options);
-    std::vector<std::string> inputs = files;
+    input_options.sequence = sequence_options;
+    input_options.animation.read = read_options;
+    input_options.animation.fps = config.time_scale;
+    enc_cli::Input source = enc_cli::read_input(input, input_options);
+    const std::vector<std::string>& files = source.frame_names;
+    FILE* log = output == "-" ? stderr : stdout;
+    if (verbose && !quiet) {
+      for (const std::string& file : source.files_read) std::fprintf(log, "read %s\n", meshio::printable(file).c_str());
+      for (const std::string& file : source.ignored) std::fprintf(log, "ignored %s (not a mesh file)\n", meshio::printable(file).c_str());
+    }
+    if (!quiet) {
+      for (const auto& skipped : source.skipped)
+        std::fprintf(stderr, "d3dmc-enc: skipped %s: %s\n", meshio::printable(skipped.file).c_str(),
+                     meshio::printable(skipped.reason).c_str());
+      for (const std::string& note : source.notes) std::fprintf(log, "%s: %s\n", meshio::printable(input).c_str(), meshio::printable(note).c_str());
+    }
+    for (const std::string& change : enc_cli::check_frames(source))
+      if (!quiet)
+        std::fprintf(stderr, "d3dmc-enc: warning: %s: the connectivity changes, a new group of meshes starts there\n",
+                     meshio::printable(change).c_str());
+    std::vector<std::string> inputs = source.files_read;
     if (!times_path.empty()) inputs.push_back(times_path);
+    if (!weld_map_path.empty() && source.weld.empty())
+      throw std::runtime_error("--weld-map: " + input + " has no vertices to weld (the map would be the identity)");
     // Every output is checked before the encode starts and written only when all are complete.
     cli::OutputSet outputs(overwrite, inputs);
     const std::string stream_target = outputs.add(output);
@@ -316,11 +369,11 @@ int main(int argc, char** argv) {
         config.trace = &trace_file;
       }
     }
-    std::vector<meshio::Mesh> frames;
-    frames.reserve(files.size());
-    for (const std::string& file : files) frames.push_back(meshio::read_mesh(file, read_options));
+    const std::string weld_map_target = weld_map_path.empty() ? "" : outputs.add(weld_map_path);
+    std::vector<meshio::Mesh> frames = std::move(source.frames);
     check_outliers(frames, files, config.outliers);
     if (!times_path.empty()) config.mesh_times = read_times(times_path);
+    else if (!source.times.empty()) config.mesh_times = enc_cli::ticks_of(source.times, config.time_scale, files);
     // On a terminal, a progress line for encodes that take more than a moment.
     const bool terminal = isatty(STDERR_FILENO) && !quiet;
     auto last_print = std::chrono::steady_clock::now();
@@ -379,6 +432,7 @@ int main(int argc, char** argv) {
       throw std::runtime_error("cannot write the trace to standard output");
     }
     write_bytes(stream_target, output, result.stream);
+    if (!weld_map_target.empty()) meshio::write_weld_map(weld_map_target, source.weld);
     if (!recon_path.empty()) {
       std::vector<uint8_t> canonical;
       for (const LatticeFrame& frame : result.reconstruction) {

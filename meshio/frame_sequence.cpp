@@ -2,6 +2,7 @@
 #include "meshio_internal.h"
 
 #include <cstdio>
+#include <map>
 #include <utility>
 
 namespace d3dmc::meshio {
@@ -79,7 +80,9 @@ struct NumberedName {
 };
 
 std::optional<NumberedName> split_number(const std::string& name) {
-  const std::string stem = fs::path(name).stem().string();
+  // frame_0001.obj.gz: the number is in frame_0001
+  const fs::path file = compression_of(name) == Compression::none ? fs::path(name) : fs::path(name).stem();
+  const std::string stem = file.stem().string();
   const size_t last = stem.find_last_of("0123456789");
   if (last == std::string::npos) return std::nullopt;
   size_t first = last;
@@ -93,20 +96,8 @@ std::string missing_frames_text(unsigned long long from, unsigned long long to) 
                     : "frames " + std::to_string(from) + " to " + std::to_string(to) + " are missing";
 }
 
-// Names that differ only in one number are frames in the order of that number (frame_9.obj
-// before frame_10.obj), and the numbers must run without a gap (unless allowed) or a repeat.
-// Returns false when the names are not numbered that way: they are then taken in name order.
-bool order_by_frame_number(const std::string& folder, std::vector<std::string>& names, bool allow_gaps) {
-  if (names.size() < 2) return false;
-  std::vector<std::pair<unsigned long long, std::string>> numbered;
-  std::optional<NumberedName> first;
-  for (const std::string& name : names) {
-    const auto split = split_number(name);
-    if (!split) return false;
-    if (!first) first = split;
-    if (split->before != first->before || split->after != first->after) return false;
-    numbered.emplace_back(split->number, name);
-  }
+void check_frame_numbers(const std::string& folder, std::vector<std::pair<unsigned long long, std::string>>& numbered,
+                         bool allow_gaps) {
   std::sort(numbered.begin(), numbered.end());
   for (size_t i = 1; i < numbered.size(); ++i) {
     const auto& [previous, previous_name] = numbered[i - 1];
@@ -117,26 +108,72 @@ bool order_by_frame_number(const std::string& folder, std::vector<std::string>& 
       fail(folder + ": " + missing_frames_text(previous + 1, number - 1) + " (" + previous_name + " is followed by " +
            name + "); --allow-gaps takes the frames there are, in order");
   }
-  for (size_t i = 0; i < names.size(); ++i) names[i] = numbered[i].second;
-  return true;
 }
 
-std::vector<std::string> list_folder(const std::string& folder, const SequenceOptions& options) {
+std::string group_pattern(const NumberedName& name) { return name.before + "<N>" + name.after; }
+
+// The frames of a folder: the largest group of mesh files whose names differ only in one number
+// (the last run of digits of the stem), in the order of that number; the numbers must run without
+// a gap (unless allowed) or a repeat. Every other mesh file is skipped and said so. With no
+// such group of two or more, every mesh file is a frame, in name order.
+SequenceListing choose_frames(const std::string& folder, std::vector<std::string> names, bool allow_gaps) {
+  std::sort(names.begin(), names.end());
+  std::map<std::pair<std::string, std::string>, std::vector<std::pair<unsigned long long, std::string>>> groups;
+  for (const std::string& name : names)
+    if (const auto split = split_number(name)) groups[{split->before, split->after}].emplace_back(split->number, name);
+  const std::vector<std::pair<unsigned long long, std::string>>* best = nullptr;
+  const std::vector<std::pair<unsigned long long, std::string>>* tie = nullptr;
+  for (const auto& [key, members] : groups) {
+    if (!best || members.size() > best->size()) {
+      best = &members;
+      tie = nullptr;
+    } else if (members.size() == best->size()) {
+      tie = &members;
+    }
+  }
+  SequenceListing listing;
+  if (!best || best->size() < 2) {
+    listing.frames = names;
+    return listing;
+  }
+  if (tie) {
+    fail(folder + ": two sets of " + std::to_string(best->size()) + " numbered frames, " +
+         group_pattern(*split_number(best->front().second)) + " and " + group_pattern(*split_number(tie->front().second)) +
+         " (" + best->front().second + ", " + tie->front().second + "); give a pattern such as " +
+         (fs::path(folder) / (split_number(best->front().second)->before + "%d" + fs::path(best->front().second).extension().string())).string());
+  }
+  std::vector<std::pair<unsigned long long, std::string>> numbered = *best;
+  check_frame_numbers(folder, numbered, allow_gaps);
+  const std::string pattern = group_pattern(*split_number(numbered.front().second));
+  for (const auto& entry : numbered) listing.frames.push_back(entry.second);
+  for (const std::string& name : names) {
+    if (std::find(listing.frames.begin(), listing.frames.end(), name) != listing.frames.end()) continue;
+    const auto split = split_number(name);
+    listing.skipped.push_back({name, split ? "numbered as " + group_pattern(*split) + ", not as the frames (" + pattern + ")"
+                                           : "has no frame number (the frames are " + pattern + ")"});
+  }
+  return listing;
+}
+
+SequenceListing list_folder(const std::string& folder, const SequenceOptions& options) {
   std::vector<std::string> names;
+  std::vector<std::string> others;
   std::error_code error;
   for (fs::directory_iterator it(folder, error), end; !error && it != end; it.increment(error)) {
     std::error_code entry_error;
     if (!it->is_regular_file(entry_error)) continue;
     if (format_from_extension(it->path())) names.push_back(it->path().filename().string());
+    else others.push_back(it->path().filename().string());
   }
   if (error) fail(folder + ": cannot list folder: " + error.message());
   if (names.empty()) fail(folder + ": folder has no .obj or .ply files");
-  std::sort(names.begin(), names.end());
-  order_by_frame_number(folder, names, options.allow_gaps);
-  std::vector<std::string> paths;
-  paths.reserve(names.size());
-  for (const std::string& name : names) paths.push_back((fs::path(folder) / name).string());
-  return paths;
+  SequenceListing listing = choose_frames(folder, names, options.allow_gaps);
+  for (std::string& name : listing.frames) name = (fs::path(folder) / name).string();
+  for (auto& skipped : listing.skipped) skipped.file = (fs::path(folder) / skipped.file).string();
+  std::sort(others.begin(), others.end());
+  for (const std::string& name : others)
+    listing.ignored.push_back((fs::path(folder) / name).string());
+  return listing;
 }
 
 // The files of a pattern, for any index, in index order (none when the conversion is in a
@@ -205,12 +242,23 @@ std::vector<std::string> list_pattern(const std::string& input, const FramePatte
 
 }  // namespace
 
-std::vector<std::string> list_sequence(const std::string& input, const SequenceOptions& options) {
+SequenceListing scan_sequence(const std::string& input, const SequenceOptions& options) {
   std::error_code ignored;
   if (fs::is_directory(input, ignored)) return list_folder(input, options);
-  if (const auto pattern = parse_frame_pattern(input)) return list_pattern(input, *pattern, options);
-  if (is_existing_file(input)) return {input};
+  SequenceListing listing;
+  if (const auto pattern = parse_frame_pattern(input)) {
+    listing.frames = list_pattern(input, *pattern, options);
+    return listing;
+  }
+  if (is_existing_file(input)) {
+    listing.frames = {input};
+    return listing;
+  }
   fail(input + ": no such file, folder or frame pattern");
+}
+
+std::vector<std::string> list_sequence(const std::string& input, const SequenceOptions& options) {
+  return scan_sequence(input, options).frames;
 }
 
 std::string format_pattern(const std::string& pattern, int index) {

@@ -42,7 +42,7 @@ std::string byte_count_text(uint64_t bytes) {
        ": not an OBJ text file");
 }
 
-std::string read_whole_file(const std::string& path, MeshFormat format, const ReadOptions& options) {
+std::string read_whole_file(const std::string& path, MeshFormat format, bool compressed, const ReadOptions& options) {
   std::unique_ptr<std::FILE, int (*)(std::FILE*)> file(std::fopen(path.c_str(), "rb"), &std::fclose);
   if (!file) fail(path + ": cannot open: " + system_error_text(errno));
 
@@ -64,7 +64,7 @@ std::string read_whole_file(const std::string& path, MeshFormat format, const Re
     const size_t got = std::fread(&data[old_size], 1, want, file.get());
     data.resize(old_size + got);
     if (got == 0) break;
-    if (format == MeshFormat::obj) {
+    if (format == MeshFormat::obj && !compressed) {
       if (const void* nul = std::memchr(data.data() + old_size, '\0', got))
         fail_nul_byte(path, data, static_cast<size_t>(static_cast<const char*>(nul) - data.data()));
     }
@@ -93,16 +93,30 @@ std::string printable(std::string_view text) {
   return out;
 }
 
-Mesh read_mesh(const std::string& path, const ReadOptions& options) {
-  const MeshFormat format = format_of(path);
-  const std::string data = read_whole_file(path, format, options);
-  if (format == MeshFormat::obj) return read_obj(path, data);
-  return read_ply(path, data);
+Mesh parse_mesh(const std::string& name, const std::string& data) {
+  const MeshFormat format = format_of(name);
+  const Compression compression = compression_of(name);
+  if (compression != Compression::none) {
+    const std::string text = decompress(name, data, compression, ReadOptions{}.max_file_bytes);
+    if (format == MeshFormat::obj)
+      if (const void* nul = std::memchr(text.data(), '\0', text.size()))
+        fail_nul_byte(name + " (decompressed)", text, static_cast<size_t>(static_cast<const char*>(nul) - text.data()));
+    return format == MeshFormat::obj ? read_obj(name, text) : read_ply(name, text);
+  }
+  if (format == MeshFormat::obj) return read_obj(name, data);
+  return read_ply(name, data);
 }
 
-Mesh parse_mesh(const std::string& name, const std::string& data) {
-  if (format_of(name) == MeshFormat::obj) return read_obj(name, data);
-  return read_ply(name, data);
+Mesh read_mesh(const std::string& path, const ReadOptions& options) {
+  const MeshFormat format = format_of(path);
+  const Compression compression = compression_of(path);
+  const std::string data = read_whole_file(path, format, compression != Compression::none, options);
+  if (compression == Compression::none) return format == MeshFormat::obj ? read_obj(path, data) : read_ply(path, data);
+  const std::string text = decompress(path, data, compression, options.max_file_bytes);
+  if (format == MeshFormat::obj)
+    if (const void* nul = std::memchr(text.data(), '\0', text.size()))
+      fail_nul_byte(path + " (decompressed)", text, static_cast<size_t>(static_cast<const char*>(nul) - text.data()));
+  return format == MeshFormat::obj ? read_obj(path, text) : read_ply(path, text);
 }
 
 }  // namespace d3dmc::meshio

@@ -28,7 +28,8 @@ struct ReadOptions {
   uint64_t max_file_bytes = uint64_t{512} << 20;
 };
 
-// Reads one .obj or .ply file (by extension, case-insensitive). Vertex order, face order and
+// Reads one .obj or .ply file (by extension, case-insensitive; NAME.obj.gz, NAME.ply.xz, ...
+// are decompressed first, their decompressed size held to options.max_file_bytes). Vertex order, face order and
 // each face's first corner are kept. The file is read in chunks; an OBJ file with a NUL byte
 // is refused at the chunk that holds it, a file above options.max_file_bytes before reading.
 Mesh read_mesh(const std::string& path, const ReadOptions& options = {});
@@ -37,22 +38,53 @@ Mesh read_mesh(const std::string& path, const ReadOptions& options = {});
 // names the file in error messages).
 Mesh parse_mesh(const std::string& name, const std::string& data);
 
-// Writes .obj or .ply (by extension); coordinates with enough digits to round-trip a double.
-void write_mesh(const std::string& path, const Mesh& mesh);
+enum class PlyEncoding {
+  binary_double,  // binary little-endian doubles: exact (the default)
+  binary_float,   // binary little-endian floats: half the size, rounded to float
+  ascii,          // text, each coordinate the shortest text that reads back as the same double
+};
+
+struct WriteOptions {
+  PlyEncoding ply = PlyEncoding::binary_double;
+  bool normals = false;  // add area-weighted vertex normals computed from the faces (OBJ vn, PLY nx ny nz)
+};
+
+// Writes .obj or .ply (by extension); OBJ coordinates with enough digits to round-trip a double.
+void write_mesh(const std::string& path, const Mesh& mesh, const WriteOptions& options = {});
+
+// Area-weighted, unit-length vertex normals of the faces (0 0 0 for a vertex of no face).
+std::vector<std::array<double, 3>> compute_normals(const Mesh& mesh);
 
 struct SequenceOptions {
   bool allow_gaps = false;  // a frame number missing from a numbered sequence is not an error
 };
 
 // The frames named by an input argument, in frame order:
-//  - a folder: its .obj and .ply files. When their names differ only in one number (frame_1.obj,
-//    frame_0002.ply, ...), in the order of that number; a number missing between the first and
-//    the last, or one given twice, is an error (a gap is not with options.allow_gaps). Otherwise
-//    sorted by name;
+//  - a folder: its mesh files (.obj, .ply, either may end in .gz or .xz). The frames are the
+//    largest set of them whose names differ only in one number, the last run of digits of the
+//    name (frame_1.obj, frame_0002.ply, ...), in the order of that number; a number missing
+//    between the first and the last, or one given twice, is an error (a gap is not with
+//    options.allow_gaps), and so are two such sets of the same size. Every other mesh file
+//    (head-reference.obj beside frame_0000.obj ...) is skipped. When no two names are numbered
+//    alike, every mesh file is a frame, sorted by name;
 //  - a printf-style pattern with one integer conversion ("walk/frame_%04d.obj"): consecutive
 //    indices from the first that exists (0 or 1); a file of the pattern beyond the first missing
 //    index is an error (with options.allow_gaps, every file of the pattern in index order).
 std::vector<std::string> list_sequence(const std::string& input, const SequenceOptions& options = {});
+
+struct SkippedFile {
+  std::string file;
+  std::string reason;
+};
+
+struct SequenceListing {
+  std::vector<std::string> frames;
+  std::vector<SkippedFile> skipped;  // mesh files of a folder that are not its frames, and why
+  std::vector<std::string> ignored;  // the folder's files that are not mesh files
+};
+
+// list_sequence with the files of a folder that were not taken.
+SequenceListing scan_sequence(const std::string& input, const SequenceOptions& options = {});
 
 // Error text with its control bytes (NUL, CR, escape, ...) and DEL written as \xNN, so that
 // a message quoting a binary file stays one readable line.

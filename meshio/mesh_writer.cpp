@@ -110,7 +110,30 @@ void append_decimal(std::string& out, uint64_t value) {
   out.append(text, result.ptr);
 }
 
-void write_obj(const std::string& path, const Mesh& mesh) {
+// Area-weighted vertex normals of the faces (a vertex of no face gets 0 0 0).
+std::vector<std::array<double, 3>> vertex_normals(const Mesh& mesh) {
+  std::vector<std::array<double, 3>> normals(mesh.positions.size(), {0.0, 0.0, 0.0});
+  for (const auto& face : mesh.faces) {
+    const auto& a = mesh.positions[face[0]];
+    const auto& b = mesh.positions[face[1]];
+    const auto& c = mesh.positions[face[2]];
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+    const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+    for (uint32_t corner : face)
+      for (int axis = 0; axis < 3; ++axis) normals[corner][axis] += n[axis];
+  }
+  for (auto& n : normals) {
+    const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (length > 0 && std::isfinite(length))
+      for (double& x : n) x /= length;
+    else
+      n = {0.0, 0.0, 0.0};
+  }
+  return normals;
+}
+
+void write_obj(const std::string& path, const Mesh& mesh, const WriteOptions& options) {
   OutputFile file(path);
   std::string& out = file.buffer();
   for (const auto& position : mesh.positions) {
@@ -122,11 +145,26 @@ void write_obj(const std::string& path, const Mesh& mesh) {
     out += '\n';
     file.flush_if_full();
   }
+  if (options.normals) {
+    for (const auto& normal : vertex_normals(mesh)) {
+      out += "vn";
+      for (double coordinate : normal) {
+        out += ' ';
+        append_shortest(out, static_cast<double>(static_cast<float>(coordinate)));
+      }
+      out += '\n';
+      file.flush_if_full();
+    }
+  }
   for (const auto& face : mesh.faces) {
     out += 'f';
     for (uint32_t corner : face) {
       out += ' ';
       append_decimal(out, uint64_t{corner} + 1);
+      if (options.normals) {
+        out += "//";
+        append_decimal(out, uint64_t{corner} + 1);
+      }
     }
     out += '\n';
     file.flush_if_full();
@@ -138,25 +176,74 @@ void append_little_endian(std::string& out, uint64_t bits, size_t size) {
   for (size_t i = 0; i < size; ++i) out += static_cast<char>((bits >> (8 * i)) & 0xff);
 }
 
-void write_ply(const std::string& path, const Mesh& mesh) {
+void append_binary(std::string& out, double value, bool as_float) {
+  if (as_float) {
+    const float single = static_cast<float>(value);
+    uint32_t bits = 0;
+    std::memcpy(&bits, &single, sizeof bits);
+    append_little_endian(out, bits, 4);
+  } else {
+    uint64_t bits = 0;
+    std::memcpy(&bits, &value, sizeof bits);
+    append_little_endian(out, bits, 8);
+  }
+}
+
+// PLY: binary little-endian doubles (exact), binary floats, or ascii (shortest exact text).
+void write_ply(const std::string& path, const Mesh& mesh, const WriteOptions& options) {
+  const bool ascii = options.ply == PlyEncoding::ascii;
+  const bool as_float = options.ply == PlyEncoding::binary_float;
+  if (as_float)
+    for (size_t v = 0; v < mesh.positions.size(); ++v)
+      for (double coordinate : mesh.positions[v])
+        if (!std::isfinite(static_cast<float>(coordinate)))
+          fail(path + ": vertex " + std::to_string(v) + " has a coordinate beyond the range of a float");
+  const std::vector<std::array<double, 3>> normals =
+      options.normals ? vertex_normals(mesh) : std::vector<std::array<double, 3>>{};
   OutputFile file(path);
   std::string& out = file.buffer();
-  out += "ply\nformat binary_little_endian 1.0\nelement vertex ";
+  out += ascii ? "ply\nformat ascii 1.0\nelement vertex " : "ply\nformat binary_little_endian 1.0\nelement vertex ";
   append_decimal(out, mesh.positions.size());
-  out += "\nproperty double x\nproperty double y\nproperty double z\nelement face ";
+  const std::string type = ascii || !as_float ? "double" : "float";
+  out += "\nproperty " + type + " x\nproperty " + type + " y\nproperty " + type + " z";
+  if (options.normals) out += "\nproperty float nx\nproperty float ny\nproperty float nz";
+  out += "\nelement face ";
   append_decimal(out, mesh.faces.size());
   out += "\nproperty list uchar uint vertex_indices\nend_header\n";
-  for (const auto& position : mesh.positions) {
-    for (double coordinate : position) {
-      uint64_t bits = 0;
-      std::memcpy(&bits, &coordinate, sizeof bits);
-      append_little_endian(out, bits, 8);
+  for (size_t v = 0; v < mesh.positions.size(); ++v) {
+    for (int axis = 0; axis < 3; ++axis) {
+      const double coordinate = mesh.positions[v][axis];
+      if (ascii) {
+        if (axis) out += ' ';
+        append_shortest(out, coordinate);
+      } else {
+        append_binary(out, coordinate, as_float);
+      }
     }
+    if (options.normals)
+      for (int axis = 0; axis < 3; ++axis) {
+        if (ascii) {
+          out += ' ';
+          append_shortest(out, static_cast<double>(static_cast<float>(normals[v][axis])));
+        } else {
+          append_binary(out, normals[v][axis], true);
+        }
+      }
+    if (ascii) out += '\n';
     file.flush_if_full();
   }
   for (const auto& face : mesh.faces) {
-    out += static_cast<char>(3);
-    for (uint32_t corner : face) append_little_endian(out, corner, 4);
+    if (ascii) {
+      out += '3';
+      for (uint32_t corner : face) {
+        out += ' ';
+        append_decimal(out, corner);
+      }
+      out += '\n';
+    } else {
+      out += static_cast<char>(3);
+      for (uint32_t corner : face) append_little_endian(out, corner, 4);
+    }
     file.flush_if_full();
   }
   file.close();
@@ -164,14 +251,17 @@ void write_ply(const std::string& path, const Mesh& mesh) {
 
 }  // namespace
 
-void write_mesh(const std::string& path, const Mesh& mesh) {
+void write_mesh(const std::string& path, const Mesh& mesh, const WriteOptions& options) {
   const MeshFormat format = format_of(path);
+  if (compression_of(path) != Compression::none) fail(path + ": frames are written uncompressed (.obj or .ply)");
   validate_for_writing(path, mesh);
   if (format == MeshFormat::obj) {
-    write_obj(path, mesh);
+    write_obj(path, mesh, options);
   } else {
-    write_ply(path, mesh);
+    write_ply(path, mesh, options);
   }
 }
+
+std::vector<std::array<double, 3>> compute_normals(const Mesh& mesh) { return vertex_normals(mesh); }
 
 }  // namespace d3dmc::meshio

@@ -43,8 +43,16 @@ inline std::string lowercase(std::string text) {
 
 enum class MeshFormat { obj, ply };
 
+// A frame file may be compressed: NAME.obj.gz, NAME.ply.xz (compressed.cpp).
+enum class Compression { none, gzip, xz };
+Compression compression_of(const fs::path& path);
+// The contents of a compressed file, at most `limit` bytes once decompressed.
+std::string decompress(const std::string& path, const std::string& data, Compression compression, uint64_t limit);
+
+// The mesh format by the extension, under a compression extension if there is one.
 inline std::optional<MeshFormat> format_from_extension(const fs::path& path) {
-  const std::string extension = lowercase(path.extension().string());
+  const fs::path inner = compression_of(path) == Compression::none ? path : path.stem();
+  const std::string extension = lowercase(inner.extension().string());
   if (extension == ".obj") return MeshFormat::obj;
   if (extension == ".ply") return MeshFormat::ply;
   return std::nullopt;
@@ -52,7 +60,7 @@ inline std::optional<MeshFormat> format_from_extension(const fs::path& path) {
 
 inline MeshFormat format_of(const std::string& path) {
   if (auto format = format_from_extension(path)) return *format;
-  fail(path + ": unknown mesh file extension (expected .obj or .ply)");
+  fail(path + ": unknown mesh file extension (expected .obj or .ply, either may end in .gz or .xz)");
 }
 
 // ---------------------------------------------------------------------------------------------

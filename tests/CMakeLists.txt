@@ -101,3 +101,5 @@ endif()
 add_test(NAME configures_without_googletest
   COMMAND ${CMAKE_COMMAND} -S ${PROJECT_SOURCE_DIR} -B ${PROJECT_BINARY_DIR}/configure-without-gtest
           -DBUILD_TESTING=OFF -DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON -DCMAKE_BUILD_TYPE=Release)
+d3dmc_test(formats_test)
+target_link_libraries(formats_test PRIVATE d3dmc_formats ZLIB::ZLIB LibLZMA::LibLZMA)
