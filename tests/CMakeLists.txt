@@ -103,3 +103,6 @@ add_test(NAME configures_without_googletest
           -DBUILD_TESTING=OFF -DCMAKE_DISABLE_FIND_PACKAGE_GTest=ON -DCMAKE_BUILD_TYPE=Release)
 d3dmc_test(formats_test)
 target_link_libraries(formats_test PRIVATE d3dmc_formats ZLIB::ZLIB LibLZMA::LibLZMA)
+d3dmc_test(cli_formats_test)
+target_link_libraries(cli_formats_test PRIVATE d3dmc_formats)
+add_dependencies(cli_formats_test d3dmc-enc d3dmc-dec)

@@ -1,0 +1,145 @@
+// The command lines on the formats beyond OBJ and PLY frames: glTF, MD2 and point-cache input,
+// glTF, point-cache and PLY encodings as output, weld maps, and which files of a folder are frames.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <string>
+
+#include "animation_io.h"
+#include "mesh_io.h"
+#include "run_command.h"
+
+namespace fs = std::filesystem;
+using d3dmc::test::kDecoder;
+using d3dmc::test::kEncoder;
+using d3dmc::test::kSample;
+using d3dmc::test::run;
+using namespace d3dmc::meshio;
+
+namespace {
+
+const std::string kData = std::string(D3DMC_SOURCE_DIR) + "/tests/data";
+
+bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+class CliFormats : public testing::Test {
+ protected:
+  void SetUp() override {
+    std::random_device random;
+    dir_ = fs::temp_directory_path() /
+           ("d3dmc_formats_cli_" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+            std::to_string(random()));
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  fs::path dir_;
+};
+
+double worst_difference(const Mesh& a, const Mesh& b) {
+  EXPECT_EQ(a.positions.size(), b.positions.size());
+  EXPECT_EQ(a.faces, b.faces);
+  double worst = 0;
+  for (size_t v = 0; v < std::min(a.positions.size(), b.positions.size()); ++v)
+    for (int k = 0; k < 3; ++k) worst = std::max(worst, std::fabs(a.positions[v][k] - b.positions[v][k]));
+  return worst;
+}
+
+TEST_F(CliFormats, GltfInBakedAndWeldedAndOutAsMorphTargets) {
+  auto r = run(kEncoder + " " + kData + "/Fox.glb --clip Walk -o " + path("fox.d3dmc") + " --weld-map " + path("fox.weld") +
+               " --mode direct");
+  ASSERT_EQ(0, r.status) << r.output;
+  EXPECT_TRUE(contains(r.output, "animation 1 'Walk': 0.7083 s from 0 s, 22 frames at 30 fps")) << r.output;
+  EXPECT_TRUE(contains(r.output, "1728 vertices welded by position to 290")) << r.output;
+  r = run(kDecoder + " " + path("fox.d3dmc") + " --verify -q -o " + path("out/f_%02d.obj"));
+  ASSERT_EQ(0, r.status) << r.output;
+  r = run(kDecoder + " " + path("fox.d3dmc") + " --verify -q -o " + path("fox.glb"));
+  ASSERT_EQ(0, r.status) << r.output;
+  AnimationOptions options;
+  options.weld = false;
+  const Animation back = read_gltf(path("fox.glb"), options);
+  ASSERT_EQ(22u, back.frames.size());
+  for (size_t f = 0; f < 22; ++f)
+    EXPECT_LT(worst_difference(read_mesh(format_pattern(path("out/f_%02d.obj"), int(f))), back.frames[f]), 2e-5) << f;
+  // Unwelded: the file's 1728 vertices and its own faces again.
+  r = run(kDecoder + " " + path("fox.d3dmc") + " -q --unweld " + path("fox.weld") + " -o " + path("raw/f_%02d.ply"));
+  ASSERT_EQ(0, r.status) << r.output;
+  const Mesh raw = read_mesh(path("raw/f_05.ply"));
+  EXPECT_EQ(1728u, raw.positions.size());
+  EXPECT_EQ(read_weld_map(path("fox.weld")).faces, raw.faces);
+}
+
+TEST_F(CliFormats, Md2AndPointCacheInput) {
+  auto r = run(kEncoder + " " + kData + "/faerie.md2 -o " + path("faerie.d3dmc") + " --mode direct -q");
+  ASSERT_EQ(0, r.status) << r.output;
+  r = run(kDecoder + " " + path("faerie.d3dmc") + " --verify");
+  EXPECT_TRUE(contains(r.output, "198 frames")) << r.output;
+  // The sample as a point cache over its first frame.
+  r = run(kEncoder + " " + kSample + " -o " + path("fox.d3dmc") + " --mode direct -q");
+  ASSERT_EQ(0, r.status) << r.output;
+  ASSERT_EQ(0, run(kDecoder + " " + path("fox.d3dmc") + " -q -o " + path("fox.pc2")).status);
+  r = run(kEncoder + " " + path("fox.pc2") + " -o " + path("cache.d3dmc") + " --mode direct -q");
+  EXPECT_EQ(1, r.status);
+  EXPECT_TRUE(contains(r.output, "--base")) << r.output;
+  r = run(kEncoder + " " + path("fox.pc2") + " --base " + kSample + "/frame_0000.obj -o " + path("cache.d3dmc") +
+          " --mode direct -q");
+  ASSERT_EQ(0, r.status) << r.output;
+  r = run(kDecoder + " " + path("cache.d3dmc") + " --verify");
+  EXPECT_TRUE(contains(r.output, "22 frames")) << r.output;
+}
+
+TEST_F(CliFormats, FolderFramesAreNumberedAlikeAndTheRestIsNamed) {
+  fs::create_directories(path("in"));
+  for (int i = 0; i < 3; ++i)
+    fs::copy_file(format_pattern(kSample + "/frame_%04d.obj", i), path("in/frame_000" + std::to_string(i) + ".obj"));
+  fs::copy_file(kSample + "/frame_0010.obj", path("in/head-reference.obj"));
+  auto r = run(kEncoder + " " + path("in") + " -o " + path("s.d3dmc") + " --mode direct -v");
+  ASSERT_EQ(0, r.status) << r.output;
+  EXPECT_TRUE(contains(r.output, "skipped " + path("in/head-reference.obj") + ": has no frame number")) << r.output;
+  EXPECT_TRUE(contains(r.output, "read " + path("in/frame_0002.obj"))) << r.output;
+  EXPECT_FALSE(contains(r.output, "read " + path("in/head-reference.obj"))) << r.output;
+  r = run(kDecoder + " " + path("s.d3dmc"));
+  EXPECT_TRUE(contains(r.output, "3 frames")) << r.output;
+  // A frame of another mesh is named where it starts a new group of meshes.
+  Mesh other = read_mesh(path("in/frame_0001.obj"));
+  other.positions.push_back({0, 0, 0});
+  write_mesh(path("in/frame_0001.obj"), other);
+  r = run(kEncoder + " " + path("in") + " -o " + path("t.d3dmc") + " --mode direct");
+  ASSERT_EQ(0, r.status) << r.output;
+  EXPECT_TRUE(contains(r.output, path("in/frame_0001.obj") + ": 291 vertices where " + path("in/frame_0000.obj") + " has 290"))
+      << r.output;
+}
+
+TEST_F(CliFormats, OutputEncodingsByExtensionAndOption) {
+  ASSERT_EQ(0, run(kEncoder + " " + kSample + " -o " + path("s.d3dmc") + " --mode direct -q").status);
+  auto r = run(kDecoder + " " + path("s.d3dmc") + " -q --ply ascii --normals -o " + path("a/f_%02d.ply"));
+  ASSERT_EQ(0, r.status) << r.output;
+  std::ifstream in(path("a/f_03.ply"));
+  std::string first, second;
+  std::getline(in, first);
+  std::getline(in, second);
+  EXPECT_EQ("format ascii 1.0", second);
+  ASSERT_EQ(0, run(kDecoder + " " + path("s.d3dmc") + " -q -o " + path("b/f_%02d.ply")).status);
+  EXPECT_EQ(read_mesh(path("a/f_03.ply")).positions, read_mesh(path("b/f_03.ply")).positions);
+  // Usage errors, before anything is read.
+  r = run(kDecoder + " " + path("s.d3dmc") + " --ply ascii -o " + path("c/f_%02d.obj"));
+  EXPECT_EQ(2, r.status);
+  EXPECT_TRUE(contains(r.output, "--ply is for PLY frames")) << r.output;
+  r = run(kDecoder + " " + path("s.d3dmc") + " --ply half -o " + path("c/f_%02d.ply"));
+  EXPECT_EQ(2, r.status);
+  r = run(kEncoder + " " + kSample + " --clip Walk -o " + path("x.d3dmc"));
+  EXPECT_EQ(2, r.status);
+  EXPECT_TRUE(contains(r.output, "--clip is for a glTF input")) << r.output;
+  EXPECT_FALSE(fs::exists(path("c")));
+  // One file of all frames, in its own format.
+  ASSERT_EQ(0, run(kDecoder + " " + path("s.d3dmc") + " -q -o " + path("s.mdd")).status);
+  AnimationOptions options;
+  options.base_mesh = kSample + "/frame_0000.obj";
+  const Animation mdd = read_animation(path("s.mdd"), options);
+  ASSERT_EQ(22u, mdd.times.size());
+  EXPECT_NEAR(21.0 / 30.0, mdd.times.back(), 1e-6);
+}
+
+}  // namespace
