@@ -216,11 +216,22 @@ Animation read_gltf(const std::string& path, const AnimationOptions& options) {
       fail(path + ": " + std::to_string(size) + " bytes, above the limit of " + std::to_string(options.read.max_file_bytes) +
            " for one file (--max-frame-size raises it)");
   }
+  const bool binary = lowercase(fs::path(path).extension().string()) == ".glb";
+  if (binary) {
+    // The container's header, checked here so that a cut or foreign file is named by offset.
+    const std::string data = read_binary_file(path, options.read);
+    const BinaryInput in(path, data);
+    in.need(0, 1, 12, "the glb header");
+    if (data.compare(0, 4, "glTF") != 0) in.fail_at(0, "not a glb file (no glTF magic)");
+    if (in.u32le(4) != 2) in.fail_at(4, "glb version " + std::to_string(in.u32le(4)) + " (only 2 is read)");
+    if (in.u32le(8) != data.size())
+      in.fail_at(8, "the header gives a length of " + std::to_string(in.u32le(8)) + " bytes, the file has " +
+                        std::to_string(data.size()) + (in.u32le(8) > data.size() ? " (cut short?)" : ""));
+  }
   tinygltf::Model model;
   tinygltf::TinyGLTF loader;
   loader.SetImageLoader(&skip_image, nullptr);
   std::string error, warning;
-  const bool binary = lowercase(fs::path(path).extension().string()) == ".glb";
   const bool loaded = binary ? loader.LoadBinaryFromFile(&model, &error, &warning, path)
                              : loader.LoadASCIIFromFile(&model, &error, &warning, path);
   if (!loaded) {

@@ -210,7 +210,12 @@ TEST_F(FormatsTest, BrokenGltfNamesTheFile) {
   std::string bytes = slurp(kFox);
   write_bytes("cut.glb", bytes.substr(0, bytes.size() / 2));
   std::string message = error_of([&] { read_gltf(path("cut.glb"), {}); });
-  EXPECT_TRUE(contains(message, "cut.glb")) << message;
+  EXPECT_TRUE(contains(message, "cut.glb: byte offset 8: the header gives a length of 162852 bytes, the file has 81426"))
+      << message;
+  bytes[20] = '!';  // the JSON chunk's opening brace
+  write_bytes("json.glb", bytes);
+  message = error_of([&] { read_gltf(path("json.glb"), {}); });
+  EXPECT_TRUE(contains(message, "json.glb: not a readable glTF 2.0 file")) << message;
   write_bytes("text.gltf", "{\"asset\": {\"version\": \"2.0\"}, \"meshes\": [}");
   message = error_of([&] { read_gltf(path("text.gltf"), {}); });
   EXPECT_TRUE(contains(message, "text.gltf")) << message;
