@@ -27,7 +27,8 @@ const char* kUsage =
     "  -o, --output OUT       by its extension: frames as OBJ or PLY under a pattern such as\n"
     "                         out/frame_%04d.obj, or one file of all frames: .glb/.gltf (glTF 2.0,\n"
     "                         the first frame and the others as morph targets, float positions),\n"
-    "                         .pc2 or .mdd (point caches, float positions, no faces)\n"
+    "                         .pc2 or .mdd (point caches, float positions, no faces), .wrl (VRML97,\n"
+    "                         an IndexedFaceSet and a CoordinateInterpolator, a key per frame)\n"
     "  --ply ENCODING         PLY frames: double (default; binary, exact), float (binary), ascii\n"
     "  --normals              add vertex normals computed from the faces (OBJ, PLY, glTF)\n"
     "  --unweld MAP           write frames over the original vertices and faces of a welded input,\n"
@@ -62,7 +63,7 @@ std::string pattern_problem(const std::string& pattern) {
     std::string extension = fs::path(first).extension().string();
     for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
     if (extension != ".obj" && extension != ".ply")
-      return "'" + pattern + "': frames are written as .obj or .ply (or all in one .glb, .gltf, .pc2 or .mdd), not '" +
+      return "'" + pattern + "': frames are written as .obj or .ply (or all in one .glb, .gltf, .pc2, .mdd or .wrl), not '" +
              extension + "'";
   } catch (const std::exception& error) {
     return error.what();

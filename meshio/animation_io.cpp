@@ -36,6 +36,7 @@ std::string read_binary_file(const std::string& path, const ReadOptions& options
 void write_point_cache(const std::string& path, const std::vector<Mesh>& frames, const std::vector<double>& times);
 void write_gltf(const std::string& path, const std::vector<Mesh>& frames, const std::vector<double>& times,
                 const WriteOptions& options);
+void write_vrml(const std::string& path, const std::vector<Mesh>& frames, const std::vector<double>& times);
 
 }  // namespace detail
 
@@ -49,24 +50,25 @@ std::string extension_of(const std::string& path) { return lowercase(fs::path(pa
 
 bool is_animation_file(const std::string& path) {
   const std::string e = extension_of(path);
-  return e == ".gltf" || e == ".glb" || e == ".md2" || e == ".pc2" || e == ".mdd";
+  return e == ".gltf" || e == ".glb" || e == ".md2" || e == ".pc2" || e == ".mdd" || e == ".wrl";
 }
 
 bool is_animation_output(const std::string& path) {
   const std::string e = extension_of(path);
-  return e == ".gltf" || e == ".glb" || e == ".pc2" || e == ".mdd";
+  return e == ".gltf" || e == ".glb" || e == ".pc2" || e == ".mdd" || e == ".wrl";
 }
 
 Animation read_animation(const std::string& path, const AnimationOptions& options) {
   const std::string e = extension_of(path);
   if (e == ".gltf" || e == ".glb") return read_gltf(path, options);
   if (e == ".md2") return read_md2(path, options.read);
+  if (e == ".wrl") return read_vrml(path, options.read);
   if (e == ".pc2" || e == ".mdd") {
     if (options.base_mesh.empty())
       fail(path + ": a point cache has no faces: give the mesh it belongs to (--base MESH.obj)");
     return read_point_cache(path, read_mesh(options.base_mesh, options.read), options.read);
   }
-  fail(path + ": not an animation file (.gltf, .glb, .md2, .pc2, .mdd)");
+  fail(path + ": not an animation file (.gltf, .glb, .md2, .pc2, .mdd, .wrl)");
 }
 
 void write_animation(const std::string& path, const std::vector<Mesh>& frames, const std::vector<double>& times,
@@ -85,7 +87,8 @@ void write_animation(const std::string& path, const std::vector<Mesh>& frames, c
   const std::string e = extension_of(path);
   if (e == ".pc2" || e == ".mdd") return write_point_cache(path, frames, times);
   if (e == ".gltf" || e == ".glb") return write_gltf(path, frames, times, options);
-  fail(path + ": not an animation output (.gltf, .glb, .pc2, .mdd)");
+  if (e == ".wrl") return write_vrml(path, frames, times);
+  fail(path + ": not an animation output (.gltf, .glb, .pc2, .mdd, .wrl)");
 }
 
 WeldMap weld_by_position(std::vector<Mesh>& frames) {

@@ -1,5 +1,6 @@
 // Animation files, each holding a whole sequence: glTF 2.0 (.gltf, .glb; morph-target and skinned
-// animations baked to frames), Quake MD2 (.md2), point caches (.pc2, .mdd) over a base mesh.
+// animations baked to frames), Quake MD2 (.md2), point caches (.pc2, .mdd) over a base mesh,
+// VRML97 (.wrl: an IndexedFaceSet driven by a CoordinateInterpolator, MPEG-4 AFX's input).
 // Read into frames of one connectivity; written from them. Every error names the file and the
 // element, line or byte offset.
 #pragma once
@@ -37,7 +38,7 @@ struct Animation {
   WeldMap weld;                           // empty unless vertices were welded
 };
 
-// Is the file an animation file by its extension (.gltf, .glb, .md2, .pc2, .mdd)?
+// Is the file an animation file by its extension (.gltf, .glb, .md2, .pc2, .mdd, .wrl)?
 bool is_animation_file(const std::string& path);
 
 // Reads an animation file (by extension, case-insensitive).
@@ -47,12 +48,15 @@ Animation read_animation(const std::string& path, const AnimationOptions& option
 Animation read_gltf(const std::string& path, const AnimationOptions& options);
 Animation read_md2(const std::string& path, const ReadOptions& options = {});
 Animation read_point_cache(const std::string& path, const Mesh& base, const ReadOptions& options = {});
+Animation read_vrml(const std::string& path, const ReadOptions& options = {});
 
 // Frames of one connectivity written as one file (by extension):
 //  .gltf, .glb  one mesh whose first frame is the base and every later frame a morph target,
 //               weights animated (linear) so that frame k shows at times[k]; positions as floats
 //  .pc2         Blender / 3ds Max point cache 2 (floats; start frame 0, sample rate 1)
 //  .mdd         LightWave / Blender MDD (big-endian floats, a time per frame)
+//  .wrl         VRML97: the first frame as an IndexedFaceSet, every frame a key of a
+//               CoordinateInterpolator over one TimeSensor cycle (9 significant digits)
 // `times` in seconds, one per frame. Faces are not in a point cache: its base mesh is the input's.
 bool is_animation_output(const std::string& path);
 void write_animation(const std::string& path, const std::vector<Mesh>& frames, const std::vector<double>& times,

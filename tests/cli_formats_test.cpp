@@ -140,6 +140,12 @@ TEST_F(CliFormats, OutputEncodingsByExtensionAndOption) {
   const Animation mdd = read_animation(path("s.mdd"), options);
   ASSERT_EQ(22u, mdd.times.size());
   EXPECT_NEAR(21.0 / 30.0, mdd.times.back(), 1e-6);
+  // VRML out and in again: its key times become the mesh times.
+  ASSERT_EQ(0, run(kDecoder + " " + path("s.d3dmc") + " -q -o " + path("s.wrl")).status);
+  r = run(kEncoder + " " + path("s.wrl") + " --fps 60 -o " + path("w.d3dmc") + " --mode direct -q");
+  ASSERT_EQ(0, r.status) << r.output;
+  r = run(kDecoder + " " + path("w.d3dmc"));
+  EXPECT_TRUE(contains(r.output, "frame     21  time         42")) << r.output;
 }
 
 }  // namespace

@@ -299,6 +299,54 @@ TEST_F(FormatsTest, PointCacheErrorsNameTheCountsAndOffsets) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// VRML97
+
+TEST_F(FormatsTest, VrmlInterpolatorRoundTripsWithItsKeyTimes) {
+  const std::vector<Mesh> frames = read_folder(fox_walk_folder());
+  std::vector<double> times;
+  for (size_t f = 0; f < frames.size(); ++f) times.push_back(2.0 + double(f) / 30.0);
+  write_animation(path("walk.wrl"), frames, times);
+  const Animation back = read_animation(path("walk.wrl"));
+  // 9 significant digits: float precision.
+  EXPECT_LT(worst_difference(frames, back.frames), 1e-5);
+  ASSERT_EQ(frames.size(), back.times.size());
+  // Key times are fractions of the cycle, which starts at 0.
+  EXPECT_NEAR(0.0, back.times.front(), 1e-12);
+  EXPECT_NEAR(21.0 / 30.0, back.times.back(), 1e-12);
+  EXPECT_NEAR(10.0 / 30.0, back.times[10], 1e-12);
+}
+
+TEST_F(FormatsTest, VrmlPolygonsRoutesAndErrorsNamingTheLine) {
+  const std::string head = "#VRML V2.0 utf8\n";
+  const std::string face_set =
+      "Shape { geometry IndexedFaceSet {\n coord DEF C Coordinate { point [ 0 0 0, 1 0 0, 1 1 0, 0 1 0 ] }\n"
+      " coordIndex [ 0 1 2 3 -1 ] } }\n";
+  const std::string other = "Shape { geometry IndexedFaceSet { coord Coordinate { point [ 5 5 5, 6 5 5, 6 6 5 ] } coordIndex [ 0 1 2 ] } }\n";
+  const std::string interpolator =
+      "DEF T TimeSensor { cycleInterval 4 }\nDEF I CoordinateInterpolator {\n key [ 0 0.5 ]\n"
+      " keyValue [ 0 0 0, 1 0 0, 1 1 0, 0 1 0,  0 0 1, 1 0 1, 1 1 1, 0 1 1 ] }\n"
+      "ROUTE T.fraction_changed TO I.set_fraction\nROUTE I.value_changed TO C.set_point\n";
+  write_bytes("quad.wrl", head + other + face_set + interpolator);
+  const Animation a = read_animation(path("quad.wrl"));
+  ASSERT_EQ(2u, a.frames.size());
+  EXPECT_EQ((std::vector<std::array<uint32_t, 3>>{{0, 1, 2}, {0, 2, 3}}), a.frames[0].faces);
+  EXPECT_EQ(1.0, a.frames[1].positions[3][2]);
+  EXPECT_EQ(2.0, a.times[1]);  // key 0.5 of a 4 s cycle
+  std::string bad = head + face_set + interpolator;
+  bad.replace(bad.find("0.5"), 3, "0.x");
+  write_bytes("bad.wrl", bad);
+  std::string message = error_of([&] { read_animation(path("bad.wrl")); });
+  EXPECT_TRUE(contains(message, "bad.wrl:7: unparsable number '0.x' in key")) << message;
+  bad = head + face_set + interpolator;
+  bad.replace(bad.find("0 1 2 3 -1"), 10, "0 1 2 9 -1");
+  write_bytes("index.wrl", bad);
+  message = error_of([&] { read_animation(path("index.wrl")); });
+  EXPECT_TRUE(contains(message, "index.wrl:4: coordIndex polygon 0 refers to vertex 9 of 4")) << message;
+  write_bytes("static.wrl", head + face_set);
+  EXPECT_TRUE(contains(error_of([&] { read_animation(path("static.wrl")); }), "no CoordinateInterpolator"));
+}
+
+// ---------------------------------------------------------------------------------------------
 // Compressed frames
 
 TEST_F(FormatsTest, GzipAndXzFramesReadAsTheirContents) {
