@@ -1,17 +1,6 @@
 # The normative decoder: it links the syntax tables and Draco, never encoder code
 # (cmake/CheckDecoderIndependence.cmake and the decoder_links_no_encoder_code test enforce it).
-set(D3DMC_DECODER_SOURCES
-  bit_reader.cpp
-  cabac_decoder.cpp
-  coverage.cpp
-  decode_error.cpp
-  decoder.cpp
-  draco_header.cpp
-  i_mesh_decoder.cpp
-  p_mesh_decoder.cpp
-  prediction_topology.cpp
-  stream_source.cpp
-  vertex_map_decoder.cpp)
+include(${CMAKE_CURRENT_SOURCE_DIR}/sources.cmake)
 
 add_library(d3dmc_decoder STATIC ${D3DMC_DECODER_SOURCES})
 target_include_directories(d3dmc_decoder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -3,8 +3,8 @@
 #include <memory>
 #include <vector>
 
-#include "draco/compression/decode.h"
 #include "coverage.h"
+#include "draco_decode.h"
 #include "draco_header.h"
 #include "syntax.h"
 #include "vertex_map_decoder.h"
@@ -74,52 +74,37 @@ void check_draco_header(const uint8_t* data, size_t size, uint32_t vertex_count,
 // 8.3.1: the payload is a Draco mesh (a Draco point cloud when face_count is 0) whose POSITION
 // attribute holds the lattice points.
 DracoMesh decode_draco(const uint8_t* data, size_t size, int position_bits, bool point_cloud) {
-  draco::DecoderBuffer buffer;
-  buffer.Init(reinterpret_cast<const char*>(data), size);
-  const auto geometry = draco::Decoder::GetEncodedGeometryType(&buffer);
-  if (!geometry.ok()) fail(ErrorClass::intra_payload, "Draco: " + geometry.status().error_msg_string());
-  const draco::EncodedGeometryType expected = point_cloud ? draco::POINT_CLOUD : draco::TRIANGULAR_MESH;
-  if (geometry.value() != expected)
+  DracoGeometry geometry = DracoGeometry::invalid;
+  std::string error;
+  if (!draco_geometry_type(data, size, &geometry, &error)) fail(ErrorClass::intra_payload, "Draco: " + error);
+  const DracoGeometry expected = point_cloud ? DracoGeometry::point_cloud : DracoGeometry::triangular_mesh;
+  if (geometry != expected)
     fail(ErrorClass::intra_payload, point_cloud ? "face_count is 0 but the Draco payload is not a point cloud"
                                                 : "the Draco payload is not a triangular mesh");
-  draco::Decoder decoder;
-  std::unique_ptr<draco::PointCloud> cloud;
-  if (point_cloud) {
-    auto decoded = decoder.DecodePointCloudFromBuffer(&buffer);
-    if (!decoded.ok()) fail(ErrorClass::intra_payload, "Draco: " + decoded.status().error_msg_string());
-    cloud = std::move(decoded).value();
-  } else {
-    auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
-    if (!decoded.ok()) fail(ErrorClass::intra_payload, "Draco: " + decoded.status().error_msg_string());
-    cloud = std::move(decoded).value();
-  }
-  const draco::PointAttribute* position = cloud->GetNamedAttribute(draco::GeometryAttribute::POSITION);
-  if (position == nullptr) fail(ErrorClass::intra_payload, "Draco mesh has no POSITION attribute");
-  if (position->num_components() != 3 || position->data_type() != draco::DT_INT32)
-    fail(ErrorClass::intra_payload, "Draco POSITION attribute is not 3 x int32");
+  const DracoPayload payload = draco_decode(data, size, point_cloud);
+  if (!payload.error.empty()) fail(ErrorClass::intra_payload, "Draco: " + payload.error);
+  if (!payload.has_position) fail(ErrorClass::intra_payload, "Draco mesh has no POSITION attribute");
+  if (!payload.position_3_int32) fail(ErrorClass::intra_payload, "Draco POSITION attribute is not 3 x int32");
   DracoMesh out;
-  out.points.resize(cloud->num_points());
+  out.points.resize(payload.point_count);
   const int32_t lattice_max = (int32_t{1} << position_bits) - 1;
-  for (uint32_t i = 0; i < cloud->num_points(); ++i) {
-    int32_t value[3];
-    position->GetMappedValue(draco::PointIndex(i), value);
+  for (uint32_t i = 0; i < payload.point_count; ++i) {
     for (int c = 0; c < 3; ++c) {
-      if (value[c] == 0) D3DMC_COVER("lattice:coordinate_0");
-      if (value[c] == lattice_max) D3DMC_COVER("lattice:coordinate_max");
-      if (value[c] < 0 || value[c] > lattice_max)
+      const int32_t value = payload.positions[3 * size_t(i) + c];
+      if (value == 0) D3DMC_COVER("lattice:coordinate_0");
+      if (value == lattice_max) D3DMC_COVER("lattice:coordinate_max");
+      if (value < 0 || value > lattice_max)
         fail(ErrorClass::out_of_range, "I-mesh point " + std::to_string(i) + " coordinate " +
-                                           std::to_string(value[c]) + " is outside the lattice [0, " +
+                                           std::to_string(value) + " is outside the lattice [0, " +
                                            std::to_string(lattice_max) + "]");
-      out.points[i][c] = value[c];
+      out.points[i][c] = value;
     }
   }
   if (!point_cloud) {
-    const draco::Mesh& mesh = static_cast<const draco::Mesh&>(*cloud);
-    out.faces.resize(mesh.num_faces());
-    for (uint32_t f = 0; f < mesh.num_faces(); ++f) {
-      const draco::Mesh::Face& face = mesh.face(draco::FaceIndex(f));
+    out.faces.resize(payload.corners.size() / 3);
+    for (size_t f = 0; f < out.faces.size(); ++f) {
       for (int k = 0; k < 3; ++k) {
-        out.faces[f][k] = face[k].value();
+        out.faces[f][k] = payload.corners[3 * f + k];
         if (out.faces[f][k] >= out.points.size())
           fail(ErrorClass::intra_payload, "Draco face " + std::to_string(f) + " corner " + std::to_string(k) +
                                               " refers to point " + std::to_string(out.faces[f][k]) + " of " +
