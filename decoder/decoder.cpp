@@ -309,6 +309,7 @@ class StreamDecoder {
         if (reference_.mesh_index != gom_start_index_) references.before_reference = &before_reference_;
         if (sequence_.spatial_prediction_enabled) references.topology = &topology_;
         references.bin_count = options_.bin_count;
+        references.octree_leaves = options_.octree_leaves;
         try {
           decode_p_mesh(reader, sequence_, contexts_, trace_, references, &frame);
         } catch (const SyntaxFailure&) {

@@ -39,6 +39,18 @@ struct DecodedFrame {
   HashCheck hash;  // against the stream's frame_md5, when present and checked
 };
 
+// One leaf of a P-mesh's octree (8.4.2) as it is decoded, for tools that show what the coder
+// chose (informative: nothing in the decoding depends on who receives it).
+struct OctreeLeaf {
+  uint32_t mesh_index = 0;  // the P-mesh's
+  int depth = 0;
+  LatticePoint origin{};    // the cell's minimum corner; its side is 2^log2_size lattice units
+  int log2_size = 0;
+  int mode = -1;            // -1: all-zero (cell_nonzero_flag 0); else cell_mode (CellMode: 0 direct .. 3 predicted)
+  uint32_t vertex_count = 0;
+};
+using OctreeLeafSink = std::function<void(const OctreeLeaf&)>;
+
 struct DecoderOptions {
   std::ostream* trace = nullptr;  // 7.5 trace of every syntax element
   bool verify = false;            // every output frame must have a frame_md5 (8.6.3)
@@ -47,6 +59,7 @@ struct DecoderOptions {
   bool check_hashes = true;       // compare every frame_md5 with the frame's hash, a mismatch is an error (implied by verify)
   bool compute_md5 = true;        // DecodedFrame::md5 of every frame (else zeros where not checked)
   uint64_t* bin_count = nullptr;  // when set, the P-meshes' CABAC bins are added to it
+  const OctreeLeafSink* octree_leaves = nullptr;  // when set, called for every leaf of every P-mesh, in decoding order
   DecoderLimits limits = kDefaultLimits;  // 10.4: what is refused as limit_exceeded
 };
 

@@ -180,6 +180,12 @@ class OctreeDecoder {
  public:
   uint64_t bins() const { return bins_; }
 
+  // Every leaf decoded from here on is passed to sink (OctreeLeaf), as of mesh mesh_index.
+  void report_leaves(const OctreeLeafSink* sink, uint32_t mesh_index) {
+    leaves_ = sink;
+    mesh_index_ = mesh_index;
+  }
+
  private:
   // 8.4.3, Sign( q ) aside: ( q * mv_range + ( L >> 1 ) ) / L for magnitude q, the table
   // extended by one exact division step per magnitude (the numerator grows by mv_range).
@@ -264,6 +270,7 @@ class OctreeDecoder {
     if (end - begin == 1) D3DMC_COVER("cell:single_vertex");
     if (!cell_nonzero_flag) {
       D3DMC_COVER("cell:zero:d" + std::to_string(depth));
+      if (leaves_) report_leaf(depth, origin, -1, end - begin);
       for (uint32_t i = begin; i < end; ++i) reconstruct(order_[i], {0, 0, 0});
       return;
     }
@@ -282,6 +289,7 @@ class OctreeDecoder {
     D3DMC_COVER(std::string("cell:") + cell_mode_name(mode) + ":d" + std::to_string(depth));
     if (depth == root_log2_) D3DMC_COVER("cell:unit_side");
     if (depth == header_.octree_max_depth && end - begin >= 2) D3DMC_COVER("cell:at_max_depth_multi");
+    if (leaves_) report_leaf(depth, origin, int(mode), end - begin);
     switch (mode) {
       case CellMode::predicted:
         // 8.4.7: decoded after the octree, in PredictionOrder.
@@ -354,6 +362,17 @@ class OctreeDecoder {
     }
   }
 
+  void report_leaf(int depth, const LatticePoint& origin, int mode, uint32_t vertex_count) const {
+    OctreeLeaf leaf;
+    leaf.mesh_index = mesh_index_;
+    leaf.depth = depth;
+    leaf.origin = origin;
+    leaf.log2_size = root_log2_ - depth;
+    leaf.mode = mode;
+    leaf.vertex_count = vertex_count;
+    (*leaves_)(leaf);
+  }
+
   // 8.4.2: children in order k = bx + 2 by + 4 bz, vertices keep their relative order. A cell's
   // children are listed in the other list, over the same range: siblings' ranges are disjoint.
   void split(int depth, const LatticePoint& origin, uint32_t begin, uint32_t end) {
@@ -398,6 +417,8 @@ class OctreeDecoder {
   LatticePoint root_origin_{};
   int root_log2_ = 0;
   uint64_t bins_ = 0;
+  const OctreeLeafSink* leaves_ = nullptr;
+  uint32_t mesh_index_ = 0;
   // dequantized( ): mv_range = quotient * L + remainder, and the next magnitude's numerator.
   int64_t range_quotient_[3] = {0, 0, 0}, range_remainder_[3] = {0, 0, 0};
   int64_t next_quotient_[3] = {0, 0, 0}, next_remainder_[3] = {0, 0, 0};
@@ -479,6 +500,7 @@ void decode_p_mesh(BitReader& reader, const SequenceHeader& sequence, ContextTab
       header.temporal_prediction_weight != 0 ? extrapolated : reference.positions;
   OctreeDecoder octree(header, sequence.position_bits, contexts, trace, prediction_reference, references.topology,
                        &frame->positions);
+  octree.report_leaves(references.octree_leaves, frame->mesh_index);
   octree.decode(reader);
   if (references.bin_count) *references.bin_count += octree.bins();
 }

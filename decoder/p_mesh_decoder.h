@@ -17,6 +17,7 @@ struct PMeshReferences {
   const std::vector<LatticePoint>* before_reference = nullptr;
   const PredictionTopology* topology = nullptr;  // the GOM's, when spatial prediction is enabled
   uint64_t* bin_count = nullptr;  // when set, the bins decoded are added to it
+  const OctreeLeafSink* octree_leaves = nullptr;  // when set, told of every leaf of the octree
 };
 
 // Parses one P-mesh payload and reconstructs frame. contexts carry from the previous P-mesh
