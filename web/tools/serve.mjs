@@ -17,9 +17,10 @@ const TYPES = {
 
 export const workDir = path.join(sourceRoot, 'build/web/work');
 
-// Resolves to { server, url } once listening; port 0 picks a free port.
-export function startServer(dist, port = 0) {
-  const roots = [['/conformance/', path.join(sourceRoot, 'conformance')], ['/samples/', path.join(sourceRoot, 'samples')],
+// Resolves to { server, url } once listening; port 0 picks a free port. extraRoots: more
+// [prefix, folder] pairs, such as ['/shared/', the shared sequences].
+export function startServer(dist, port = 0, extraRoots = []) {
+  const roots = [...extraRoots, ['/conformance/', path.join(sourceRoot, 'conformance')], ['/samples/', path.join(sourceRoot, 'samples')],
                  ['/work/', workDir], ['/', path.resolve(dist)]];
   const server = http.createServer((request, response) => {
     const url = new URL(request.url, 'http://localhost');

@@ -63,7 +63,7 @@ function showInfo(seconds) {
     ${(a.frames.length / a.duration).toFixed(1)} meshes per second (time scale ${i.timeScale})<br>
     lattice ${i.positionBits} bits, step ${i.latticeStep.toPrecision(4)}<br>
     tools: ${tools.length ? tools.join(', ') : 'none (version 1.0)'}<br>
-    decoded in ${(seconds * 1000).toFixed(0)} ms (${(vertexFrames / seconds / 1e6).toFixed(1)} M vertex-frames/s)`;
+    decoded in ${(seconds * 1000).toFixed(0)} ms, a first decode (the engine still compiling it; scripts/web.sh bench measures the speed)`;
 }
 
 function showLegend() {
