@@ -65,4 +65,5 @@ add_custom_target(d3dmc_web_files ALL DEPENDS ${copied})
 
 # The npm packages (three for the loader and the viewer) as dist/node_modules: node resolves
 # `import 'three'` through it, and the viewer's import map points into it.
+file(MAKE_DIRECTORY ${D3DMC_DIST})
 file(CREATE_LINK ${CMAKE_CURRENT_SOURCE_DIR}/node_modules ${D3DMC_DIST}/node_modules SYMBOLIC)
