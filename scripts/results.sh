@@ -65,6 +65,10 @@ machine="$(nproc) cores ($(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | s
 if [ -r /etc/os-release ]; then machine="$machine, $(. /etc/os-release && echo "$PRETTY_NAME")"; fi
 machine="$machine, g++ $(g++ -dumpfullversion), CMake Release build"
 machine="$machine, load average $(cut -d' ' -f1 /proc/loadavg) when it started"
+# The still images of the viewer (scripts/web.sh stills) are not part of the sweep: their
+# section of the page is kept as it was.
+stills=""
+if [ -f "$page" ]; then stills=$(awk '/^## Still images/ { keep = 1 } keep' "$page"); fi
 build/eval/d3dmc-report "$ctc" "$csv" "${data_root[@]}" --plots "$out" --page "$page" \
   --command scripts/results.sh --ctc-name "$ctc" "${proposal_link[@]}" \
   --sweep-command "build/eval/d3dmc-sweep $ctc -o $csv" \
@@ -72,6 +76,7 @@ build/eval/d3dmc-report "$ctc" "$csv" "${data_root[@]}" --plots "$out" --page "$
   --build-seconds "$(seconds_between "$start" "$built")" \
   --sweep-seconds "$(seconds_between "$built" "$swept")" \
   --wall-seconds "$(seconds_between "$start" "$(now)")"
+if [ -n "$stills" ]; then printf '\n%s\n' "$stills" >> "$page"; fi
 echo "== wrote $page, $csv and the plots in $out/ in $(seconds_between "$start" "$(now)") s"
 
 if [ -n "${sample_run:-}" ]; then
