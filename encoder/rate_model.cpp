@@ -23,12 +23,7 @@ struct StateBits {
 };
 const StateBits kStateBits;
 
-int exp_golomb_bits(uint64_t value, int k) {
-  const uint64_t x = (value >> k) + 1;
-  int length = 0;
-  while ((x >> length) > 1) ++length;
-  return 2 * length + 1 + k;
-}
+int exp_golomb_bits(uint64_t value, int k) { return ValueRates::exp_golomb_bits(value, k); }
 
 double binary_entropy_bits(double ones, double total) {
   if (ones <= 0 || ones >= total) return 0;
@@ -44,12 +39,16 @@ double bin_bits(const ContextState& state, int bin) {
 
 ValueRates::ValueRates(const ContextTable& contexts, const Binarization& b, int64_t max_magnitude, const bool coded[3],
                        int prefix_offset) {
+  cutoff_ = b.unary_cutoff;
+  eg_order_ = b.eg_order;
+  const int64_t tabulated = std::min<int64_t>(max_magnitude, b.unary_cutoff);
   for (int c = 0; c < 3; ++c) {
     coded_[c] = coded[c];
-    table_[c].resize(size_t(max_magnitude) + 1);
+    table_[c].resize(size_t(tabulated) + 1);
     const ContextState* prefix = &contexts[prefix_offset + kMvPrefixContextsPerComponent * c];
     double ones = 0;  // bits of the first m prefix ones
-    for (int64_t m = 0; m <= max_magnitude; ++m) {
+    for (int64_t m = 0; m < b.unary_cutoff; ++m) ones_at_cutoff_[c] += bin_bits(prefix[m], 1);
+    for (int64_t m = 0; m <= tabulated; ++m) {
       double bits;
       if (m < b.unary_cutoff) {
         bits = ones + bin_bits(prefix[m], 0);

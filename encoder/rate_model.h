@@ -27,11 +27,25 @@ class ValueRates {
              int prefix_offset = kCtxMvPrefix);
   double bits(int c, int32_t q) const {
     if (!coded_[c]) return 0;
-    return table_[c][size_t(q < 0 ? -q : q)];
+    const size_t m = size_t(q < 0 ? -q : q);
+    if (m < table_[c].size()) return table_[c][m];
+    // Past the unary cut-off every magnitude costs the cut-off's prefix ones, its Exp-Golomb
+    // suffix and the sign: computed rather than tabulated up to the largest magnitude.
+    return ones_at_cutoff_[c] + double(exp_golomb_bits(uint64_t(m) - uint64_t(cutoff_), eg_order_)) + 1;
+  }
+  // Bits of value's order-k Exp-Golomb code (9.2.3).
+  static int exp_golomb_bits(uint64_t value, int k) {
+    const uint64_t x = (value >> k) + 1;
+    int length = 0;
+    while ((x >> length) > 1) ++length;
+    return 2 * length + 1 + k;
   }
 
  private:
-  std::vector<double> table_[3];
+  std::vector<double> table_[3];  // magnitudes 0 .. Min( cut-off, max_magnitude )
+  double ones_at_cutoff_[3] = {0, 0, 0};
+  int cutoff_ = 0;
+  int eg_order_ = 0;
   bool coded_[3];
 };
 
