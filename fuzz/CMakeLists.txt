@@ -1,13 +1,15 @@
 # Fuzz harnesses: the stream parser, the P-mesh and I-mesh payloads (CRCs made right by the
-# harness), and the OBJ and PLY readers. With clang and -DD3DMC_FUZZ=ON they are libFuzzer
+# harness), the OBJ and PLY readers and the animation file readers (glTF, MD2, PC2, MDD, VRML). With clang and -DD3DMC_FUZZ=ON they are libFuzzer
 # targets (fuzz_*); in every build, replay_* runs a harness over files, so that the findings in
 # fuzz/regressions/ are ordinary tests. scripts/robustness.sh runs the fuzzers.
 set(D3DMC_FUZZ_DECODER_TARGETS stream p_mesh i_mesh)
-set(D3DMC_FUZZ_MESHIO_TARGETS obj ply)
+set(D3DMC_FUZZ_MESHIO_TARGETS obj ply animation)
 function(d3dmc_harness name harness)
   add_executable(${name} ${harness} ${ARGN})
   target_compile_definitions(${name} PRIVATE D3DMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  if(harness MATCHES "obj|ply")
+  if(harness MATCHES "animation")
+    target_link_libraries(${name} PRIVATE d3dmc_formats)
+  elseif(harness MATCHES "obj|ply")
     target_link_libraries(${name} PRIVATE d3dmc_meshio)
   else()
     target_link_libraries(${name} PRIVATE d3dmc_decoder ZLIB::ZLIB)
@@ -22,4 +24,4 @@ foreach(target IN LISTS D3DMC_FUZZ_DECODER_TARGETS D3DMC_FUZZ_MESHIO_TARGETS)
 endforeach()
 add_executable(make_seeds make_seeds.cpp)
 target_compile_definitions(make_seeds PRIVATE D3DMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(make_seeds PRIVATE d3dmc_meshio ZLIB::ZLIB)
+target_link_libraries(make_seeds PRIVATE d3dmc_formats ZLIB::ZLIB)

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fuzz_seeds.h"
+#include "animation_io.h"
 #include "mesh_io.h"
 
 namespace fs = std::filesystem;
@@ -70,6 +71,29 @@ int main(int argc, char** argv) {
                             "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
                             "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
   write(out / "ply" / "ascii.ply", std::vector<uint8_t>(ascii.begin(), ascii.end()));
+  // Animation files, each after the byte that selects its format (fuzz_animation.cpp): the
+  // committed glTF and MD2 files, and glTF text, point caches and VRML written from three frames.
+  const char* const formats[] = {".glb", ".gltf", ".md2", ".pc2", ".mdd", ".wrl"};
+  auto seed_file = [&](int format, const fs::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    std::vector<uint8_t> seed{uint8_t(format)};
+    seed.insert(seed.end(), std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    write(out / "animation" / (file.filename().string() + ".seed"), seed);
+  };
+  const fs::path data = fs::path(D3DMC_SOURCE_DIR) / "tests" / "data";
+  seed_file(0, data / "Fox.glb");
+  seed_file(2, data / "faerie.md2");
+  std::vector<d3dmc::meshio::Mesh> three;
+  for (const auto& entry : fs::directory_iterator(sample))
+    if (entry.path().extension() == ".obj" && three.size() < 3) three.push_back(d3dmc::meshio::read_mesh(entry.path().string()));
+  const fs::path scratch = out / "animation-scratch";
+  fs::create_directories(scratch);
+  for (int format : {1, 3, 4, 5}) {
+    const fs::path file = scratch / (std::string("three") + formats[format]);
+    d3dmc::meshio::write_animation(file.string(), three, {0.0, 1.0 / 30, 2.0 / 30});
+    seed_file(format, file);
+  }
+  fs::remove_all(scratch);
   std::printf("seed corpora in %s (%d unit payloads, %d frames)\n", out.c_str(), n, frames);
   return 0;
 }

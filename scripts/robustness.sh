@@ -10,7 +10,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-targets=(stream p_mesh i_mesh obj ply)
+targets=(stream p_mesh i_mesh obj ply animation)
 
 sanitize() {
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DD3DMC_SANITIZE=ON

@@ -73,6 +73,8 @@ foreach(target stream p_mesh i_mesh obj ply)
   add_test(NAME fuzz_regressions_${target}
     COMMAND replay_${target} ${PROJECT_SOURCE_DIR}/fuzz/regressions/${target} ${PROJECT_SOURCE_DIR}/conformance)
 endforeach()
+add_test(NAME fuzz_regressions_animation
+  COMMAND replay_animation ${PROJECT_SOURCE_DIR}/fuzz/regressions/animation ${PROJECT_SOURCE_DIR}/tests/data)
 d3dmc_test(sweep_parts_test)
 target_link_libraries(sweep_parts_test PRIVATE d3dmc_eval)
 d3dmc_test(cli_conventions_test)
