@@ -20,10 +20,11 @@ const std::vector<ToolInfo>& coding_tool_table() {
        "store it) is snapped to that grid, its motion coded in grid steps, where that lowers D + lambda R",
        &CodingTools::mesh_lattice},
       {"residual-contexts", "(version 1.3) the contexts of a predicted vertex's residual chosen by the magnitudes of "
-       "the residuals of its neighbours coded before it, in five classes",
+       "the residuals of its neighbours coded before it, in five classes (with spatial prediction only: from the paper "
+       "alone it changes nothing)",
        &CodingTools::residual_context},
       {"residual-prediction", "(version 1.3) a predicted vertex's prediction plus 0, 1/4, 1/2 or 3/4 of the mean "
-       "residual of its neighbours coded before it, the share chosen per P-mesh",
+       "residual of its neighbours coded before it, the share chosen per P-mesh (with spatial prediction only)",
        &CodingTools::residual_prediction},
   };
   return table;
