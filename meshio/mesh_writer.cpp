@@ -3,6 +3,7 @@
 
 #include <cerrno>
 #include <cstdio>
+#include <fstream>
 
 namespace d3dmc::meshio {
 namespace {
@@ -265,3 +266,19 @@ void write_mesh(const std::string& path, const Mesh& mesh, const WriteOptions& o
 std::vector<std::array<double, 3>> compute_normals(const Mesh& mesh) { return vertex_normals(mesh); }
 
 }  // namespace d3dmc::meshio
+
+namespace d3dmc::meshio::detail {
+
+void write_whole_file(const std::string& path, const std::string& bytes) {
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  if (!file) fail(path + ": cannot open for writing: " + system_error_text(errno));
+  file.write(bytes.data(), std::streamsize(bytes.size()));
+  file.close();
+  if (!file) {
+    std::error_code ignored;
+    fs::remove(path, ignored);
+    fail(path + ": write failed: " + system_error_text(errno));
+  }
+}
+
+}  // namespace d3dmc::meshio::detail

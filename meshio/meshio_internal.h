@@ -28,6 +28,10 @@ namespace fs = std::filesystem;
 
 inline std::string system_error_text(int error_number) { return std::strerror(error_number); }
 
+// Writes a whole file at once; on a failed write the partial file is removed and the error
+// names the path.
+void write_whole_file(const std::string& path, const std::string& bytes);
+
 inline std::string quote_token(std::string_view text) {
   // Keeps messages readable when a token is long binary garbage: cut, control bytes escaped.
   constexpr size_t max_shown = 40;

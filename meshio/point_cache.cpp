@@ -122,15 +122,7 @@ void write_point_cache(const std::string& path, const std::vector<Mesh>& frames,
   for (const Mesh& frame : frames)
     for (const auto& position : frame.positions)
       for (double coordinate : position) pc2 ? append_le(out, float_bits(coordinate)) : append_be(out, float_bits(coordinate));
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  if (!file) fail(path + ": cannot open for writing: " + system_error_text(errno));
-  file.write(out.data(), std::streamsize(out.size()));
-  file.close();
-  if (!file) {
-    std::error_code ignored;
-    fs::remove(path, ignored);
-    fail(path + ": write failed: " + system_error_text(errno));
-  }
+  write_whole_file(path, out);
 }
 
 }  // namespace detail

@@ -289,15 +289,7 @@ void write_vrml(const std::string& path, const std::vector<Mesh>& frames, const 
       out += text;
     }
   out += "  ]\n}\nROUTE TIMER.fraction_changed TO INTERP.set_fraction\nROUTE INTERP.value_changed TO COORD.set_point\n";
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  if (!file) fail(path + ": cannot open for writing: " + system_error_text(errno));
-  file << out;
-  file.close();
-  if (!file) {
-    std::error_code ignored;
-    fs::remove(path, ignored);
-    fail(path + ": write failed: " + system_error_text(errno));
-  }
+  write_whole_file(path, out);
 }
 
 }  // namespace detail
