@@ -84,6 +84,7 @@ Encoder::Encoder(const EncoderSettings& settings) : state_(std::make_unique<Stat
   config.position_bits = settings.position_bits;
   config.mv_quant_bits = settings.motion_bits;
   config.gom_length = settings.gom_length;
+  config.intra_switch = settings.intra_switch;
   config.preserve_order = settings.preserve_order;
   config.time_scale = settings.time_scale;
   config.frame_hash = settings.frame_hash;

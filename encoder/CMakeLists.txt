@@ -17,6 +17,7 @@ add_library(d3dmc_encoder STATIC
   outliers.cpp
   coding_tools.cpp
   mesh_lattice.cpp
+  gom_decision.cpp
   encoder.cpp
   report.cpp)
 target_include_directories(d3dmc_encoder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -69,7 +69,11 @@ const char* kUsage =
     "  --position-bits N      lattice resolution of the positions, 1..24 bits, or auto (default):\n"
     "                         from lambda, coarser at low rates where the I-mesh weighs most\n"
     "  --threshold X          fixed mode: mean error allowed per cell, input units (default: one step)\n"
-    "  --gom N                meshes per group of meshes (default: until connectivity changes)\n"
+    "  --gom N                at most N meshes per group of meshes, for random access (default 0:\n"
+    "                         no I-mesh forced by length)\n"
+    "  --no-intra-switch      I-meshes only at the first mesh, where connectivity changes and by\n"
+    "                         --gom (default, RDO modes: also any mesh whose I-mesh costs less\n"
+    "                         J = D + lambda R than its P-mesh, as at a cut or a jump of pose)\n"
     "  --no-preserve-order    let the decoder output vertices in Draco's order (fewer bits)\n"
     "  --fps N                frames per second, the time scale (default 30); the rate a glTF\n"
     "                         animation is baked at; MDD and VRML key times are rounded to it\n"
@@ -108,7 +112,7 @@ std::vector<std::string> ineffective_options(const enc::EncoderConfig& config, c
   if (was_given("--threshold") && config.mode != enc::Mode::fixed)
     warnings.push_back("--threshold has no effect with " + mode + " (only --mode fixed uses it)");
   if (!rdo)
-    for (const char* option : {"--lambda", "--rd-error"})
+    for (const char* option : {"--lambda", "--rd-error", "--no-intra-switch"})
       if (was_given(option)) warnings.push_back(std::string(option) + " has no effect with " + mode + " (no RD search)");
   return warnings;
 }
@@ -247,6 +251,7 @@ int main(int argc, char** argv) {
       else if (arg == "--threshold") config.fixed_threshold = to_double(arg, value());
       else if (arg == "--gom") config.gom_length = to_int(arg, value());
       else if (arg == "--no-preserve-order") config.preserve_order = false;
+      else if (arg == "--no-intra-switch") config.intra_switch = false;
       else if (arg == "--fps") {
         const int fps = to_int(arg, value());
         if (fps <= 0) throw std::runtime_error("--fps must be positive");
@@ -302,7 +307,7 @@ int main(int argc, char** argv) {
                                std::to_string(config.position_bits));
     if (!(config.lambda >= 0)) throw std::runtime_error("--lambda must not be negative");
     if (config.threads < 0) throw std::runtime_error("--threads must not be negative (0: every core)");
-    if (config.gom_length < 0) throw std::runtime_error("--gom must not be negative (0: until connectivity changes)");
+    if (config.gom_length < 0) throw std::runtime_error("--gom must not be negative (0: no I-mesh forced by length)");
     if (config.draco_speed < 0 || config.draco_speed > 10)
       throw std::runtime_error("--draco-speed is 0 to 10, not " + std::to_string(config.draco_speed));
     if (config.fixed_threshold < 0) throw std::runtime_error("--threshold must not be negative");

@@ -12,6 +12,7 @@
 #include "contexts.h"
 #include "intra_coder.h"
 #include "lattice.h"
+#include "gom_decision.h"
 #include "mesh_lattice.h"
 #include "neighbourhood.h"
 #include "p_mesh_coder.h"
@@ -56,6 +57,8 @@ void validate(const std::vector<meshio::Mesh>& frames, const EncoderConfig& conf
   if (config.time_scale == 0) throw EncodeError("the time scale must be positive");
   if (config.draco_speed < 0 || config.draco_speed > 10) throw EncodeError("the Draco speed must be 0 to 10");
   if (config.gom_length < 0) throw EncodeError("the GOM length must not be negative");
+  if (!(config.intra_screen >= 0) || !std::isfinite(config.intra_screen))
+    throw EncodeError("the intra screen must be a finite number >= 0");
   if (config.overrides && config.overrides->permutation_mode == IntraOrderMode::edgebreaker_mapped && !config.tools.order_map)
     throw EncodeError("intra_order_mode 4 (the vertex map) needs the order-map tool");
   if (frames.size() > uint64_t(info(SyntaxElement::frame_count).max)) throw EncodeError("too many frames");
@@ -102,57 +105,6 @@ void check_extent(const std::vector<meshio::Mesh>& frames, const Lattice& lattic
     }
   }
   throw EncodeError("the lattice step is not finite");
-}
-
-// 8.3.4 mirrored: the fine lattice coordinate of a coarse one.
-int32_t intra_position(int32_t coarse, int shift, int position_bits) {
-  const int64_t lattice_max = (int64_t{1} << position_bits) - 1;
-  return int32_t(std::min<int64_t>((int64_t(coarse) << shift) + ((int64_t{1} << shift) >> 1), lattice_max));
-}
-
-// shift: intra_lattice_shift, written in version 1.1 streams (-1: a version 1.0 stream).
-std::vector<uint8_t> i_mesh_payload(const IntraCoded& intra, uint32_t mesh_index, uint32_t mesh_time,
-                                    uint32_t vertex_count, int shift, uint64_t bit_base, Tracer& trace,
-                                    uint64_t* order_bytes) {
-  BitWriter writer(bit_base);
-  auto element = [&](SyntaxElement se, uint64_t value) {
-    trace.element(writer.stream_position(), se, int64_t(value));
-    writer.write_bits(value, info(se).bits);
-  };
-  element(SyntaxElement::mesh_index, mesh_index);
-  element(SyntaxElement::mesh_time, mesh_time);
-  element(SyntaxElement::vertex_count, vertex_count);
-  element(SyntaxElement::face_count, intra.faces.size());
-  if (shift >= 0) element(SyntaxElement::intra_lattice_shift, uint64_t(shift));
-  element(SyntaxElement::intra_order_mode, uint64_t(intra.mode));
-  element(SyntaxElement::draco_size, intra.draco.size());
-  trace.element(writer.stream_position(), SyntaxElement::draco_data, int64_t(intra.draco.size()),
-                "[0.." + std::to_string(intra.draco.size()) + ")");
-  writer.write_bytes(intra.draco.data(), intra.draco.size());
-  const uint64_t permutation_start = writer.position();
-  if (intra.mode == IntraOrderMode::edgebreaker_permuted) {
-    const int bits = permutation_bits(vertex_count);
-    for (size_t j = 0; j < intra.permutation.size(); ++j) {
-      if (trace.on())
-        trace.element(writer.stream_position(), SyntaxElement::vertex_permutation, intra.permutation[j],
-                      "[" + std::to_string(j) + "]");
-      writer.write_bits(intra.permutation[j], bits);
-    }
-  } else if (intra.mode == IntraOrderMode::edgebreaker_delta_permuted) {
-    int64_t previous = 0;
-    for (size_t j = 0; j < intra.permutation.size(); ++j) {
-      const int64_t delta = int64_t(intra.permutation[j]) - previous;
-      if (trace.on())
-        trace.element(writer.stream_position(), SyntaxElement::vertex_permutation_delta, delta, "[" + std::to_string(j) + "]");
-      writer.write_se(delta);
-      previous = intra.permutation[j];
-    }
-  } else if (intra.mode == IntraOrderMode::edgebreaker_mapped) {
-    write_vertex_map(writer, trace, intra.draco_points, intra.draco_faces, vertex_count, intra.map);
-  }
-  while (!writer.byte_aligned()) element(SyntaxElement::alignment_zero_bit, 0);
-  *order_bytes = (writer.position() - permutation_start) / 8;
-  return writer.bytes();
 }
 
 }  // namespace
@@ -240,6 +192,43 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
   result.position_bits = position_bits;
 
   const int threads = config.threads > 0 ? config.threads : std::max(1, int(std::thread::hardware_concurrency()));
+  const bool rdo = config.mode != Mode::direct && config.mode != Mode::fixed;
+  // The I-mesh on the lattice 2^shift coarser whose J = D + lambda R is least (shift 0 when the
+  // intra-shift tool is off), R its payload's bits and D its vertices' error as the RDO measures it.
+  IMeshSettings intra_settings;
+  intra_settings.max_shift = version_minor >= 1 && config.tools.intra_shift && rdo ? std::min(3, position_bits - 1) : 0;
+  intra_settings.position_bits = position_bits;
+  const double lambda_lattice = config.lambda * double((int64_t{1} << position_bits) - 1);
+  // dD/dR of the squared error is about 9.5 lambda^2 when that of the Euclidean error is lambda (as the P-meshes).
+  intra_settings.lambda = config.squared_error ? 9.5 * lambda_lattice * lambda_lattice : lambda_lattice;
+  intra_settings.squared_error = config.squared_error;
+  intra_settings.preserve_order = config.preserve_order;
+  intra_settings.draco_speed = config.draco_speed;
+  intra_settings.permutation_mode = config.overrides ? config.overrides->permutation_mode : IntraOrderMode::sequential;
+  intra_settings.order_map = config.tools.order_map;
+  PMeshSetup p_setup;
+  p_setup.lattice = &lattice;
+  p_setup.lattice_forced = lattice_forced;
+  {
+    PMeshParams& params = p_setup.base;
+    params.lattice_enabled = lattice_enabled;
+    params.mode = config.mode;
+    params.mv_quant_bits = config.mv_quant_bits;
+    params.threshold_lattice = config.fixed_threshold > 0 ? config.fixed_threshold / lattice.step : 0;
+    params.position_bits = position_bits;
+    params.lambda_lattice = lambda_lattice;
+    params.threads = threads;
+    params.overrides = config.overrides;
+    params.temporal_enabled = config.tools.temporal_prediction;
+    params.residual_context = residual_context;
+    params.residual_prediction = residual_prediction;
+    params.max_quant_bits = max_quant_bits(version_minor);
+    params.squared_error = config.squared_error;
+  }
+  // The intra switch serves the RDO modes, which have a J to compare (and not test streams).
+  const bool intra_switch = config.intra_switch && rdo && !config.overrides;
+  double least_intra_cost = 0;  // of the I-meshes of the current connectivity
+
   ContextTable contexts = initial_contexts();
   FrameHasher hasher;
   metrics::SequenceComparer comparer;
@@ -251,6 +240,10 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
   Neighbourhood neighbourhood;  // the GOM's, with spatial prediction
   std::vector<double> grid_lattice;  // rate control: the grid's lambdas in lattice units, for every P-mesh
   for (double lambda : config.lambda_grid) grid_lattice.push_back(lambda * double((int64_t{1} << position_bits) - 1));
+  auto same_connectivity = [&](const meshio::Mesh& frame) {
+    return frame.positions.size() == gom_vertex_count && frame.faces == *gom_input_faces;
+  };
+  std::vector<LatticePoint> next_points;
   for (size_t i = 0; i < frames.size(); ++i) {
     const meshio::Mesh& input = frames[i];
     const uint64_t start = stream.bytes().size();
@@ -259,62 +252,71 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
     LatticeFrame recon;
     recon.mesh_index = uint32_t(i);
     recon.mesh_time = mesh_time(i);
-    const bool new_gom = i == 0 || (config.gom_length > 0 && meshes_in_gom >= config.gom_length) ||
-                         input.positions.size() != gom_vertex_count || input.faces != *gom_input_faces;
+    IntraReason reason = i == 0                      ? IntraReason::first
+                         : !same_connectivity(input) ? IntraReason::connectivity
+                         : config.gom_length > 0 && meshes_in_gom >= config.gom_length ? IntraReason::gom_length
+                                                                                      : IntraReason::none;
     std::vector<LatticePoint> points(input.positions.size());
     for (size_t v = 0; v < points.size(); ++v) points[v] = lattice.to_lattice(input.positions[v]);
     std::ostringstream text;
     Tracer payload_trace(trace.on() ? &text : nullptr);
-    if (new_gom) {
-      // The I-mesh on the lattice 2^shift coarser whose J = D + lambda R is least (shift 0 when the
-      // intra-shift tool is off), R its payload's bits and D its vertices' error as the RDO measures it.
-      const int max_shift = version_minor >= 1 && config.tools.intra_shift && config.mode != Mode::direct &&
-                                    config.mode != Mode::fixed
-                                ? std::min(3, position_bits - 1)
-                                : 0;
-      const double lambda_lattice = config.lambda * double((int64_t{1} << position_bits) - 1);
-      const double lambda = config.squared_error ? 9.5 * lambda_lattice * lambda_lattice : lambda_lattice;
-      IntraCoded intra;
-      int shift = 0;
-      double best_cost = 0;
-      for (int s = 0; s <= max_shift; ++s) {
-        std::vector<LatticePoint> coarse = points;
-        double distortion = 0;
-        for (LatticePoint& p : coarse)
-          for (int c = 0; c < 3; ++c) p[c] >>= s;
-        for (size_t v = 0; v < points.size(); ++v) {
-          double e2 = 0;
-          for (int c = 0; c < 3; ++c) {
-            const double e = double(intra_position(coarse[v][c], s, position_bits) - points[v][c]);
-            e2 += e * e;
-          }
-          distortion += config.squared_error ? e2 : std::sqrt(e2);
+    std::optional<IMeshChoice> intra_choice;
+    PMeshCoded coded;
+    ContextTable p_contexts;
+    if (reason == IntraReason::none) {
+      const LatticeFrame& reference = result.reconstruction.back();
+      PMeshJob job;
+      prepare_p_mesh(p_setup, input, points, source_vertex, uint32_t(i), recon.mesh_time - reference.mesh_time, &job);
+      if (config.tools.spatial_prediction) job.params.neighbourhood = &neighbourhood;
+      const std::vector<LatticePoint>* before_reference =
+          meshes_in_gom >= 2 ? &result.reconstruction[result.reconstruction.size() - 2].positions : nullptr;
+      job.params.before_reference = before_reference;
+      if (!grid_lattice.empty()) job.params.lambda_grid = &grid_lattice;
+      p_contexts = contexts;
+      coded = encode_p_mesh(reference.positions, job.current, job.params, p_contexts, stream.next_payload_bit(), trace.on());
+      if (intra_switch && coded.cost > config.intra_screen * least_intra_cost) {
+        // The next mesh is weighed with this one where it is a P-mesh after either choice.
+        NextMesh next;
+        const bool look_ahead = i + 1 < frames.size() && same_connectivity(frames[i + 1]) &&
+                                (config.gom_length == 0 || meshes_in_gom + 1 < config.gom_length);
+        if (look_ahead) {
+          const meshio::Mesh& following = frames[i + 1];
+          next_points.resize(following.positions.size());
+          for (size_t v = 0; v < next_points.size(); ++v) next_points[v] = lattice.to_lattice(following.positions[v]);
+          next.input = &following;
+          next.points = &next_points;
+          next.mesh_index = uint32_t(i + 1);
+          next.time_delta = mesh_time(i + 1) - recon.mesh_time;
         }
-        IntraCoded candidate =
-            encode_intra(coarse, input.faces, config.preserve_order, config.draco_speed,
-                         config.overrides ? config.overrides->permutation_mode : IntraOrderMode::sequential,
-                         config.tools.order_map);
-        Tracer silent(nullptr);
-        uint64_t ignored = 0;
-        const size_t bytes = i_mesh_payload(candidate, uint32_t(i), recon.mesh_time,
-                                            uint32_t(candidate.source_vertex.size()), s, 0, silent, &ignored)
-                                 .size();
-        const double cost = distortion + lambda * 8.0 * double(bytes);
-        if (s == 0 || cost < best_cost) {
-          best_cost = cost;
-          shift = s;
-          intra = std::move(candidate);
+        CodingState state;
+        state.reference = &reference.positions;
+        state.before_reference = before_reference;
+        state.contexts = &contexts;
+        state.neighbourhood = job.params.neighbourhood;
+        state.source_vertex = &source_vertex;
+        IntraWeighing weighed = weigh_intra(p_setup, intra_settings, input, points, uint32_t(i), recon.mesh_time, job,
+                                            coded, p_contexts, state, look_ahead ? &next : nullptr);
+        stats.intra_weighed = true;
+        stats.cost_intra = weighed.cost_intra;
+        stats.cost_inter = weighed.cost_inter;
+        least_intra_cost = std::min(least_intra_cost, weighed.choice.cost);
+        if (weighed.intra) {
+          reason = IntraReason::cost;
+          intra_choice = std::move(weighed.choice);
         }
       }
+    }
+    if (reason != IntraReason::none) {
+      if (!intra_choice) intra_choice = choose_i_mesh(points, input.faces, uint32_t(i), recon.mesh_time, intra_settings);
+      if (reason != IntraReason::cost) least_intra_cost = intra_choice->cost;
+      const IntraCoded& intra = intra_choice->intra;
+      const int shift = intra_choice->shift;
       const std::vector<uint8_t> payload =
           i_mesh_payload(intra, uint32_t(i), recon.mesh_time, uint32_t(intra.source_vertex.size()),
                          version_minor >= 1 ? shift : -1, stream.next_payload_bit(), payload_trace, &stats.order_bytes);
       stream.add_unit(UnitType::i_mesh, payload, text.str());
       source_vertex = intra.source_vertex;
-      recon.positions.resize(source_vertex.size());
-      for (size_t v = 0; v < source_vertex.size(); ++v)
-        for (int c = 0; c < 3; ++c)
-          recon.positions[v][c] = intra_position(points[source_vertex[v]][c] >> shift, shift, position_bits);
+      recon.positions = std::move(intra_choice->reconstruction);
       stats.intra_shift = shift;
       recon.faces = std::make_shared<const std::vector<Triangle>>(intra.faces);
       contexts = initial_contexts();  // 9.3.1.2
@@ -325,47 +327,12 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
       gom_vertex_count = input.positions.size();
       meshes_in_gom = 0;
       stats.intra = true;
+      stats.intra_reason = reason;
       stats.order_mode = intra.mode;
       stats.bits_intra = 8.0 * double(intra.draco.size() + stats.order_bytes);
     } else {
       const LatticeFrame& reference = result.reconstruction.back();
-      std::vector<LatticePoint> current(source_vertex.size());
-      PMeshParams params;
-      std::optional<MeshLattice> mesh_lattice;
-      if (lattice_enabled) {
-        params.lattice_enabled = true;
-        MeshLattice forced;
-        forced.lattice_max = (int64_t{1} << position_bits) - 1;
-        if (lattice_forced) {
-          if (config.overrides->mesh_lattice(uint32_t(i), forced.origin, forced.period)) {
-            params.lattice_forced = true;
-            params.lattice = &*(mesh_lattice = forced);
-          }
-        } else {
-          mesh_lattice = detect_mesh_lattice(input, lattice, &grid_points);
-          if (mesh_lattice) params.lattice = &*mesh_lattice;
-        }
-      }
-      const std::vector<LatticePoint>& targets = mesh_lattice && !params.lattice_forced ? grid_points : points;
-      for (size_t v = 0; v < source_vertex.size(); ++v) current[v] = targets[source_vertex[v]];
-      params.mode = config.mode;
-      params.mv_quant_bits = config.mv_quant_bits;
-      params.threshold_lattice = config.fixed_threshold > 0 ? config.fixed_threshold / lattice.step : 0;
-      params.position_bits = position_bits;
-      params.lambda_lattice = config.lambda * double((int64_t{1} << position_bits) - 1);
-      params.threads = threads;
-      params.time_delta = recon.mesh_time - reference.mesh_time;
-      params.mesh_index = uint32_t(i);
-      params.overrides = config.overrides;
-      if (config.tools.spatial_prediction) params.neighbourhood = &neighbourhood;
-      params.temporal_enabled = config.tools.temporal_prediction;
-      params.residual_context = residual_context;
-      params.residual_prediction = residual_prediction;
-      params.max_quant_bits = max_quant_bits(version_minor);
-      params.squared_error = config.squared_error;
-      if (meshes_in_gom >= 2) params.before_reference = &result.reconstruction[result.reconstruction.size() - 2].positions;
-      if (!grid_lattice.empty()) params.lambda_grid = &grid_lattice;
-      PMeshCoded coded = encode_p_mesh(reference.positions, current, params, contexts, stream.next_payload_bit(), trace.on());
+      contexts = p_contexts;
       stream.add_unit(UnitType::p_mesh, coded.payload, coded.trace);
       recon.positions = std::move(coded.reconstruction);
       recon.faces = reference.faces;

@@ -75,7 +75,14 @@ struct EncoderConfig {
                                   // lattice's extent (so lambda is scale free), R in bits
   int threads = 0;                // 0: the machine's cores; the stream does not depend on it
   double fixed_threshold = 0;     // mean error allowed in a trilinear cell, input units; <= 0: one quantization step
-  int gom_length = 0;             // meshes per GOM; 0: a new GOM only where connectivity changes
+  int gom_length = 0;             // the most meshes per GOM (random access); 0: no I-mesh forced by length
+  // RDO modes: any mesh whose I-mesh costs less, by J = D + lambda R, than its P-mesh is coded
+  // intra (gom_decision.h); false: I-meshes only at the first mesh, connectivity changes and
+  // gom_length.
+  bool intra_switch = true;
+  // The switch weighs an I-mesh only where the P-mesh's J exceeds this share of the least J of
+  // an I-mesh of the same connectivity so far; 0: at every mesh.
+  double intra_screen = 0.5;
   bool preserve_order = true;     // decoder outputs the input's vertex order (else Draco's)
   uint32_t time_scale = 30;       // ticks per second
   std::vector<uint32_t> mesh_times;  // per frame, in ticks, increasing; empty: 0, 1, 2, ...
@@ -94,9 +101,25 @@ struct EncoderConfig {
   std::vector<double> lambda_grid;
 };
 
+// Why a mesh is an I-mesh.
+enum class IntraReason {
+  none,          // a P-mesh
+  first,         // the first mesh
+  connectivity,  // its vertex count or faces differ from the GOM's
+  gom_length,    // the GOM held EncoderConfig::gom_length meshes
+  cost,          // the intra switch: its I-mesh costs less than its P-mesh
+};
+const char* intra_reason_name(IntraReason reason);  // "", "first", "connectivity", "gom", "cost"
+
 struct MeshStats {
   uint32_t mesh_index = 0;
   bool intra = false;
+  IntraReason intra_reason = IntraReason::none;
+  // The intra switch weighed an I-mesh here: J of each choice (with the next P-mesh's, when the
+  // decision looked ahead), D in lattice units as the RDO measures it.
+  bool intra_weighed = false;
+  double cost_intra = 0;
+  double cost_inter = 0;
   uint64_t bytes = 0;  // the mesh's units, frame_hash included
   IntraOrderMode order_mode = IntraOrderMode::sequential;
   int intra_shift = 0;        // I-mesh: intra_lattice_shift

@@ -16,6 +16,28 @@ std::string json_number(double v) {
   return text;
 }
 
+// "first", "connectivity", "gom" or "cost", with the J of both choices where the intra switch weighed them.
+std::string intra_text(const MeshStats& m) {
+  char text[120];
+  if (!m.intra_weighed) return intra_reason_name(m.intra_reason);
+  std::snprintf(text, sizeof text, "%s (J intra %.6g %s inter %.6g)", m.intra ? "cost" : "weighed", m.cost_intra,
+                m.intra ? "<" : ">=", m.cost_inter);
+  return text;
+}
+
+// The I-meshes by reason, "first 1, cost 2".
+std::string intra_counts(const EncodeResult& result, const char* separator) {
+  std::string out;
+  for (IntraReason r : {IntraReason::first, IntraReason::connectivity, IntraReason::gom_length, IntraReason::cost}) {
+    size_t n = 0;
+    for (const MeshStats& m : result.meshes) n += m.intra && m.intra_reason == r;
+    if (n == 0) continue;
+    if (!out.empty()) out += separator;
+    out += std::string(intra_reason_name(r)) + " " + std::to_string(n);
+  }
+  return out;
+}
+
 }  // namespace
 
 SequenceTotals totals(const EncodeResult& result, const EncoderConfig& config) {
@@ -47,19 +69,25 @@ void print_report(std::FILE* out, const EncodeResult& result, const EncoderConfi
   if (per_mesh)
     for (const MeshStats& m : result.meshes) {
       if (m.intra)
-        std::fprintf(out, "mesh %5u  I  %8llu bytes  order %s (%llu bytes)  d_m %.6g\n", m.mesh_index,
-                     (unsigned long long)m.bytes, intra_order_mode_name(m.order_mode), (unsigned long long)m.order_bytes, m.mean_error);
+        std::fprintf(out, "mesh %5u  I  %8llu bytes  order %s (%llu bytes)  d_m %.6g  intra: %s\n", m.mesh_index,
+                     (unsigned long long)m.bytes, intra_order_mode_name(m.order_mode), (unsigned long long)m.order_bytes,
+                     m.mean_error, intra_text(m).c_str());
       else
-        std::fprintf(out, "mesh %5u  P%s %8llu bytes  q %2d  cells %u (zero %u, direct %u, mean %u, trilinear %u, predicted %u)  d_m %.6g\n",
+        std::fprintf(out, "mesh %5u  P%s %8llu bytes  q %2d  cells %u (zero %u, direct %u, mean %u, trilinear %u, predicted %u)  d_m %.6g%s%s\n",
                      m.mesh_index, m.mesh_lattice ? (m.temporal_weight != 0 ? "tg" : "g ") : m.temporal_weight != 0 ? "t " : "  ", (unsigned long long)m.bytes, m.mv_quant_bits,
                      m.leaf_cells, m.zero_cells, m.mode_cells[0], m.mode_cells[1], m.mode_cells[2], m.mode_cells[3],
-                     m.mean_error);
+                     m.mean_error, m.intra_weighed ? "  intra: " : "", m.intra_weighed ? intra_text(m).c_str() : "");
     }
   const SequenceTotals t = totals(result, config);
   const double bits = 8.0 * double(t.bytes);
   std::fprintf(out, "%zu frames x %zu vertices: %llu bytes, %.4f bpvf, %.2f kbit/s at %u ticks/s\n",
                result.meshes.size(), result.reconstruction[0].positions.size(), (unsigned long long)t.bytes, t.bpvf,
                t.kbps, config.time_scale);
+  size_t weighed = 0;
+  for (const MeshStats& m : result.meshes) weighed += m.intra_weighed;
+  std::fprintf(out, "  I-meshes: %s", intra_counts(result, ", ").c_str());
+  if (weighed > 0) std::fprintf(out, " (the intra switch weighed %zu meshes)", weighed);
+  std::fprintf(out, "\n");
   std::fprintf(out, "  bits: intra %.1f%%, headers %.1f%%, octree structure %.1f%%, modes %.1f%%, vectors %.1f%%\n",
                share(t.bits_intra, bits), share(t.bits_header, bits), share(t.bits_structure, bits),
                share(t.bits_modes, bits), share(t.bits_vectors, bits));
@@ -109,10 +137,25 @@ void write_json(std::ostream& out, const EncodeResult& result, const EncoderConf
         << ", \"hausdorff\": " << json_number(result.quality.hausdorff)
         << ", \"karni_gotsman\": " << json_number(result.quality.karni_gotsman)
         << ", \"rmse\": " << json_number(result.quality.rmse) << ", \"max_error\": " << json_number(result.quality.max_error);
-  out << "},\n  \"meshes\": [\n";
+  size_t weighed = 0;
+  for (const MeshStats& m : result.meshes) weighed += m.intra_weighed;
+  out << "},\n  \"intra_switch\": " << (config.intra_switch ? "true" : "false") << ",\n  \"intra_meshes\": {";
+  const char* separator = "";
+  for (IntraReason r : {IntraReason::first, IntraReason::connectivity, IntraReason::gom_length, IntraReason::cost}) {
+    size_t n = 0;
+    for (const MeshStats& m : result.meshes) n += m.intra && m.intra_reason == r;
+    out << separator << "\"" << intra_reason_name(r) << "\": " << n;
+    separator = ", ";
+  }
+  out << "},\n  \"intra_weighed\": " << weighed << ",\n  \"meshes\": [\n";
   for (size_t i = 0; i < result.meshes.size(); ++i) {
     const MeshStats& m = result.meshes[i];
-    out << "    {\"index\": " << m.mesh_index << ", \"type\": \"" << (m.intra ? "I" : "P") << "\", \"bytes\": " << m.bytes
+    out << "    {\"index\": " << m.mesh_index << ", \"type\": \"" << (m.intra ? "I" : "P") << "\"";
+    if (m.intra) out << ", \"intra_reason\": \"" << intra_reason_name(m.intra_reason) << "\"";
+    if (m.intra_weighed)
+      out << ", \"intra_weighed\": {\"cost_intra\": " << json_number(m.cost_intra)
+          << ", \"cost_inter\": " << json_number(m.cost_inter) << "}";
+    out << ", \"bytes\": " << m.bytes
         << ", \"mv_quant_bits\": " << m.mv_quant_bits << ", \"cells\": " << m.leaf_cells << ", \"zero\": " << m.zero_cells
         << ", \"direct\": " << m.mode_cells[0] << ", \"mean\": " << m.mode_cells[1] << ", \"trilinear\": " << m.mode_cells[2]
         << ", \"predicted\": " << m.mode_cells[3] << ", \"temporal_prediction_weight\": " << m.temporal_weight
@@ -132,7 +175,7 @@ void write_csv(std::ostream& out, const EncodeResult& result) {
   // with the quality measures (empty without them); D_A and KG are of the sequence only.
   out << "index,type,bytes,mv_quant_bits,cells,zero,direct,mean,trilinear,bits_intra,bits_header,bits_structure,"
          "bits_modes,bits_vectors,order_bytes,d_m,max_error,predicted,temporal_prediction_weight,mesh_lattice,"
-         "hausdorff,rmse,area_from_previous,D_A,karni_gotsman\n";
+         "hausdorff,rmse,area_from_previous,D_A,karni_gotsman,intra_reason\n";
   const metrics::SequenceMetrics& q = result.quality;
   auto per_frame = [&](const std::vector<double>& values, size_t i) {
     return result.quality_measured && i < values.size() ? json_number(values[i]) : std::string();
@@ -146,7 +189,8 @@ void write_csv(std::ostream& out, const EncodeResult& result) {
         << json_number(m.bits_modes) << "," << json_number(m.bits_vectors) << "," << m.order_bytes << ","
         << json_number(m.mean_error) << "," << json_number(m.max_error) << "," << m.mode_cells[3] << ","
         << m.temporal_weight << "," << (m.mesh_lattice ? 1 : 0) << "," << per_frame(q.frame_hausdorff, i) << ","
-        << per_frame(q.frame_rmse, i) << "," << (i > 0 ? per_frame(q.interval_area, i - 1) : std::string()) << ",,\n";
+        << per_frame(q.frame_rmse, i) << "," << (i > 0 ? per_frame(q.interval_area, i - 1) : std::string()) << ",,,"
+        << intra_reason_name(m.intra_reason) << "\n";
     sum.bytes += m.bytes;
     sum.leaf_cells += m.leaf_cells;
     sum.zero_cells += m.zero_cells;
@@ -175,7 +219,8 @@ void write_csv(std::ostream& out, const EncodeResult& result) {
       << "," << json_number(sum.bits_vectors) << "," << sum.order_bytes << "," << json_number(d_m) << ","
       << json_number(result.quality_measured ? q.max_error : sum.max_error) << "," << sum.mode_cells[3] << ","
       << sum.temporal_weight << "," << lattice_meshes << "," << measured(q.hausdorff) << "," << measured(q.rmse) << ","
-      << measured(q.area_sum) << "," << measured(q.area_normalized) << "," << measured(q.karni_gotsman) << "\n";
+      << measured(q.area_sum) << "," << measured(q.area_normalized) << "," << measured(q.karni_gotsman) << ","
+      << intra_counts(result, " ") << "\n";
 }
 
 }  // namespace d3dmc::enc

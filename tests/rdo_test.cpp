@@ -158,6 +158,7 @@ std::vector<RdPoint> curve(const std::vector<meshio::Mesh>& frames, enc::Mode mo
   config.mode = mode;
   config.frame_hash = false;
   config.measure_quality = false;
+  config.intra_switch = false;  // the P-mesh coders compared: every mesh but the first a P-mesh
   if (mode == enc::Mode::direct) {
     for (int b = kMinQuantBits; b <= kMaxQuantBits; ++b) {
       config.mv_quant_bits = b;

@@ -76,6 +76,7 @@ enc::EncoderConfig paper_config() {
 std::vector<uint8_t> encode(const std::vector<meshio::Mesh>& frames, enc::EncoderConfig config, const std::string& name) {
   config.measure_quality = false;
   config.threads = 1;
+  config.intra_switch = false;  // the committed streams' GOMs: I-meshes at the first mesh, connectivity changes and gom_length
   const enc::EncodeResult result = enc::encode_sequence(frames, config);
   size_t i = 0;
   dec::decode_stream(result.stream.data(), result.stream.size(), {}, [&](const dec::DecodedFrame& f) {

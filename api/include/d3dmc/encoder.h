@@ -27,7 +27,8 @@ struct EncoderSettings {
   double lambda = 2e-5;         // RD trade-off of the rdo modes
   int position_bits = 0;        // lattice resolution 1..24; 0: chosen from lambda
   int motion_bits = 0;          // motion vector quantization; 0: searched (rdo) or 8
-  int gom_length = 0;           // meshes per GOM; 0: a new GOM only where connectivity changes
+  int gom_length = 0;           // at most this many meshes per GOM (random access); 0: no limit
+  bool intra_switch = true;     // rdo modes: an I-mesh wherever it costs less (J) than the P-mesh
   bool preserve_order = true;   // the decoder outputs the input's vertex order
   uint32_t time_scale = 30;     // mesh time ticks per second
   bool frame_hash = true;       // a frame_md5 after every mesh
