@@ -104,7 +104,9 @@ TEST(IntraSwitch, TheDecoderOutputsTheReconstruction) {
   for (enc::EncoderConfig config : {paper(2e-6), enc::EncoderConfig{}}) {
     config.lambda = 2e-6;
     const enc::EncodeResult on = encode(frames, config, true, 16);
-    if (!config.tools.any()) ASSERT_FALSE(intra_meshes(on, enc::IntraReason::cost).empty());
+    if (!config.tools.any()) {
+      ASSERT_FALSE(intra_meshes(on, enc::IntraReason::cost).empty());
+    }
     const std::vector<dec::DecodedFrame> decoded = test::decode(on.stream, test::verifying());
     ASSERT_EQ(decoded.size(), frames.size());
     for (size_t i = 0; i < decoded.size(); ++i) {
