@@ -3,7 +3,7 @@
 // better): encodes against the direct mode, decodes against the decode that checks every frame
 // hash, the whole decoder process beside its core, and a rate target's search against one
 // encode at the lambda it ends with.
-//   d3dmc-bench [SEQUENCE_FOLDER] [repeats]
+//   d3dmc-bench [SEQUENCE_FOLDER] [repeats] [--decode-only] [--baseline-decoder DEC]
 // Without a folder it takes horse-gallop from the shared sequences, or, where they are absent
 // (a fresh clone), the bundled sample, and says so.
 #include <algorithm>
@@ -47,6 +47,9 @@ const char* kUsage =
     "  SEQUENCE_FOLDER  frames to encode and decode in every mode (default: horse-gallop of the\n"
     "                   shared sequences, or the bundled sample samples/fox-walk without them)\n"
     "  REPEATS          timed runs of each measurement, the median is printed (default 3)\n"
+    "  --decode-only    encode each stream once, untimed, and time only the decoding\n"
+    "  --baseline-decoder DEC  also time another d3dmc-dec (e.g. an earlier build) on the same\n"
+    "                   streams, interleaved with this one, and print this one's time as a ratio\n"
     "  --dry-run        say which sequence and repeats would be benchmarked, and stop\n"
     "  --version        print the version and the stream versions it writes and reads\n"
     "The shared sequences are looked for in D3DMC_SHARED_DATA when that is set, else in the\n"
@@ -57,9 +60,22 @@ const char* kUsage =
 
 int main(int argc, char** argv) {
   std::vector<std::string> positional;
-  bool dry_run = false;
+  bool dry_run = false, decode_only = false;
+  std::string baseline_decoder;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
+    if (arg == "--decode-only") {
+      decode_only = true;
+      continue;
+    }
+    if (arg == "--baseline-decoder") {
+      if (i + 1 == argc || !std::filesystem::is_regular_file(argv[i + 1])) {
+        std::fprintf(stderr, "d3dmc-bench: --baseline-decoder needs a decoder program\n%s", kUsage);
+        return 2;
+      }
+      baseline_decoder = argv[++i];
+      continue;
+    }
     if (arg == "--dry-run") {
       dry_run = true;
       continue;
@@ -149,7 +165,9 @@ int main(int argc, char** argv) {
   for (const Config& c : configs) {
     const enc::EncoderConfig config = make_config(c);
     enc::EncodeResult result;
-    const double s = best_of(repeats, [&] { result = enc::encode_sequence(frames, config); });
+    const bool needed = c.mode == enc::Mode::direct || (c.mode == enc::Mode::rdo && c.qbits == 0 && c.threads == 2);
+    if (decode_only && !needed) continue;
+    const double s = best_of(decode_only ? 1 : repeats, [&] { result = enc::encode_sequence(frames, config); });
     if (c.mode == enc::Mode::direct) {
       direct_seconds = s;
       direct_stream = result.stream;
@@ -168,7 +186,7 @@ int main(int argc, char** argv) {
   }
 
   // A rate target: the search against one encode at the lambda it ends with (all tools).
-  {
+  if (!decode_only) {
     enc::EncoderConfig config = make_config(configs[7]);
     config.measure_quality = false;
     const enc::Target target{enc::Target::bpvf, 0.5 * 8.0 * double(tools_stream.size()) / vertex_frames};
@@ -221,6 +239,23 @@ int main(int argc, char** argv) {
                 vertex_frames / printing, double(bins) / printing, 1.0, "-");
     std::printf("%-34s %10.4f %14.3e %12.3e %10.2f %10s\n", (std::string(name) + ", d3dmc-dec -q").c_str(), quiet,
                 vertex_frames / quiet, double(bins) / quiet, quiet / printing, "-");
+    if (!baseline_decoder.empty()) {
+      // This decoder and the baseline one in turns, so that both see the same load.
+      const std::string baseline = baseline_decoder + " " + file.string() + " -q > /dev/null";
+      std::vector<double> ours, theirs;
+      for (int i = 0; i < repeats; ++i) {
+        ours.push_back(best_of(1, [&] { (void)!std::system((command + " -q > /dev/null").c_str()); }));
+        theirs.push_back(best_of(1, [&] { (void)!std::system(baseline.c_str()); }));
+      }
+      std::sort(ours.begin(), ours.end());
+      std::sort(theirs.begin(), theirs.end());
+      const double a = ours[ours.size() / 2], b = theirs[theirs.size() / 2];
+      std::printf("%-34s %10.4f %14.3e %12.3e %10s %10s\n", (std::string(name) + ", baseline -q").c_str(), b,
+                  vertex_frames / b, double(bins) / b, "-", "-");
+      std::printf("%-34s %10.4f %14.3e %12.3e %10s %10s   %.3fx the baseline's time\n",
+                  (std::string(name) + ", d3dmc-dec -q, in turns").c_str(), a, vertex_frames / a, double(bins) / a, "-", "-",
+                  a / b);
+    }
   }
   std::filesystem::remove_all(folder_tmp);
   return 0;
