@@ -55,6 +55,7 @@ class BitReader {
   }
 
   bool error() const { return error_; }
+  const uint8_t* data() const { return data_; }
   uint64_t size_bits() const { return size_bits_; }
   bool byte_aligned() const { return (position_ & 7) == 0; }
   uint64_t bits_left() const { return position_ >= size_bits_ ? 0 : size_bits_ - position_; }

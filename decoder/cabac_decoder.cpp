@@ -16,6 +16,13 @@ const NextStateTable kNextState = [] {
   return table;
 }();
 
+uint32_t CabacDecoder::read_tail(const uint8_t* data, uint64_t size_bits, uint64_t position) {
+  uint32_t word = 0;
+  for (int i = 0; i < 32; ++i, ++position)
+    word = (word << 1) | (position < size_bits ? (data[position >> 3] >> (7 - (position & 7))) & 1 : 0);
+  return word;
+}
+
 int CabacDecoder::decode_terminate() {
   ++bins_;
   range_ -= 2;
@@ -35,47 +42,6 @@ int decode_cell_mode_bins(CabacDecoder& cabac, ContextState* ctx, ContextState* 
   if (cabac.decode_decision(ctx[1]) == 0) return 1;
   if (bin2_ctx == nullptr) return 2;
   return cabac.decode_decision(*bin2_ctx) == 0 ? 2 : 3;
-}
-
-bool decode_uegk(CabacDecoder& cabac, ContextState* prefix_ctx, int unary_cutoff, int eg_order,
-                 int64_t* value) {
-  int64_t magnitude = 0;
-  while (magnitude < unary_cutoff && cabac.decode_decision(prefix_ctx[magnitude]) == 1) ++magnitude;
-  if (unary_cutoff == 0) D3DMC_COVER("uegk:cutoff_0");
-  if (unary_cutoff == kMaxUnaryCutoff) D3DMC_COVER("uegk:cutoff_max");
-  if (eg_order == 0) D3DMC_COVER("uegk:order_0");
-  if (eg_order == kMaxEgOrder) D3DMC_COVER("uegk:order_max");
-  if (magnitude == unary_cutoff) {
-    D3DMC_COVER("uegk:suffix");
-    int k = eg_order;
-    while (cabac.decode_bypass() == 1) {
-      magnitude += int64_t{1} << k;
-      if (++k - eg_order > kMaxEgPrefix) return false;
-    }
-    if (k - eg_order >= 8) D3DMC_COVER("uegk:suffix_long");
-    // The k suffix bins, and the sign bin with them when the magnitude cannot be 0.
-    const bool sign_follows = magnitude != 0;
-    int n = k + (sign_follows ? 1 : 0);
-    uint64_t bins = 0;
-    while (n > 16) {
-      bins = (bins << 16) | cabac.decode_bypass_bins(16);
-      n -= 16;
-    }
-    if (n > 0) bins = (bins << n) | cabac.decode_bypass_bins(n);
-    if (sign_follows) {
-      magnitude += int64_t(bins >> 1);
-      if (bins & 1) magnitude = -magnitude;
-    } else {
-      magnitude += int64_t(bins);
-      if (magnitude != 0 && cabac.decode_bypass() == 1) magnitude = -magnitude;
-    }
-  } else {
-    D3DMC_COVER("uegk:prefix_only");
-    if (magnitude != 0 && cabac.decode_bypass() == 1) magnitude = -magnitude;
-  }
-  D3DMC_COVER(magnitude < 0 ? "uegk:negative" : magnitude > 0 ? "uegk:positive" : "uegk:zero");
-  *value = magnitude;
-  return true;
 }
 
 }  // namespace d3dmc::dec

@@ -10,6 +10,7 @@ set(D3DMC_DECODER_SOURCES
   draco_decode.cpp
   draco_header.cpp
   i_mesh_decoder.cpp
+  octree_decoder.cpp
   p_mesh_decoder.cpp
   prediction_topology.cpp
   stream_source.cpp

@@ -84,7 +84,10 @@ void round_trip(const std::vector<Bin>& bins, int contexts_used) {
     ASSERT_EQ(got, b.kind == BinKind::terminate ? 0 : b.value) << "bin " << i;
   }
   EXPECT_EQ(decoder.decode_terminate(), 1);
-  EXPECT_FALSE(reader.error()) << "the decoder read past the end of the data";
+  // The engine reads the data on its own; the reader goes on where the engine stopped.
+  EXPECT_FALSE(decoder.read_past_end()) << "the decoder read past the end of the data";
+  reader.rewind_to(decoder.consumed_bits());
+  EXPECT_FALSE(reader.error());
   // After the terminating bin only the alignment bits (all zero) remain.
   EXPECT_LT(reader.bits_left(), 8u);
   while (reader.bits_left()) EXPECT_EQ(reader.read_bit(), 0u);
@@ -162,7 +165,7 @@ TEST(Cabac, BypassBinsDecodedTogetherEqualSingleBins) {
     ASSERT_EQ(decoder.decode_bypass_bins(n), expected) << "group " << i << ", " << n << " bins";
   }
   EXPECT_EQ(decoder.decode_terminate(), 1);
-  EXPECT_FALSE(reader.error());
+  EXPECT_FALSE(decoder.read_past_end());
 }
 
 TEST(Cabac, CodIOffsetOf510IsRejectedAtInit) {

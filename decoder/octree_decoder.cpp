@@ -1,0 +1,451 @@
+#include "octree_decoder.h"
+
+#include <algorithm>
+#include <array>
+#include <vector>
+
+#include "cabac_decoder.h"
+#include "coverage.h"
+#include "syntax.h"
+
+namespace d3dmc::dec {
+
+namespace {
+
+// 8.4.1: the root cell is the cube of side 2^RootLog2 at the reference mesh's minimum corner.
+struct OctreeRoot {
+  LatticePoint origin;
+  int log2_size;
+};
+
+OctreeRoot octree_root(const std::vector<LatticePoint>& reference) {
+  LatticePoint lo = reference[0], hi = reference[0];
+  for (const LatticePoint& p : reference)
+    for (int c = 0; c < 3; ++c) {
+      lo[c] = std::min(lo[c], p[c]);
+      hi[c] = std::max(hi[c], p[c]);
+    }
+  int32_t extent = 0;
+  for (int c = 0; c < 3; ++c) extent = std::max(extent, hi[c] - lo[c]);
+  int log2_size = 0;
+  while ((int64_t{1} << log2_size) <= extent) ++log2_size;
+  return {lo, log2_size};
+}
+
+// 8.4.5: one linear interpolation step between a (offset 0) and b (offset 2^s), rounded.
+inline int64_t lerp(int64_t a, int64_t b, int64_t u, int s) {
+  return (a * ((int64_t{1} << s) - u) + b * u + ((int64_t{1} << s) >> 1)) >> s;
+}
+
+// The integer quotients of 8.4.7 (a >= 0, d >= 1) without a division where they can: with
+// M = Ceil( 2^40 / d ), ( a * M ) >> 40 = Floor( a / d ) whenever a < 2^24 and d <= 2^16, as
+// a * M / 2^40 exceeds a / d by less than 2^-16 <= 1 / d, too little to reach the next integer.
+constexpr int kReciprocals = 1024;
+const std::array<uint64_t, kReciprocals> kReciprocal = [] {
+  std::array<uint64_t, kReciprocals> m{};
+  for (uint64_t d = 1; d < uint64_t(kReciprocals); ++d) m[d] = ((uint64_t{1} << 40) + d - 1) / d;
+  return m;
+}();
+
+inline int64_t quotient(int64_t a, int64_t d) {
+  if (a < (int64_t{1} << 24) && d < kReciprocals) return int64_t((uint64_t(a) * kReciprocal[size_t(d)]) >> 40);
+  return a / d;
+}
+
+// 8.4.7 Round( a / d ) for either sign of a: Sign( a ) * ( ( Abs( a ) + bias ) / d ).
+inline int64_t signed_quotient(int64_t a, int64_t bias, int64_t d) {
+  const int64_t magnitude = quotient((a < 0 ? -a : a) + bias, d);
+  return a < 0 ? -magnitude : magnitude;
+}
+
+// What spatial prediction (8.4.7) and the residual contexts (9.3.2) know of a vertex while its
+// mesh is decoded, in one record so that a neighbour is one look-up. Every field is 0 until it
+// is known, so that the neighbour sums need no test: motion (the decoded position minus the
+// prediction reference) and known are set when the vertex is reconstructed, level (the
+// magnitudes of its mv_residual), residual (dequantized) and has_residual when it is decoded in
+// a predicted cell.
+struct VertexState {
+  int32_t motion[3];
+  int32_t known;
+  int32_t level[3];
+  int32_t has_residual;
+  int32_t residual[3];
+};
+
+// What the octree decoding of a mesh needs beside its output, kept from mesh to mesh so that
+// decoding a mesh allocates nothing once the largest mesh has been seen.
+struct Workspace {
+  std::vector<uint32_t> lists[2];  // the vertices of the cells of even and of odd depth
+  std::vector<uint8_t> child;  // child index of lists[ depth % 2 ][ i ] during a split
+  std::vector<int64_t> dequantized[3];  // by component and magnitude, filled up to the largest seen
+  std::vector<VertexState> vertices;  // spatial prediction
+};
+
+Workspace& workspace() {
+  thread_local Workspace w;
+  return w;
+}
+
+class OctreeDecoder {
+ public:
+  OctreeDecoder(const OctreeInput& input, ContextTable& contexts, Tracer& trace, std::vector<LatticePoint>* output)
+      : w_(workspace()),
+        header_(input.header),
+        contexts_(contexts),
+        trace_(trace),
+        reference_(input.reference),
+        topology_(input.topology),
+        leaves_(input.leaves),
+        mesh_index_(input.mesh_index),
+        output_(*output),
+        levels_(quant_levels(input.header.mv_quant_bits)),
+        max_coded_(max_coded_mv(input.header.mv_quant_bits)),
+        lattice_max_((int32_t{1} << input.position_bits) - 1) {}
+
+  uint64_t decode(BitReader& reader) {
+    const OctreeRoot root = octree_root(reference_);
+    root_origin_ = root.origin;
+    root_log2_ = root.log2_size;
+    if (header_.octree_max_depth > root_log2_)
+      fail(ErrorClass::out_of_range, range_message("octree_max_depth", header_.octree_max_depth, 0, root_log2_));
+    if (!cabac_.init(&reader)) {
+      D3DMC_COVER("rule:cabac_init_p_mesh");
+      fail(ErrorClass::out_of_range, "CABAC codIOffset is 510 or 511 at initialization");
+    }
+    // 8.4.3 is tabulated by magnitude as far as the values decoded reach (dequantized()).
+    for (int c = 0; c < 3; ++c) {
+      w_.dequantized[c].assign(1, 0);
+      range_quotient_[c] = header_.mv_range[c] / levels_;
+      range_remainder_[c] = header_.mv_range[c] % levels_;
+      next_quotient_[c] = (header_.mv_range[c] + (levels_ >> 1)) / levels_;
+      next_remainder_[c] = (header_.mv_range[c] + (levels_ >> 1)) % levels_;
+    }
+    const uint32_t count = uint32_t(reference_.size());
+    for (std::vector<uint32_t>& list : w_.lists) list.resize(count);
+    for (uint32_t i = 0; i < count; ++i) w_.lists[0][i] = i;
+    w_.child.resize(count);
+    output_.resize(count);
+    // Every vertex lies in one leaf, which sets its record: nothing to clear from mesh to mesh.
+    if (header_.spatial_prediction) w_.vertices.resize(count);
+    vertices_ = header_.spatial_prediction ? w_.vertices.data() : nullptr;
+    cell(0, root_origin_, 0, count);
+    if (header_.spatial_prediction) predicted_vertices();
+    const uint64_t position = cabac_.bin_count();
+    const int end_of_mesh_flag = cabac_.decode_terminate();
+    const uint64_t bins = cabac_.bin_count();
+    trace_.element(position, SyntaxElement::end_of_mesh_flag, end_of_mesh_flag);
+    if (cabac_.read_past_end()) {
+      // 10.3: bits needed beyond the payload are found before the value of the flag.
+      if (end_of_mesh_flag != 1) D3DMC_COVER("order:truncated_before_end_of_mesh_flag");
+      fail(ErrorClass::truncated, "unit ends inside the P-mesh data");
+    }
+    reader.rewind_to(cabac_.consumed_bits());
+    if (end_of_mesh_flag != 1) {
+      D3DMC_COVER("rule:end_of_mesh_flag_0");
+      fail(ErrorClass::out_of_range, "end_of_mesh_flag is 0");
+    }
+    // 7.3.6: after the terminating bin only zero bits up to the byte boundary remain.
+    while (!reader.byte_aligned())
+      if (reader.read_bit() != 0) {
+        D3DMC_COVER("rule:cabac_trailing_bit");
+        fail(ErrorClass::trailing_data, "nonzero bit after end_of_mesh_flag");
+      }
+    if (reader.bits_left() != 0) {
+      D3DMC_COVER("rule:cabac_trailing_byte");
+      fail(ErrorClass::trailing_data, std::to_string(reader.bits_left() / 8) + " bytes after end_of_mesh_flag");
+    }
+    return bins;
+  }
+
+ private:
+  // 8.4.3: D = Sign( q ) * ( ( Abs( q ) * mv_range + ( L >> 1 ) ) / L ), looked up by magnitude.
+  int64_t dequantize(int c, int64_t q) {
+    const int64_t m = q < 0 ? -q : q;
+    const std::vector<int64_t>& table = w_.dequantized[c];
+    const int64_t d = m < int64_t(table.size()) ? table[size_t(m)] : extend_dequantized(c, m);
+    return q < 0 ? -d : d;
+  }
+  // The table extended up to magnitude q, one exact division step per magnitude (the numerator
+  // grows by mv_range).
+  int64_t extend_dequantized(int c, int64_t q) {
+    std::vector<int64_t>& table = w_.dequantized[c];
+    while (int64_t(table.size()) <= q) {
+      table.push_back(next_quotient_[c]);
+      next_quotient_[c] += range_quotient_[c];
+      next_remainder_[c] += range_remainder_[c];
+      if (next_remainder_[c] >= levels_) {
+        ++next_quotient_[c];
+        next_remainder_[c] -= levels_;
+      }
+    }
+    return table[size_t(q)];
+  }
+
+  int decode_flag(SyntaxElement se, int ctx_idx, int depth) {
+    const uint64_t position = cabac_.bin_count();
+    const int value = cabac_.decode_decision(contexts_[size_t(ctx_idx)]);
+    if (trace_.on()) trace_.element(position, se, value, "[d" + std::to_string(depth) + "]");
+    return value;
+  }
+
+  // One ae(v) motion value of component c, binarized UEGk (9.2.3) with the prefix contexts
+  // prefix, checked against 7.4.7. index: the vertex of a direct_mv or mv_residual, the corner
+  // of a corner_mv, -1 for mean_mv (for the trace).
+  int64_t decode_level(SyntaxElement se, int c, int64_t index, ContextState* prefix, int unary_cutoff, int eg_order) {
+    const uint64_t position = cabac_.bin_count();
+    int64_t q = 0;
+    if (!decode_uegk(cabac_, prefix, unary_cutoff, eg_order, &q))
+      fail(ErrorClass::out_of_range, std::string(info(se).name) + ": Exp-Golomb prefix longer than " +
+                                         std::to_string(kMaxEgPrefix));
+    if (trace_.on())
+      trace_.element(position, se, q, (index >= 0 ? "[" + std::to_string(index) + "]" : std::string()) + "[" + std::to_string(c) + "]");
+    if (q < -max_coded_ || q > max_coded_)
+      fail(ErrorClass::out_of_range, range_message(info(se).name, q, -max_coded_, max_coded_));
+    if (q == max_coded_ || q == -max_coded_) D3DMC_COVER("uegk:magnitude_max");
+    return q;
+  }
+
+  // Reads one motion vector of a direct, mean or trilinear cell, dequantized (components with
+  // mv_range[ c ] = 0 are not coded and are 0).
+  std::array<int64_t, 3> decode_vector(SyntaxElement se, int64_t index) {
+    std::array<int64_t, 3> d{0, 0, 0};
+    for (int c = 0; c < 3; ++c)
+      if (header_.mv_range[c] > 0) {
+        ContextState* prefix = &contexts_[size_t(kCtxMvPrefix + kMvPrefixContextsPerComponent * c)];
+        d[c] = dequantize(c, decode_level(se, c, index, prefix, header_.mv_unary_cutoff, header_.mv_eg_order));
+      }
+    return d;
+  }
+
+  // 8.4.6 (and 8.4.8): the vertex's position, its reference moved by d, clipped to the lattice.
+  void reconstruct(uint32_t vertex, const std::array<int64_t, 3>& d) {
+    const LatticePoint& r = reference_[vertex];
+    LatticePoint& out = output_[vertex];
+    for (int c = 0; c < 3; ++c) {
+      const int64_t p = r[c] + d[c];
+      if (p < 0) D3DMC_COVER("recon:clip_low");
+      if (p > lattice_max_) D3DMC_COVER("recon:clip_high");
+      const int64_t clipped = std::clamp<int64_t>(p, 0, lattice_max_);
+      out[c] = header_.mesh_lattice_flag ? snap(clipped, c) : int32_t(clipped);
+    }
+    if (vertices_) {
+      VertexState& s = vertices_[vertex];
+      // Its mv_residual, if any, is recorded after this (predicted_vertices()).
+      s = VertexState{{out[0] - r[0], out[1] - r[1], out[2] - r[2]}, 1, {0, 0, 0}, 0, {0, 0, 0}};
+    }
+  }
+
+  // 8.4.8: with mesh_lattice_flag, a position moves to the nearest point of the mesh lattice,
+  // origin + Round( k * period / 256 ), k >= 0 (halves of k rounded up).
+  int32_t snap(int64_t x, int c) const {
+    const int64_t origin = header_.mesh_lattice_origin[c], period = header_.mesh_lattice_period[c];
+    const int64_t t = x > origin ? x - origin : 0;
+    if (x < origin) D3DMC_COVER("mesh_lattice:below_origin");
+    const int64_t k = (2 * (t << kMeshLatticePeriodShift) + period) / (2 * period);
+    const int64_t y = origin + ((k * period + (int64_t{1} << (kMeshLatticePeriodShift - 1))) >> kMeshLatticePeriodShift);
+    if (y > lattice_max_) D3DMC_COVER("mesh_lattice:clip_high");
+    return int32_t(std::min<int64_t>(y, lattice_max_));
+  }
+
+  // 7.3.7 octree_cell( depth ): the vertices lists[ depth % 2 ][ begin, end ) lie in the cell at
+  // origin, in increasing order.
+  void cell(int depth, const LatticePoint& origin, uint32_t begin, uint32_t end) {
+    if (begin == end) return;
+    const uint32_t* order = w_.lists[depth & 1].data();
+    const int cell_nonzero_flag = decode_flag(SyntaxElement::cell_nonzero_flag,
+                                              kCtxCellNonzero + std::min(depth, kDepthContexts - 1), depth);
+    if (end - begin == 1) D3DMC_COVER("cell:single_vertex");
+    if (!cell_nonzero_flag) {
+      D3DMC_COVER("cell:zero:d" + std::to_string(depth));
+      if (leaves_) report_leaf(depth, origin, -1, end - begin);
+      for (uint32_t i = begin; i < end; ++i) reconstruct(order[i], {0, 0, 0});
+      return;
+    }
+    int split_flag = 0;
+    if (depth < header_.octree_max_depth && end - begin >= 2)
+      split_flag = decode_flag(SyntaxElement::split_flag, kCtxSplit + std::min(depth, kDepthContexts - 1), depth);
+    if (split_flag) {
+      D3DMC_COVER("cell:split:d" + std::to_string(depth));
+      split(depth, origin, begin, end);
+      return;
+    }
+    const uint64_t position = cabac_.bin_count();
+    const auto mode = CellMode(decode_cell_mode_bins(
+        cabac_, &contexts_[kCtxCellMode], header_.spatial_prediction ? &contexts_[kCtxCellModeBin2] : nullptr));
+    if (trace_.on()) trace_.element(position, SyntaxElement::cell_mode, int(mode));
+    D3DMC_COVER(std::string("cell:") + cell_mode_name(mode) + ":d" + std::to_string(depth));
+    if (depth == root_log2_) D3DMC_COVER("cell:unit_side");
+    if (depth == header_.octree_max_depth && end - begin >= 2) D3DMC_COVER("cell:at_max_depth_multi");
+    if (leaves_) report_leaf(depth, origin, int(mode), end - begin);
+    switch (mode) {
+      case CellMode::predicted:
+        // 8.4.7: decoded after the octree, in PredictionOrder; nothing is known of them yet.
+        for (uint32_t i = begin; i < end; ++i) vertices_[order[i]] = VertexState{};
+        break;
+      case CellMode::direct:
+        for (uint32_t i = begin; i < end; ++i)
+          reconstruct(order[i], decode_vector(SyntaxElement::direct_mv, order[i]));
+        break;
+      case CellMode::mean: {
+        const std::array<int64_t, 3> d = decode_vector(SyntaxElement::mean_mv, -1);
+        for (uint32_t i = begin; i < end; ++i) reconstruct(order[i], d);
+        break;
+      }
+      case CellMode::trilinear:
+        trilinear(depth, origin, order + begin, end - begin);
+        break;
+    }
+  }
+
+  // 8.4.5: the eight corner_mv and every vertex's motion interpolated from them.
+  void trilinear(int depth, const LatticePoint& origin, const uint32_t* vertices, uint32_t count) {
+    std::array<int64_t, 3> corner[8];
+    for (int k = 0; k < 8; ++k) corner[k] = decode_vector(SyntaxElement::corner_mv, k);
+    const int s = root_log2_ - depth;
+    for (uint32_t i = 0; i < count; ++i) {
+      const uint32_t v = vertices[i];
+      const int64_t ux = reference_[v][0] - origin[0];
+      const int64_t uy = reference_[v][1] - origin[1];
+      const int64_t uz = reference_[v][2] - origin[2];
+      std::array<int64_t, 3> d;
+      for (int c = 0; c < 3; ++c) {
+        // Along x, then y, then z; corner k has offsets (k & 1, (k >> 1) & 1, k >> 2).
+        const int64_t x00 = lerp(corner[0][c], corner[1][c], ux, s);
+        const int64_t x10 = lerp(corner[2][c], corner[3][c], ux, s);
+        const int64_t x01 = lerp(corner[4][c], corner[5][c], ux, s);
+        const int64_t x11 = lerp(corner[6][c], corner[7][c], ux, s);
+        const int64_t y0 = lerp(x00, x10, uy, s);
+        const int64_t y1 = lerp(x01, x11, uy, s);
+        d[c] = lerp(y0, y1, uz, s);
+      }
+      reconstruct(v, d);
+    }
+  }
+
+  // 7.3.10 predicted_vertices( ) and 8.4.7: every vertex of a predicted cell, in PredictionOrder;
+  // its motion is the rounded mean of the decoded motion of its neighbours decoded before it
+  // plus the dequantized mv_residual.
+  void predicted_vertices() {
+    const PredictionTopology& t = *topology_;
+    const uint32_t* first = t.first.data();
+    const uint32_t* neighbours = t.neighbours.data();
+    VertexState* const state = vertices_;
+    // Read once: the contexts' updates are byte stores, which could otherwise alias them.
+    const bool residual_context = header_.residual_context;
+    const int64_t weight = header_.residual_prediction_weight;
+    const int unary_cutoff = header_.residual_unary_cutoff, eg_order = header_.residual_eg_order;
+    const bool coded[3] = {header_.mv_range[0] > 0, header_.mv_range[1] > 0, header_.mv_range[2] > 0};
+    for (const uint32_t v : t.order) {
+      if (state[v].known) continue;
+      // The neighbours decoded before v (n), and among them those of predicted cells (count),
+      // their mv_residual magnitudes (context classes, 9.3.2) and dequantized residuals
+      // (residual prediction): unknown ones add zeros.
+      int64_t n = 0, count = 0;
+      int64_t sum[3] = {0, 0, 0}, magnitude_sum[3] = {0, 0, 0}, residual_sum[3] = {0, 0, 0};
+      for (uint32_t k = first[v]; k < first[v + 1]; ++k) {
+        const VertexState& u = state[neighbours[k]];
+        n += u.known;
+        count += u.has_residual;
+        for (int c = 0; c < 3; ++c) {
+          sum[c] += u.motion[c];
+          magnitude_sum[c] += u.level[c];
+          residual_sum[c] += u.residual[c];
+        }
+      }
+      if (n == 0) D3DMC_COVER("predicted:no_neighbour");
+      if (n >= 6) D3DMC_COVER("predicted:six_neighbours");
+      std::array<int64_t, 3> d{0, 0, 0};
+      int32_t level[3] = {0, 0, 0}, residual[3] = {0, 0, 0};
+      for (int c = 0; c < 3; ++c) {
+        if (n > 0) d[c] = signed_quotient(sum[c], n >> 1, n);
+        if (weight > 0 && count > 0) d[c] += signed_quotient(weight * residual_sum[c], 2 * count, 4 * count);
+        int context_class = 0;
+        if (residual_context) {
+          context_class = residual_context_class(count, magnitude_sum[c]);
+          D3DMC_COVER("residual_context:class_" + std::to_string(context_class));
+        }
+        if (coded[c]) {
+          ContextState* prefix = &contexts_[size_t(residual_prefix_context(context_class, c))];
+          const int64_t q = decode_level(SyntaxElement::mv_residual, c, v, prefix, unary_cutoff, eg_order);
+          residual[c] = int32_t(dequantize(c, q));
+          level[c] = int32_t(q < 0 ? -q : q);
+          d[c] += residual[c];
+        }
+      }
+      reconstruct(v, d);
+      VertexState& s = state[v];
+      s.has_residual = 1;
+      for (int c = 0; c < 3; ++c) {
+        s.level[c] = level[c];
+        s.residual[c] = residual[c];
+      }
+    }
+  }
+
+  void report_leaf(int depth, const LatticePoint& origin, int mode, uint32_t vertex_count) const {
+    OctreeLeaf leaf;
+    leaf.mesh_index = mesh_index_;
+    leaf.depth = depth;
+    leaf.origin = origin;
+    leaf.log2_size = root_log2_ - depth;
+    leaf.mode = mode;
+    leaf.vertex_count = vertex_count;
+    (*leaves_)(leaf);
+  }
+
+  // 8.4.2: children in order k = bx + 2 by + 4 bz, vertices keep their relative order. A cell's
+  // children are listed in the other list, over the same range: siblings' ranges are disjoint.
+  void split(int depth, const LatticePoint& origin, uint32_t begin, uint32_t end) {
+    const int bit = root_log2_ - depth - 1;
+    const uint32_t* order = w_.lists[depth & 1].data();
+    uint32_t* children = w_.lists[(depth + 1) & 1].data();
+    uint8_t* child = w_.child.data();
+    uint32_t counts[9] = {0};
+    for (uint32_t i = begin; i < end; ++i) {
+      const LatticePoint& p = reference_[order[i]];
+      const uint8_t k = uint8_t((((p[0] - root_origin_[0]) >> bit) & 1) | ((((p[1] - root_origin_[1]) >> bit) & 1) << 1) |
+                                ((((p[2] - root_origin_[2]) >> bit) & 1) << 2));
+      child[i] = k;
+      ++counts[k + 1];
+    }
+    for (int k = 1; k < 9; ++k) counts[k] += counts[k - 1];
+    uint32_t fill[8];
+    for (int k = 0; k < 8; ++k) fill[k] = begin + counts[k];
+    for (uint32_t i = begin; i < end; ++i) children[fill[child[i]]++] = order[i];
+    for (int k = 0; k < 8; ++k) {
+      LatticePoint child_origin = origin;
+      for (int c = 0; c < 3; ++c) child_origin[c] += ((k >> c) & 1) << bit;
+      if (counts[k] == counts[k + 1]) D3DMC_COVER("cell:empty_child");
+      cell(depth + 1, child_origin, begin + counts[k], begin + counts[k + 1]);
+    }
+  }
+
+  Workspace& w_;
+  const PMeshHeader& header_;
+  ContextTable& contexts_;
+  Tracer& trace_;
+  const std::vector<LatticePoint>& reference_;
+  const PredictionTopology* topology_;
+  const OctreeLeafSink* leaves_;
+  const uint32_t mesh_index_;
+  std::vector<LatticePoint>& output_;
+  const int64_t levels_;
+  const int64_t max_coded_;
+  const int32_t lattice_max_;
+  VertexState* vertices_ = nullptr;  // with spatial prediction
+  CabacDecoder cabac_;
+  LatticePoint root_origin_{};
+  int root_log2_ = 0;
+  // dequantize( ): mv_range = quotient * L + remainder, and the next magnitude's numerator.
+  int64_t range_quotient_[3] = {0, 0, 0}, range_remainder_[3] = {0, 0, 0};
+  int64_t next_quotient_[3] = {0, 0, 0}, next_remainder_[3] = {0, 0, 0};
+};
+
+}  // namespace
+
+uint64_t decode_octree(BitReader& reader, const OctreeInput& input, ContextTable& contexts, Tracer& trace,
+                       std::vector<LatticePoint>* output) {
+  return OctreeDecoder(input, contexts, trace, output).decode(reader);
+}
+
+}  // namespace d3dmc::dec
