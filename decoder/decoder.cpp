@@ -304,6 +304,7 @@ class StreamDecoder {
         }
         if (++meshes_in_gom_ >= 10) D3DMC_COVER("gom:contexts_carried_10");
         LatticeFrame frame;
+        frame.positions = std::move(spare_positions_);  // overwritten whole: no allocation per mesh
         PMeshReferences references{reference_};
         // Temporal prediction needs the frame before the reference once the reference is a P-mesh.
         if (reference_.mesh_index != gom_start_index_) references.before_reference = &before_reference_;
@@ -457,7 +458,9 @@ class StreamDecoder {
     }
     sink_(out);
     ++frames_output_;
-    if (sequence_.temporal_prediction_enabled) before_reference_ = std::move(reference_.positions);
+    // The positions no longer predicted from are kept for the next P-mesh to decode into.
+    if (sequence_.temporal_prediction_enabled) std::swap(before_reference_, reference_.positions);
+    spare_positions_ = std::move(reference_.positions);
     reference_ = std::move(out.frame);
   }
 
@@ -480,6 +483,7 @@ class StreamDecoder {
   ContextTable contexts_ = initial_contexts();
   LatticeFrame reference_;
   std::vector<LatticePoint> before_reference_;  // the frame decoded before reference_
+  std::vector<LatticePoint> spare_positions_;  // a released frame's storage
   uint32_t gom_start_index_ = 0;  // mesh_index of the GOM's I-mesh
   PredictionTopology topology_;
   std::optional<LatticeFrame> pending_;
