@@ -349,6 +349,9 @@ Mesh read_ply(const std::string& path, const std::string& data) {
   for (const PlyElement& element : header.elements) {
     const bool is_vertex = &element == layout.vertex;
     const bool is_face = &element == layout.face;
+    // A record without properties takes no byte of a binary body: nothing to read, however many
+    // the header counts (billions would otherwise be looped over).
+    if (element.properties.empty() && header.encoding != PlyEncoding::ascii) continue;
     for (uint64_t record = 0; record < element.count; ++record) {
       source.begin_record(element, record);
       std::array<double, 3> position{};

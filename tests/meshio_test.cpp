@@ -594,3 +594,18 @@ TEST(RealData, EverySequenceReadsWithConstantConnectivity) {
 }
 
 }  // namespace
+
+// A fuzz finding: an element without properties counted in billions takes no byte of a binary
+// body; the reader must not loop over its records.
+TEST(PlyReader, AnElementWithoutPropertiesCountedInBillionsIsNotLoopedOver) {
+  std::string data =
+      "ply\nformat binary_little_endian 1.0\nelement extra 4000000000\nelement vertex 3\nproperty float x\n"
+      "property float y\nproperty float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const float xyz[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  data.append(reinterpret_cast<const char*>(xyz), sizeof xyz);
+  data.push_back('\3');
+  for (int32_t v : {0, 1, 2}) data.append(reinterpret_cast<const char*>(&v), sizeof v);
+  const d3dmc::meshio::Mesh mesh = d3dmc::meshio::parse_mesh("extra.ply", data);
+  EXPECT_EQ(mesh.positions.size(), 3u);
+  EXPECT_EQ(mesh.faces.size(), 1u);
+}
