@@ -67,6 +67,11 @@ std::vector<std::string> required_points() {
            "residual_context:class_2", "residual_context:class_3", "residual_context:class_4",
            "residual_prediction:weight_0", "residual_prediction:weight_1", "residual_prediction:weight_2",
            "residual_prediction:weight_3",
+           // version 1.4: affine prediction
+           "version:1.4", "tools:affine_prediction_on", "tools:affine_prediction_off", "affine_prediction:ridge_0",
+           "affine_prediction:ridge_1", "affine_prediction:ridge_2", "affine_prediction:ridge_3",
+           "affine_prediction:too_few_neighbours", "affine_prediction:neighbours_capped",
+           "affine_prediction:offsets_scaled", "affine_prediction:target_clipped",
            // rules of clauses 7 to 10 that only a non-conforming stream (or a level) reaches
            "intra_order_mode:1_single_vertex", "rule:i_mesh_alignment_bit", "rule:cabac_alignment_bit",
            "rule:cabac_init_p_mesh", "rule:cabac_init_vertex_map", "rule:end_of_mesh_flag_0",

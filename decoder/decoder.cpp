@@ -420,7 +420,13 @@ class StreamDecoder {
         if (sequence_.version_minor >= 3) {
           sequence_.residual_context_enabled = read_u(SyntaxElement::residual_context_enabled_flag) != 0;
           sequence_.residual_prediction_enabled = read_u(SyntaxElement::residual_prediction_enabled_flag) != 0;
-          read_u(SyntaxElement::reserved_zero_3bits);
+          if (sequence_.version_minor >= 4) {
+            sequence_.affine_prediction_enabled = read_u(SyntaxElement::affine_prediction_enabled_flag) != 0;
+            read_u(SyntaxElement::reserved_zero_2bits);
+            D3DMC_COVER(std::string("tools:affine_prediction_") + (sequence_.affine_prediction_enabled ? "on" : "off"));
+          } else {
+            read_u(SyntaxElement::reserved_zero_3bits);
+          }
           D3DMC_COVER(std::string("tools:residual_context_") + (sequence_.residual_context_enabled ? "on" : "off"));
           D3DMC_COVER(std::string("tools:residual_prediction_") + (sequence_.residual_prediction_enabled ? "on" : "off"));
         } else {

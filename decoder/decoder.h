@@ -27,6 +27,7 @@ struct SequenceHeader {
   bool mesh_lattice_enabled = false;         // 1.2 tool; false in 1.0 and 1.1 streams
   bool residual_context_enabled = false;     // 1.3 tools; false in earlier streams
   bool residual_prediction_enabled = false;
+  bool affine_prediction_enabled = false;  // 1.4
 };
 
 // absent: no frame_hash unit follows the frame; match: one does and its frame_md5 is the frame's

@@ -4,6 +4,7 @@
 #include <array>
 #include <vector>
 
+#include "affine_prediction.h"
 #include "cabac_decoder.h"
 #include "coverage.h"
 #include "syntax.h"
@@ -333,6 +334,7 @@ class OctreeDecoder {
     // Read once: the contexts' updates are byte stores, which could otherwise alias them.
     const bool residual_context = header_.residual_context;
     const int64_t weight = header_.residual_prediction_weight;
+    const int ridge = header_.affine_prediction_ridge;
     const int unary_cutoff = header_.residual_unary_cutoff, eg_order = header_.residual_eg_order;
     const bool coded[3] = {header_.mv_range[0] > 0, header_.mv_range[1] > 0, header_.mv_range[2] > 0};
     for (const uint32_t v : t.order) {
@@ -342,8 +344,18 @@ class OctreeDecoder {
       // (residual prediction): unknown ones add zeros.
       int64_t n = 0, count = 0;
       int64_t sum[3] = {0, 0, 0}, magnitude_sum[3] = {0, 0, 0}, residual_sum[3] = {0, 0, 0};
+      AffineNeighbours fit;
       for (uint32_t k = first[v]; k < first[v + 1]; ++k) {
         const VertexState& u = state[neighbours[k]];
+        if (ridge > 0 && u.known && fit.count < kAffineMaxNeighbours) {
+          // 8.4.7.1: the first known neighbours, in increasing index.
+          const LatticePoint& r = reference_[neighbours[k]];
+          for (int c = 0; c < 3; ++c) {
+            fit.reference[fit.count][c] = r[c];
+            fit.motion[fit.count][c] = u.motion[c];
+          }
+          ++fit.count;
+        }
         n += u.known;
         count += u.has_residual;
         for (int c = 0; c < 3; ++c) {
@@ -356,8 +368,18 @@ class OctreeDecoder {
       if (n >= 6) D3DMC_COVER("predicted:six_neighbours");
       std::array<int64_t, 3> d{0, 0, 0};
       int32_t level[3] = {0, 0, 0}, residual[3] = {0, 0, 0};
-      for (int c = 0; c < 3; ++c) {
+      for (int c = 0; c < 3; ++c)
         if (n > 0) d[c] = signed_quotient(sum[c], n >> 1, n);
+      if (ridge > 0) {
+        if (fit.count < 2) D3DMC_COVER("affine_prediction:too_few_neighbours");
+        if (fit.count == kAffineMaxNeighbours) D3DMC_COVER("affine_prediction:neighbours_capped");
+        const LatticePoint& r = reference_[v];
+        const int64_t reference_v[3] = {r[0], r[1], r[2]}, mean[3] = {d[0], d[1], d[2]};
+        int64_t correction[3];
+        affine_correction(ridge, fit, reference_v, mean, correction);
+        for (int c = 0; c < 3; ++c) d[c] += correction[c];
+      }
+      for (int c = 0; c < 3; ++c) {
         if (weight > 0 && count > 0) d[c] += signed_quotient(weight * residual_sum[c], 2 * count, 4 * count);
         int context_class = 0;
         if (residual_context) {

@@ -26,6 +26,7 @@ struct PMeshHeader {
   bool spatial_prediction = false;  // spatial_prediction_enabled_flag of the sequence
   bool residual_context = false;    // residual_context_enabled_flag of the sequence (9.3.2)
   int residual_prediction_weight = 0;  // 8.4.7: quarters of the neighbours' mean residual added
+  int affine_prediction_ridge = 0;     // 8.4.7.1: 0, or the ridge of the neighbours' affine fit
   int residual_unary_cutoff = 0;
   int residual_eg_order = 0;
   bool mesh_lattice_flag = false;   // 8.4.8: positions snapped to the mesh lattice

@@ -78,6 +78,10 @@ void decode_p_mesh(BitReader& reader, const SequenceHeader& sequence, ContextTab
       header.residual_prediction_weight = int(header_reader.read(SyntaxElement::residual_prediction_weight, 3));
       D3DMC_COVER("residual_prediction:weight_" + std::to_string(header.residual_prediction_weight));
     }
+    if (sequence.affine_prediction_enabled) {
+      header.affine_prediction_ridge = int(header_reader.read(SyntaxElement::affine_prediction_ridge, 3));
+      D3DMC_COVER("affine_prediction:ridge_" + std::to_string(header.affine_prediction_ridge));
+    }
   }
   while (!reader.byte_aligned()) {
     const uint64_t position = reader.stream_position();

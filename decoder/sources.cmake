@@ -2,6 +2,7 @@
 # and the WebAssembly build (web/CMakeLists.txt, which puts its own Draco binding in place of
 # draco_decode.cpp) compile this one list.
 set(D3DMC_DECODER_SOURCES
+  affine_prediction.cpp
   bit_reader.cpp
   cabac_decoder.cpp
   coverage.cpp

@@ -12,6 +12,7 @@ add_library(d3dmc_encoder STATIC
   rate_control.cpp
   neighbourhood.cpp
   spatial_prediction.cpp
+  affine_fit.cpp
   p_mesh_coder.cpp
   lattice.cpp
   outliers.cpp

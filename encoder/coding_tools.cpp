@@ -26,6 +26,10 @@ const std::vector<ToolInfo>& coding_tool_table() {
       {"residual-prediction", "(version 1.3) a predicted vertex's prediction plus 0, 1/4, 1/2 or 3/4 of the mean "
        "residual of its neighbours coded before it, the share chosen per P-mesh (with spatial prediction only)",
        &CodingTools::residual_prediction},
+      {"affine-prediction", "(version 1.4) a predicted vertex's prediction corrected by a ridge-regularized affine "
+       "fit of the reference positions of its known neighbours to their decoded motion (rotation, shear, scaling "
+       "of the neighbourhood), the ridge chosen per P-mesh (with spatial prediction only)",
+       &CodingTools::affine_prediction},
   };
   return table;
 }
@@ -38,7 +42,13 @@ CodingTools CodingTools::all() {
 
 CodingTools CodingTools::up_to_version_1_2() {
   CodingTools tools = all();
-  tools.residual_context = tools.residual_prediction = false;
+  tools.residual_context = tools.residual_prediction = tools.affine_prediction = false;
+  return tools;
+}
+
+CodingTools CodingTools::up_to_version_1_3() {
+  CodingTools tools = all();
+  tools.affine_prediction = false;
   return tools;
 }
 

@@ -461,8 +461,9 @@ int main(int argc, char** argv) {
     std::fprintf(report, "%s: %s, lambda %g, %d position bits, %.2f s\n", output.c_str(), enc::mode_name(config.mode),
                 config.lambda, result.position_bits, seconds);
     if (target.kind != enc::Target::none)
-      std::fprintf(report, "target %s %g: reached %g (%s) in %d encodes\n", enc::target_name(target.kind), target.value,
-                   outcome.reached, outcome.met ? "met" : "NOT met", outcome.encodes);
+      std::fprintf(report, "target %s %g: reached %g (%s) in %d encodes%s\n", enc::target_name(target.kind), target.value,
+                   outcome.reached, outcome.met ? "met" : "NOT met", outcome.encodes,
+                   outcome.stepped ? (", in a step of the measure: a lambda at most 3 % larger gives " + std::to_string(outcome.step_above)).c_str() : "");
     enc::print_report(report, result, config, !quiet);
     if (std::fflush(stdout) != 0 || std::ferror(stdout)) throw std::runtime_error("cannot write standard output");
     return 0;

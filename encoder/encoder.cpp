@@ -143,10 +143,16 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
   tools_v1_1.mesh_lattice = false;
   tools_v1_1.residual_context = false;
   tools_v1_1.residual_prediction = false;
+  tools_v1_1.affine_prediction = false;
   // The residual tools serve only with spatial prediction (the residuals they code).
   const bool residual_context = config.tools.residual_context && config.tools.spatial_prediction;
   const bool residual_prediction = config.tools.residual_prediction && config.tools.spatial_prediction;
-  const int version_minor = std::max(residual_context || residual_prediction ? 3 : lattice_enabled ? 2 : tools_v1_1.any() ? 1 : 0,
+  const bool affine_prediction = config.tools.affine_prediction && config.tools.spatial_prediction;
+  const int version_minor = std::max(affine_prediction                           ? 4
+                                     : residual_context || residual_prediction ? 3
+                                     : lattice_enabled                         ? 2
+                                     : tools_v1_1.any()                        ? 1
+                                                                               : 0,
                                      config.overrides ? config.overrides->min_version_minor : 0);
   StreamWriter stream(trace, version_minor);
   {
@@ -175,7 +181,12 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
         element(SyntaxElement::mesh_lattice_enabled_flag, lattice_enabled);
         element(SyntaxElement::residual_context_enabled_flag, residual_context);
         element(SyntaxElement::residual_prediction_enabled_flag, residual_prediction);
-        element(SyntaxElement::reserved_zero_3bits, 0);
+        if (version_minor >= 4) {
+          element(SyntaxElement::affine_prediction_enabled_flag, affine_prediction);
+          element(SyntaxElement::reserved_zero_2bits, 0);
+        } else {
+          element(SyntaxElement::reserved_zero_3bits, 0);
+        }
       } else if (version_minor >= 2) {
         element(SyntaxElement::mesh_lattice_enabled_flag, lattice_enabled);
         element(SyntaxElement::reserved_zero_5bits, 0);
@@ -222,6 +233,7 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
     params.temporal_enabled = config.tools.temporal_prediction;
     params.residual_context = residual_context;
     params.residual_prediction = residual_prediction;
+    params.affine_prediction = affine_prediction;
     params.max_quant_bits = max_quant_bits(version_minor);
     params.squared_error = config.squared_error;
   }

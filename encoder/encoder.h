@@ -41,15 +41,18 @@ struct CodingTools {
   bool mesh_lattice = false;         // P-mesh: snapped to the input's own per-frame grid (version 1.2)
   bool residual_context = false;     // mv_residual contexts chosen by the neighbours' residuals (version 1.3)
   bool residual_prediction = false;  // a share of the neighbours' residuals added to the prediction (1.3)
+  bool affine_prediction = false;    // the prediction corrected by an affine fit of the neighbours (1.4)
 
   static CodingTools paper() { return CodingTools{}; }
   static CodingTools all();
   static CodingTools up_to_version_1_2();  // every tool of versions 1.1 and 1.2 (all but the residual tools)
+  static CodingTools up_to_version_1_3();  // every tool of versions 1.1 to 1.3 (all but affine prediction)
   bool any() const;                  // some tool is on (version 1.1 or 1.2; the lattice alone may go unused)
   bool operator==(const CodingTools& o) const {
     return spatial_prediction == o.spatial_prediction && temporal_prediction == o.temporal_prediction &&
            order_map == o.order_map && intra_shift == o.intra_shift && mesh_lattice == o.mesh_lattice &&
-           residual_context == o.residual_context && residual_prediction == o.residual_prediction;
+           residual_context == o.residual_context && residual_prediction == o.residual_prediction &&
+           affine_prediction == o.affine_prediction;
   }
 };
 
@@ -200,6 +203,12 @@ struct TargetOutcome {
   double reached = 0;  // the target's measure for it
   bool met = false;
   int encodes = 0;     // whole encodes the search ran
+  // A distortion target inside a step of the measure: between two lambdas less than
+  // kStepLambdaRatio apart the distortion jumps over the band the target allows; the lower side
+  // is returned and counts as met (the least distortion at or below the target that any lambda
+  // near there gives).
+  bool stepped = false;
+  double step_above = 0;  // the distortion just past the step
   std::string advice;  // when not met: what was reached and what would help
 };
 

@@ -113,6 +113,9 @@ struct StreamOverrides {
   // With the residual-prediction tool: residual_prediction_weight of each P-mesh (0..3), or -1
   // for the encoder's choice.
   std::function<int(uint32_t mesh_index)> residual_weight;
+  // With the affine-prediction tool: affine_prediction_ridge of each P-mesh (0..3), or -1 for the
+  // encoder's choice.
+  std::function<int(uint32_t mesh_index)> affine_ridge;
 };
 
 }  // namespace d3dmc::enc

@@ -156,6 +156,7 @@ struct Planned {
   std::vector<Motion> motion;
   std::vector<Motion> residuals;  // open-loop residuals, with spatial prediction
   int residual_weight = 0;        // residual_prediction_weight they were estimated with
+  int affine_ridge = 0;           // affine_prediction_ridge they were estimated with
   CellPlan plan;
   Quantizer quantizer;
   int max_depth = 0;
@@ -238,23 +239,24 @@ Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<
       rd.lambda_grid = &rd_grid;
     }
     if (params.neighbourhood) {
-      out.residuals = open_loop_residuals(*params.neighbourhood, motion);
-      if (params.residual_prediction) {
-        // The residual prediction weight whose open-loop residuals promise the fewest bits.
-        double least = 0;
-        std::vector<Motion> best;
-        for (int w = 0; w < 4; ++w) {
-          std::vector<Motion> weighted = weighted_residuals(*params.neighbourhood, out.residuals, w);
+      // The affine prediction ridge and residual prediction weight whose open-loop residuals
+      // promise the fewest bits.
+      const int ridges = params.affine_prediction ? 4 : 1, weights = params.residual_prediction ? 4 : 1;
+      double least = 0;
+      for (int ridge = 0; ridge < ridges; ++ridge) {
+        const std::vector<Motion> fitted = open_loop_residuals(*params.neighbourhood, reference, motion, ridge);
+        for (int w = 0; w < weights; ++w) {
+          std::vector<Motion> weighted = weighted_residuals(*params.neighbourhood, fitted, w);
           double bits = 0;
           for (const Motion& m : weighted)
             for (int c = 0; c < 3; ++c) bits += std::log2(1.0 + double(std::abs(m[c])));
-          if (w == 0 || bits < least) {
+          if ((ridge == 0 && w == 0) || bits < least) {
             least = bits;
-            best = std::move(weighted);
+            out.residuals = std::move(weighted);
             out.residual_weight = w;
+            out.affine_ridge = ridge;
           }
         }
-        out.residuals = std::move(best);
       }
       rd.predicted_residuals = &out.residuals;
       if (params.residual_context) rd.residual_classes = params.neighbourhood;
@@ -393,32 +395,40 @@ PMeshCoded code_p_mesh(const std::vector<LatticePoint>& previous, const std::vec
       for (int k = 0; k < kResidualContextClasses; ++k)
         class_rates.emplace_back(contexts, residual_guess, quantizer.max_coded, coded, residual_prefix_context(k, 0));
     }
-    // Residual prediction: the weight whose coding of the predicted vertices has the least J.
-    out.residual_weight = planned.residual_weight;
+    // Residual prediction and affine prediction: the weight, then the ridge, whose coding of the
+    // predicted vertices has the least J (or the ones a test stream forces).
     const std::vector<LatticePoint> octree_reconstruction = out.reconstruction;
-    predicted = code_predicted_vertices(*params.neighbourhood, marks, reference, motion, quantizer, rates, lambda,
-                                        params.squared_error, params.position_bits, &out.reconstruction, snap,
-                                        params.residual_context ? &class_rates : nullptr, out.residual_weight);
+    auto code_with = [&](int weight, int ridge, std::vector<LatticePoint>* reconstruction) {
+      *reconstruction = octree_reconstruction;
+      return code_predicted_vertices(*params.neighbourhood, marks, reference, motion, quantizer, rates, lambda,
+                                     params.squared_error, params.position_bits, reconstruction, snap,
+                                     params.residual_context ? &class_rates : nullptr, weight, ridge);
+    };
     const int forced_weight = overrides && overrides->residual_weight ? overrides->residual_weight(params.mesh_index) : -1;
-    if (params.residual_prediction && forced_weight >= 0) {
-      out.residual_weight = forced_weight;
-      out.reconstruction = octree_reconstruction;
-      predicted = code_predicted_vertices(*params.neighbourhood, marks, reference, motion, quantizer, rates, lambda,
-                                          params.squared_error, params.position_bits, &out.reconstruction, snap,
-                                          params.residual_context ? &class_rates : nullptr, forced_weight);
-    } else if (params.residual_prediction && rdo)
-      for (int w = 0; w < 4; ++w) {
-        if (w == planned.residual_weight) continue;
-        std::vector<LatticePoint> reconstruction = octree_reconstruction;
-        PredictedVertices candidate = code_predicted_vertices(
-            *params.neighbourhood, marks, reference, motion, quantizer, rates, lambda, params.squared_error,
-            params.position_bits, &reconstruction, snap, params.residual_context ? &class_rates : nullptr, w);
-        if (candidate.cost < predicted.cost) {
-          predicted = std::move(candidate);
-          out.reconstruction = std::move(reconstruction);
-          out.residual_weight = w;
-        }
+    const int forced_ridge = overrides && overrides->affine_ridge ? overrides->affine_ridge(params.mesh_index) : -1;
+    out.residual_weight = params.residual_prediction && forced_weight >= 0 ? forced_weight : planned.residual_weight;
+    out.affine_ridge = params.affine_prediction && forced_ridge >= 0 ? forced_ridge : planned.affine_ridge;
+    predicted = code_with(out.residual_weight, out.affine_ridge, &out.reconstruction);
+    auto try_candidate = [&](int weight, int ridge) {
+      std::vector<LatticePoint> reconstruction;
+      PredictedVertices candidate = code_with(weight, ridge, &reconstruction);
+      if (candidate.cost < predicted.cost) {
+        predicted = std::move(candidate);
+        out.reconstruction = std::move(reconstruction);
+        out.residual_weight = weight;
+        out.affine_ridge = ridge;
       }
+    };
+    if (params.residual_prediction && forced_weight < 0 && rdo) {
+      const int ridge = out.affine_ridge, planned_weight = out.residual_weight;
+      for (int w = 0; w < 4; ++w)
+        if (w != planned_weight) try_candidate(w, ridge);
+    }
+    if (params.affine_prediction && forced_ridge < 0 && rdo) {
+      const int weight = out.residual_weight, planned_ridge = out.affine_ridge;
+      for (int r = 0; r < 4; ++r)
+        if (r != planned_ridge) try_candidate(weight, r);
+    }
     for (int c = 0; c < 3; ++c) residual_histogram[c].assign(1, 0);
     for (const Values& q : predicted.residuals) count_magnitudes(q, residual_histogram);
     residual_binarization = choose_binarization(residual_histogram, coded);
@@ -457,6 +467,7 @@ PMeshCoded code_p_mesh(const std::vector<LatticePoint>& previous, const std::vec
     header_element(SyntaxElement::residual_unary_cutoff, uint64_t(residual_binarization.unary_cutoff));
     header_element(SyntaxElement::residual_eg_order, uint64_t(residual_binarization.eg_order));
     if (params.residual_prediction) header_element(SyntaxElement::residual_prediction_weight, uint64_t(out.residual_weight));
+    if (params.affine_prediction) header_element(SyntaxElement::affine_prediction_ridge, uint64_t(out.affine_ridge));
   }
   while (!writer.byte_aligned()) header_element(SyntaxElement::cabac_alignment_zero_bit, 0);
   out.bits_header = double(writer.position());

@@ -35,6 +35,7 @@ struct PMeshParams {
   bool lattice_enabled = false;            // mesh_lattice_enabled_flag (version 1.2)
   bool residual_context = false;           // residual_context_enabled_flag (version 1.3)
   bool residual_prediction = false;        // residual_prediction_enabled_flag (version 1.3)
+  bool affine_prediction = false;          // affine_prediction_enabled_flag (version 1.4)
   // The mesh's own grid, when its input lies on one (detect_mesh_lattice; current holds the grid
   // points): the P-mesh is coded both with and without mesh_lattice_flag, and the one of least
   // J = D + lambda R is kept.
@@ -56,6 +57,7 @@ struct PMeshCoded {
   int temporal_weight = 0;                 // temporal_prediction_weight
   bool mesh_lattice = false;               // mesh_lattice_flag
   int residual_weight = 0;                 // residual_prediction_weight
+  int affine_ridge = 0;                    // affine_prediction_ridge
   double cost = 0;                         // J = D + lambda R of the reconstruction and the payload
   // The payload's bits by what they code: the CABAC part split in proportion to each bin's
   // cost at its context state when coded.

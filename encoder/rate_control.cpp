@@ -21,6 +21,8 @@ namespace {
 constexpr double kMinLambda = 1e-9, kMaxLambda = 1e-1;
 // The grid: lambda * 2^k, k = -kGridHalf .. kGridHalf (a factor 64 either way).
 constexpr int kGridHalf = 6;
+// TargetOutcome::stepped: trials on either side of a distortion target this close in lambda.
+constexpr double kStepLambdaRatio = 1.03;
 
 bool rate_kind(Target::Kind kind) { return kind == Target::bpvf || kind == Target::kbps; }
 
@@ -150,6 +152,7 @@ EncodeResult encode_to_target(const std::vector<meshio::Mesh>& frames, const Enc
   double lambda = std::clamp(config.lambda > 0 ? config.lambda : 2e-5, kMinLambda, kMaxLambda);
   std::optional<size_t> chosen;
   bool at_end = false;  // the range's end was tried and the target lies beyond it
+  bool stepped = false;  // a distortion target inside a step of the measure
   double gain = 1;  // the measure's move per move the model promised, in logs
   while (int(trials.size()) < std::max(1, options.max_encodes)) {
     const Trial& t = run(lambda);
@@ -175,6 +178,13 @@ EncodeResult encode_to_target(const std::vector<meshio::Mesh>& frames, const Enc
       } else if (!above || trials[i].lambda < trials[*above].lambda) {
         above = i;
       }
+    }
+    // A distortion that jumps over the band between lambdas this close: the target lies in a step
+    // of the measure (a mesh's quantizer or prediction changing), and the side within it is met.
+    if (!rate && below && above && trials[*above].lambda / trials[*below].lambda < kStepLambdaRatio) {
+      chosen = *below;
+      stepped = true;
+      break;
     }
     // The model from this encode, its steps scaled by how far the last step's measure moved
     // against how far the model of the encode before promised (closed-loop coding moves less,
@@ -225,7 +235,11 @@ EncodeResult encode_to_target(const std::vector<meshio::Mesh>& frames, const Enc
   const Trial& c = trials[*chosen];
   out.lambda = c.lambda;
   out.reached = c.value;
-  out.met = met(c.value) || (!rate && !at_end && c.value <= T && c.lambda >= kMaxLambda);
+  out.met = met(c.value) || (!rate && !at_end && c.value <= T && c.lambda >= kMaxLambda) || stepped;
+  out.stepped = stepped;
+  if (stepped)
+    for (const Trial& t : trials)
+      if (t.value > T && (out.step_above == 0 || t.value < out.step_above)) out.step_above = t.value;
   if (!out.met) {
     const EncodeResult& r = c.result;
     double intra_bits = 0;

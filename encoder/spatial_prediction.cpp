@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "affine_fit.h"
 #include "contexts.h"
 #include "mesh_lattice.h"
 
@@ -19,6 +20,28 @@ std::vector<Motion> open_loop_residuals(const Neighbourhood& n, const std::vecto
       for (int c = 0; c < 3; ++c) sum[c] += motion[u][c];
     }
     for (int c = 0; c < 3; ++c) residual[v][c] = motion[v][c] - rounded_mean(sum[c], count);
+  }
+  return residual;
+}
+
+std::vector<Motion> open_loop_residuals(const Neighbourhood& n, const std::vector<LatticePoint>& reference,
+                                        const std::vector<Motion>& motion, int ridge) {
+  if (ridge == 0) return open_loop_residuals(n, motion);
+  std::vector<Motion> residual(motion.size());
+  for (uint32_t v = 0; v < motion.size(); ++v) {
+    int64_t sum[3] = {0, 0, 0}, count = 0;
+    FitNeighbours fit;
+    for (uint32_t k = n.first[v]; k < n.first[v + 1]; ++k) {
+      const uint32_t u = n.neighbours[k];
+      if (n.rank[u] > n.rank[v]) continue;
+      ++count;
+      for (int c = 0; c < 3; ++c) sum[c] += motion[u][c];
+      fit.add(reference[u].data(), motion[u].data());
+    }
+    int64_t mean[3], correction[3];
+    for (int c = 0; c < 3; ++c) mean[c] = rounded_mean(sum[c], count);
+    affine_fit_correction(ridge, fit, reference[v].data(), mean, correction);
+    for (int c = 0; c < 3; ++c) residual[v][c] = motion[v][c] - mean[c] - correction[c];
   }
   return residual;
 }
@@ -45,7 +68,8 @@ PredictedVertices code_predicted_vertices(const Neighbourhood& n, const std::vec
                                           const ValueRates& rates, double lambda, bool squared_error,
                                           int position_bits,
                                           std::vector<LatticePoint>* recon, const MeshLattice* snap,
-                                          const std::vector<ValueRates>* class_rates, int residual_weight) {
+                                          const std::vector<ValueRates>* class_rates, int residual_weight,
+                                          int affine_ridge) {
   const int64_t lattice_max = (int64_t{1} << position_bits) - 1;
   std::vector<uint8_t> known(predicted.size());
   for (size_t v = 0; v < known.size(); ++v) known[v] = !predicted[v];
@@ -80,17 +104,25 @@ PredictedVertices code_predicted_vertices(const Neighbourhood& n, const std::vec
       }
     }
     int64_t sum[3] = {0, 0, 0}, count = 0;
+    FitNeighbours fit;
     for (uint32_t k = n.first[v]; k < n.first[v + 1]; ++k) {
       const uint32_t u = n.neighbours[k];
       if (!known[u]) continue;
       ++count;
-      for (int c = 0; c < 3; ++c) sum[c] += int64_t((*recon)[u][c]) - reference[u][c];
+      int64_t decoded[3];
+      for (int c = 0; c < 3; ++c) {
+        decoded[c] = int64_t((*recon)[u][c]) - reference[u][c];
+        sum[c] += decoded[c];
+      }
+      if (affine_ridge > 0) fit.add(reference[u].data(), decoded);
     }
-    int64_t prediction[3];
+    int64_t prediction[3], mean[3], fitted[3] = {0, 0, 0};
+    for (int c = 0; c < 3; ++c) mean[c] = rounded_mean(sum[c], count);
+    if (affine_ridge > 0) affine_fit_correction(affine_ridge, fit, reference[v].data(), mean, fitted);
     int32_t candidates[3][2];
     int choices[3];
     for (int c = 0; c < 3; ++c) {
-      prediction[c] = rounded_mean(sum[c], count) + correction[c];
+      prediction[c] = mean[c] + fitted[c] + correction[c];
       int32_t q = quantizer.quantize(double(motion[v][c] - prediction[c]), c);
       if (snap)
         q = snapped_value(*snap, quantizer, c, q, reference[v][c] + prediction[c], int64_t(reference[v][c]) + motion[v][c]);

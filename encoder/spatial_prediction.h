@@ -24,6 +24,11 @@ inline int64_t rounded_mean(int64_t sum, int64_t n) {
 // motion of its neighbours earlier in the prediction order (those a decoder always has).
 std::vector<Motion> open_loop_residuals(const Neighbourhood& neighbourhood, const std::vector<Motion>& motion);
 
+// The same with affine prediction (8.4.7.1, version 1.4) at affine_prediction_ridge ridge (0: none),
+// the fit taken over those neighbours' reference positions and motion.
+std::vector<Motion> open_loop_residuals(const Neighbourhood& neighbourhood, const std::vector<LatticePoint>& reference,
+                                        const std::vector<Motion>& motion, int ridge);
+
 // The open-loop residuals with residual prediction (8.4.7, version 1.3): each minus weight / 4 of
 // the rounded mean of the residuals of its neighbours earlier in the prediction order.
 std::vector<Motion> weighted_residuals(const Neighbourhood& neighbourhood, const std::vector<Motion>& residuals, int weight);
@@ -43,7 +48,7 @@ struct PredictedVertices {
 // mesh lattice (8.4.8), or null; then the rounded value is the one whose snapped position lands
 // nearest (snapped_value). class_rates: with residual contexts, the rates of each context class
 // (9.3.2), which then replace rates and give PredictedVertices::classes. residual_weight:
-// residual_prediction_weight (8.4.7).
+// residual_prediction_weight (8.4.7). affine_ridge: affine_prediction_ridge (8.4.7.1).
 PredictedVertices code_predicted_vertices(const Neighbourhood& neighbourhood, const std::vector<uint8_t>& predicted,
                                           const std::vector<LatticePoint>& reference,
                                           const std::vector<Motion>& motion, const Quantizer& quantizer,
@@ -51,6 +56,6 @@ PredictedVertices code_predicted_vertices(const Neighbourhood& neighbourhood, co
                                           int position_bits,
                                           std::vector<LatticePoint>* recon, const MeshLattice* snap = nullptr,
                                           const std::vector<ValueRates>* class_rates = nullptr,
-                                          int residual_weight = 0);
+                                          int residual_weight = 0, int affine_ridge = 0);
 
 }  // namespace d3dmc::enc

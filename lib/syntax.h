@@ -8,7 +8,7 @@ namespace d3dmc {
 
 inline constexpr uint32_t kStreamMagic = 0x44334D43;  // "D3MC"
 inline constexpr int kVersionMajor = 1;
-inline constexpr int kVersionMinor = 3;  // the highest this code reads and writes
+inline constexpr int kVersionMinor = 4;  // the highest this code reads and writes
 
 enum class Descriptor { U, UV, UE, SE, F64, B8, AE, F1 };
 
@@ -64,6 +64,18 @@ const char* intra_order_mode_name(IntraOrderMode mode);
 
 // 7.4.5: the velocity weight W / 4 of temporal_prediction_weight 0..3.
 inline constexpr int kTemporalWeight[4] = {0, 2, 3, 4};
+
+// 8.4.7.1 (version 1.4): the affine fit of a predicted vertex's known neighbours. The fit uses the
+// first kAffineMaxNeighbours of them, their reference offsets scaled below 2^kAffineOffsetBits,
+// the vertex's own offset clipped to +-kAffineTargetClip, their motion deviations clipped to
+// +-kAffineMotionClip, and the solve carries kAffineFractionBits fraction bits. The ridge G / 16
+// of the mean squared offset for affine_prediction_ridge 1..3 (0: no fit).
+inline constexpr int kAffineMaxNeighbours = 8;
+inline constexpr int kAffineOffsetBits = 6;
+inline constexpr int64_t kAffineTargetClip = 127;
+inline constexpr int64_t kAffineMotionClip = int64_t{1} << 20;
+inline constexpr int kAffineFractionBits = 20;
+inline constexpr int kAffineRidge[4] = {0, 16, 4, 1};
 
 // 7.4.7 cell_mode values.
 enum class CellMode : uint8_t { direct = 0, mean = 1, trilinear = 2, predicted = 3 };

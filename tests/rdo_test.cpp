@@ -96,10 +96,15 @@ TEST(Rdo, TargetsAreMetInFewEncodes) {
       enc::encode_to_target(frames, config, {enc::Target::mean_error, 0.05}, {}, &outcome);
   EXPECT_TRUE(outcome.met) << outcome.advice;
   EXPECT_LE(enc::result_mean_error(quality), 0.05);
-  EXPECT_GE(enc::result_mean_error(quality), 0.05 * 0.96);
-  // d_m of eight meshes moves in steps (a mesh's quantizer or residual weight changing) between
-  // lambdas a few per cent apart, narrower than the 4 % the target allows: a bracket or two more.
-  EXPECT_LE(outcome.encodes, 6);
+  // d_m of eight meshes moves in steps (a mesh's quantizer or prediction changing) between
+  // lambdas a few per cent apart, some wider than the 4 % the target allows: there the search
+  // ends at the step, with the lower side, and names the distortion just past it.
+  if (outcome.stepped) {
+    EXPECT_GT(outcome.step_above, 0.05);
+  } else {
+    EXPECT_GE(enc::result_mean_error(quality), 0.05 * 0.96);
+  }
+  EXPECT_LE(outcome.encodes, 8);
 }
 
 // A target no lambda reaches is an error that says what was reached and what would help; with

@@ -68,6 +68,8 @@ TEST(Tools, ThePaperConfigurationIsAVersion10Stream) {
   config.tools = enc::CodingTools::paper();
   EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 0);
   config.tools = enc::CodingTools::all();
+  EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 4) << "affine prediction is version 1.4";
+  config.tools.affine_prediction = false;
   EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 3) << "the residual tools are version 1.3";
   config.tools.residual_context = config.tools.residual_prediction = false;
   EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 1);
@@ -81,7 +83,7 @@ TEST(Tools, ToolListsParseAndBadOnesAreNamed) {
   EXPECT_FALSE(t.temporal_prediction);
   EXPECT_TRUE(t.order_map);
   EXPECT_TRUE(t.intra_shift);
-  EXPECT_EQ(enc::tools_text(t), "spatial,order-map,intra-shift,lattice,residual-contexts,residual-prediction");
+  EXPECT_EQ(enc::tools_text(t), "spatial,order-map,intra-shift,lattice,residual-contexts,residual-prediction,affine-prediction");
   std::string error;
   EXPECT_FALSE(enc::parse_tools("spatial,bogus", &t, &error));
   EXPECT_NE(error.find("bogus"), std::string::npos);

@@ -26,6 +26,7 @@
 #include "octree_plan.h"
 #include "synthetic_meshes.h"
 #include "mesh_lattice_cases.h"
+#include "prediction_tool_cases.h"
 #include "vertex_map_cases.h"
 
 namespace fs = std::filesystem;
@@ -461,55 +462,6 @@ std::vector<Case> tool_cases() {
                                "every tool on.",
                                sample(6), q, fox + " frames 0-5", "overrides: mv_quant_bits 12 + (mesh % 4)\n"));
   }
-  // Version 1.3: the residual tools.
-  {
-    enc::EncoderConfig r;
-    r.tools = enc::CodingTools::all();
-    out.push_back(encoded_case("RESID_A_1",
-                               "The residual tools (version 1.3) as the reference encoder uses them, every tool on: "
-                               "the contexts of each mv_residual chosen by the magnitudes of the residuals of the "
-                               "vertex's neighbours decoded before it (five context classes, clause 9.3.2), and a "
-                               "residual_prediction_weight per P-mesh adding 0 to 3 quarters of those neighbours' "
-                               "mean residual to the prediction (clause 8.4.7).",
-                               sample(22), r, fox + " frames 0-21"));
-  }
-  {
-    enc::EncoderConfig r;
-    r.tools = enc::CodingTools::paper();
-    r.tools.spatial_prediction = r.tools.residual_context = true;
-    r.gom_length = 4;
-    r.lambda = 2e-6;
-    out.push_back(encoded_case("RESID_B_1",
-                               "Residual contexts alone with spatial prediction (residual_prediction_enabled_flag 0), "
-                               "in groups of 4 meshes, a fine lambda: residuals of every context class.",
-                               sample(12), r, fox + " frames 0-11"));
-  }
-  {
-    enc::StreamOverrides overrides;
-    overrides.residual_weight = [](uint32_t mesh) { return int(mesh % 4); };
-    enc::EncoderConfig r;
-    r.tools = enc::CodingTools::paper();
-    r.tools.spatial_prediction = r.tools.residual_prediction = true;
-    r.overrides = &overrides;
-    r.lambda = 5e-6;
-    out.push_back(encoded_case("RESID_C_1",
-                               "Residual prediction alone with spatial prediction (residual_context_enabled_flag 0): "
-                               "P-mesh n uses residual_prediction_weight n % 4, whatever lowers J.",
-                               sample(9), r, fox + " frames 0-8", "overrides: residual_prediction_weight mesh % 4\n"));
-  }
-  {
-    enc::StreamOverrides overrides;
-    overrides.min_version_minor = 3;
-    enc::EncoderConfig r;
-    r.tools = enc::CodingTools::up_to_version_1_2();
-    r.overrides = &overrides;
-    out.push_back(encoded_case("RESID_D_1",
-                               "A version 1.3 stream whose sequence header disables both residual tools "
-                               "(residual_context_enabled_flag 0, residual_prediction_enabled_flag 0, then "
-                               "reserved_zero_3bits): the P-mesh headers carry no residual_prediction_weight and "
-                               "every mv_residual uses context class 0.",
-                               sample(4), r, fox + " frames 0-3", "overrides: version_minor 3\n"));
-  }
   return out;
 }
 
@@ -727,6 +679,7 @@ int main(int argc, char** argv) {
     const CaseBuilders builders{sample, encode, encoded_case, reject_case};
     for (Case& c : vertex_map_cases(builders)) cases.push_back(std::move(c));
     for (Case& c : mesh_lattice_cases(builders)) cases.push_back(std::move(c));
+    for (Case& c : prediction_tool_cases(builders)) cases.push_back(std::move(c));
     for (Case& c : errata_cases(builders)) cases.push_back(std::move(c));
     const fs::path target = check ? fs::temp_directory_path() / ("d3dmc_conformance_check_" + std::to_string(::getpid())) : fs::path(suite);
     if (check) fs::remove_all(target);
