@@ -300,11 +300,11 @@ std::vector<LatticePoint> extrapolate(const std::vector<LatticePoint>& reference
 // An estimate of the bits of the motion against reference (of the open-loop residuals when
 // spatial prediction is on): the sum over vertices and components of log2( 1 + |value| ).
 double estimated_bits(const std::vector<LatticePoint>& reference, const std::vector<LatticePoint>& current,
-                            const Neighbourhood* neighbourhood) {
+                            const Neighbourhood* neighbourhood, int affine_ridge) {
   std::vector<Motion> motion(reference.size());
   for (size_t v = 0; v < motion.size(); ++v)
     for (int c = 0; c < 3; ++c) motion[v][c] = int64_t(current[v][c]) - reference[v][c];
-  if (neighbourhood) motion = open_loop_residuals(*neighbourhood, motion);
+  if (neighbourhood) motion = open_loop_residuals(*neighbourhood, reference, motion, affine_ridge);
   double sum = 0;
   for (const Motion& m : motion)
     for (int c = 0; c < 3; ++c) sum += std::log2(1.0 + double(std::abs(m[c])));
@@ -326,11 +326,13 @@ PMeshCoded code_p_mesh(const std::vector<LatticePoint>& previous, const std::vec
   if (temporal_present && rdo) {
     // An extrapolation must promise 5 % fewer bits than the reference itself: the estimate does
     // not see how the extrapolation's errors weaken mean and trilinear cells.
-    double least = 0.95 * estimated_bits(previous, current, params.neighbourhood);
+    // With affine prediction, estimated with its middle ridge.
+    const int ridge = params.affine_prediction ? 2 : 0;
+    double least = 0.95 * estimated_bits(previous, current, params.neighbourhood, ridge);
     for (int w = 1; w < 4; ++w) {
       std::vector<LatticePoint> candidate =
           extrapolate(previous, *params.before_reference, kTemporalWeight[w], params.position_bits);
-      const double bits = estimated_bits(candidate, current, params.neighbourhood);
+      const double bits = estimated_bits(candidate, current, params.neighbourhood, ridge);
       if (bits < least) {
         least = bits;
         temporal_weight = w;
