@@ -24,4 +24,4 @@ target_include_directories(d3dmc_encoder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(d3dmc_encoder PUBLIC d3dmc_syntax d3dmc_meshio d3dmc_metrics PRIVATE ${D3DMC_DRACO} ZLIB::ZLIB Threads::Threads)
 
 add_executable(d3dmc-enc d3dmc_enc.cpp enc_input.cpp)
-target_link_libraries(d3dmc-enc PRIVATE d3dmc_encoder d3dmc_formats d3dmc_cli)
+target_link_libraries(d3dmc-enc PRIVATE d3dmc_encoder d3dmc_formats d3dmc_cli ZLIB::ZLIB)

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -175,10 +176,41 @@ void write_bytes(const std::string& target, const std::string& shown, const std:
   if (!out) throw std::runtime_error("cannot write " + shown + ": " + std::strerror(errno));
 }
 
+// Bytes written as they come to a path that an OutputSet gave ("-" is standard output), every
+// write checked.
+class ByteOutput {
+ public:
+  ByteOutput(const std::string& target, const std::string& shown) : shown_(shown), to_stdout_(target == "-") {
+    if (to_stdout_) return;
+    file_.open(target, std::ios::binary | std::ios::trunc);
+    if (!file_) throw std::runtime_error("cannot create " + shown + ": " + std::strerror(errno));
+  }
+  void write(const std::vector<uint8_t>& bytes) {
+    if (to_stdout_) {
+      if (std::fwrite(bytes.data(), 1, bytes.size(), stdout) != bytes.size())
+        throw std::runtime_error("cannot write " + shown_ + " to standard output: " + std::strerror(errno));
+      return;
+    }
+    file_.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    if (!file_) throw std::runtime_error("cannot write " + shown_ + ": " + std::strerror(errno));
+  }
+  void close() {
+    if (to_stdout_) {
+      if (std::fflush(stdout) != 0) throw std::runtime_error("cannot write " + shown_ + " to standard output: " + std::strerror(errno));
+      return;
+    }
+    file_.close();
+    if (!file_) throw std::runtime_error("cannot write " + shown_ + ": " + std::strerror(errno));
+  }
+
+ private:
+  std::string shown_;
+  bool to_stdout_;
+  std::ofstream file_;
+};
+
 // Outliers named with their file before the encode: refused, or warned about.
-void check_outliers(const std::vector<meshio::Mesh>& frames, const std::vector<std::string>& files,
-                    enc::OutlierPolicy policy) {
-  const enc::OutlierReport report = enc::find_outliers(frames);
+void check_outliers(const enc::OutlierReport& report, const std::vector<std::string>& files, enc::OutlierPolicy policy) {
   if (!report.any()) return;
   const std::string where = files[report.first.front().frame] + ": " + enc::describe_outliers(report);
   if (policy == enc::OutlierPolicy::refuse)
@@ -339,7 +371,11 @@ int main(int argc, char** argv) {
     input_options.sequence = sequence_options;
     input_options.animation.read = read_options;
     input_options.animation.fps = config.time_scale;
-    enc_cli::Input source = enc_cli::read_input(input, input_options);
+    // Without a target the frame files are read one at a time as the encoder needs them (once to
+    // check them and fit the lattice, then again to code them); a target re-encodes the sequence
+    // and keeps it in memory.
+    const bool targeted = target.kind != enc::Target::none;
+    enc_cli::Input source = enc_cli::read_input(input, input_options, !targeted);
     const std::vector<std::string>& files = source.frame_names;
     FILE* log = output == "-" ? stderr : stdout;
     if (verbose && !quiet) {
@@ -352,10 +388,13 @@ int main(int argc, char** argv) {
                      meshio::printable(skipped.reason).c_str());
       for (const std::string& note : source.notes) std::fprintf(log, "%s: %s\n", meshio::printable(input).c_str(), meshio::printable(note).c_str());
     }
-    for (const std::string& change : enc_cli::check_frames(source))
-      if (!quiet)
-        std::fprintf(stderr, "d3dmc-enc: warning: %s: the connectivity changes, a new group of meshes starts there\n",
-                     meshio::printable(change).c_str());
+    auto warn_changes = [&](const std::vector<std::string>& changes) {
+      for (const std::string& change : changes)
+        if (!quiet)
+          std::fprintf(stderr, "d3dmc-enc: warning: %s: the connectivity changes, a new group of meshes starts there\n",
+                       meshio::printable(change).c_str());
+    };
+    if (targeted) warn_changes(enc_cli::check_frames(source));
     std::vector<std::string> inputs = source.files_read;
     if (!times_path.empty()) inputs.push_back(times_path);
     if (!weld_map_path.empty() && source.weld.empty())
@@ -377,10 +416,21 @@ int main(int argc, char** argv) {
       }
     }
     const std::string weld_map_target = weld_map_path.empty() ? "" : outputs.add(weld_map_path);
-    std::vector<meshio::Mesh> frames = std::move(source.frames);
-    check_outliers(frames, files, config.outliers);
     if (!times_path.empty()) config.mesh_times = read_times(times_path);
     else if (!source.times.empty()) config.mesh_times = enc_cli::ticks_of(source.times, config.time_scale, files);
+    enc_cli::InputFrames frames(source, input_options);
+    // The first pass: every frame checked, the outliers searched for, the lattice fitted.
+    enc::SequenceLayout layout;
+    if (targeted) {
+      check_outliers(enc::find_outliers(source.frames), files, config.outliers);
+    } else {
+      enc::EncoderConfig analysis = config;
+      if (analysis.outliers == enc::OutlierPolicy::refuse) analysis.outliers = enc::OutlierPolicy::fit;  // refused below, naming the file
+      enc::OutlierReport report;
+      layout = enc::analyse_sequence(frames, analysis, &report);
+      warn_changes(frames.changes());
+      check_outliers(report, files, config.outliers);
+    }
     // On a terminal, a progress line for encodes that take more than a moment.
     const bool terminal = isatty(STDERR_FILENO) && !quiet;
     auto last_print = std::chrono::steady_clock::now();
@@ -393,14 +443,17 @@ int main(int argc, char** argv) {
         if (!printed && elapsed < 1.0 && done < total) return;
         last_print = now;
         printed = true;
-        const double vertex_frames = double(done) * double(frames[0].positions.size());
+        const double vertex_frames = double(done) * double(frames.first_vertex_count());
         std::fprintf(stderr, "\rframes %zu/%zu  %.3f bpvf so far  %.1f s left   ", done, total,
                      8.0 * double(bytes) / vertex_frames, elapsed / double(done) * double(total - done));
         if (done == total) std::fprintf(stderr, "\n");
       };
+    ByteOutput stream_out(stream_target, output);
+    std::optional<ByteOutput> recon_out;
+    if (!recon_path.empty()) recon_out.emplace(recon_target, recon_path);
     enc::EncodeResult result;
     enc::TargetOutcome outcome;
-    if (target.kind != enc::Target::none) {
+    if (targeted) {
       enc::TargetOptions options;
       options.best_effort = best_effort;
       if (terminal) {
@@ -418,7 +471,7 @@ int main(int argc, char** argv) {
       }
       config.progress = nullptr;
       try {
-        result = enc::encode_to_target(frames, config, target, options, &outcome);
+        result = enc::encode_to_target(source.frames, config, target, options, &outcome);
       } catch (const enc::TargetNotMet& error) {
         if (printed) std::fprintf(stderr, "\n");
         std::fprintf(stderr, "d3dmc-enc: %s; no stream written (--best-effort writes the closest)\n",
@@ -428,8 +481,20 @@ int main(int argc, char** argv) {
       if (printed) std::fprintf(stderr, "\n");
       if (!outcome.met && !quiet) std::fprintf(stderr, "d3dmc-enc: warning: %s; the closest encode is written\n", outcome.advice.c_str());
       config.lambda = outcome.lambda;
+      stream_out.write(result.stream);
+      if (recon_out)
+        for (const LatticeFrame& frame : result.reconstruction) recon_out->write(canonical_record(frame));
     } else {
-      result = enc::encode_sequence(frames, config);
+      // The stream and the reconstruction are written as each mesh is coded; the frames are read
+      // again one at a time.
+      enc::EncodeOutput sinks;
+      sinks.bytes = [&](const std::vector<uint8_t>& bytes) { stream_out.write(bytes); };
+      sinks.reconstruction = [&](const LatticeFrame& frame) {
+        if (recon_out) recon_out->write(canonical_record(frame));
+      };
+      enc::SequenceEncoder encoder(config, layout, sinks);
+      for (size_t i = 0; i < layout.frame_count; ++i) encoder.push(frames.read(i));
+      result = encoder.finish();
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (trace_file.is_open()) {
@@ -438,20 +503,13 @@ int main(int argc, char** argv) {
     } else if (config.trace && !std::cout.flush()) {
       throw std::runtime_error("cannot write the trace to standard output");
     }
-    write_bytes(stream_target, output, result.stream);
+    stream_out.close();
+    if (recon_out) recon_out->close();
     if (!weld_map_target.empty()) meshio::write_weld_map(weld_map_target, source.weld);
-    if (!recon_path.empty()) {
-      std::vector<uint8_t> canonical;
-      for (const LatticeFrame& frame : result.reconstruction) {
-        const std::vector<uint8_t> record = canonical_record(frame);
-        canonical.insert(canonical.end(), record.begin(), record.end());
-      }
-      write_bytes(recon_target, recon_path, canonical);
-    }
     if (!stats_path.empty()) {
       std::ostringstream text;
       if (fs::path(stats_path).extension() == ".csv") enc::write_csv(text, result);
-      else enc::write_json(text, result, config, seconds, target.kind != enc::Target::none ? &outcome : nullptr);
+      else enc::write_json(text, result, config, seconds, targeted ? &outcome : nullptr);
       const std::string bytes = text.str();
       write_bytes(stats_target, stats_path, std::vector<uint8_t>(bytes.begin(), bytes.end()));
     }

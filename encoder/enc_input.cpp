@@ -1,6 +1,9 @@
 // d3dmc-enc's input reading (see enc_input.h).
 #include "enc_input.h"
 
+#include <zlib.h>
+
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <system_error>
@@ -10,7 +13,7 @@
 
 namespace d3dmc::enc_cli {
 
-Input read_input(const std::string& input, const InputOptions& options) {
+Input read_input(const std::string& input, const InputOptions& options, bool stream) {
   Input out;
   std::error_code ignored;
   if (meshio::is_animation_file(input) && !std::filesystem::is_directory(input, ignored)) {
@@ -32,8 +35,9 @@ Input read_input(const std::string& input, const InputOptions& options) {
   for (const std::string& file : listing.frames) {
     if (meshio::is_animation_file(file))
       throw std::runtime_error(file + ": an animation file is read on its own, not as a frame of " + input);
-    out.frames.push_back(meshio::read_mesh(file, options.animation.read));
+    if (!stream) out.frames.push_back(meshio::read_mesh(file, options.animation.read));
   }
+  out.streamed = stream;
   out.frame_names = listing.frames;
   out.files_read = listing.frames;
   out.skipped = listing.skipped;
@@ -56,25 +60,80 @@ std::vector<uint32_t> ticks_of(const std::vector<double>& seconds, uint32_t time
   return ticks;
 }
 
+namespace {
+
+// What a frame cannot be coded with, named by its file.
+void check_limits(const meshio::Mesh& frame, const std::string& name) {
+  if (frame.positions.size() > kMaxVertexCount)
+    throw std::runtime_error(name + ": " + std::to_string(frame.positions.size()) + " vertices, above the " +
+                             std::to_string(kMaxVertexCount) + " a stream allows");
+  if (frame.faces.size() > uint64_t(info(SyntaxElement::face_count).max))
+    throw std::runtime_error(name + ": " + std::to_string(frame.faces.size()) + " faces, more than a stream allows");
+}
+
+// A change of connectivity from the frame before, or "".
+std::string connectivity_change(size_t previous_vertices, const std::vector<std::array<uint32_t, 3>>& previous_faces,
+                                const meshio::Mesh& frame, const std::string& name, const std::string& previous_name) {
+  if (previous_vertices != frame.positions.size())
+    return name + ": " + std::to_string(frame.positions.size()) + " vertices where " + previous_name + " has " +
+           std::to_string(previous_vertices);
+  if (previous_faces != frame.faces) return name + ": other faces than " + previous_name;
+  return "";
+}
+
+uint32_t fingerprint(const meshio::Mesh& frame) {
+  uLong crc = crc32(0L, Z_NULL, 0);
+  auto add = [&crc](const void* data, size_t bytes) {
+    const Bytef* p = static_cast<const Bytef*>(data);
+    while (bytes > 0) {
+      const uInt n = uInt(std::min<size_t>(bytes, size_t(1) << 30));
+      crc = crc32(crc, p, n);
+      p += n;
+      bytes -= n;
+    }
+  };
+  add(frame.positions.data(), frame.positions.size() * sizeof frame.positions[0]);
+  add(frame.faces.data(), frame.faces.size() * sizeof frame.faces[0]);
+  return uint32_t(crc);
+}
+
+}  // namespace
+
 std::vector<std::string> check_frames(const Input& input) {
   std::vector<std::string> changes;
   for (size_t f = 0; f < input.frames.size(); ++f) {
     const meshio::Mesh& frame = input.frames[f];
     const std::string& name = input.frame_names[f];
-    if (frame.positions.size() > kMaxVertexCount)
-      throw std::runtime_error(name + ": " + std::to_string(frame.positions.size()) + " vertices, above the " +
-                               std::to_string(kMaxVertexCount) + " a stream allows");
-    if (frame.faces.size() > uint64_t(info(SyntaxElement::face_count).max))
-      throw std::runtime_error(name + ": " + std::to_string(frame.faces.size()) + " faces, more than a stream allows");
+    check_limits(frame, name);
     if (f == 0) continue;
     const meshio::Mesh& previous = input.frames[f - 1];
-    if (previous.positions.size() != frame.positions.size())
-      changes.push_back(name + ": " + std::to_string(frame.positions.size()) + " vertices where " + input.frame_names[f - 1] +
-                        " has " + std::to_string(previous.positions.size()));
-    else if (previous.faces != frame.faces)
-      changes.push_back(name + ": other faces than " + input.frame_names[f - 1]);
+    const std::string change =
+        connectivity_change(previous.positions.size(), previous.faces, frame, name, input.frame_names[f - 1]);
+    if (!change.empty()) changes.push_back(change);
   }
   return changes;
+}
+
+meshio::Mesh InputFrames::read(size_t index) {
+  const std::string& name = input_.frame_names.at(index);
+  meshio::Mesh frame = input_.streamed ? meshio::read_mesh(name, options_.animation.read) : input_.frames.at(index);
+  const uint32_t print = input_.streamed ? fingerprint(frame) : 0;
+  if (index < fingerprints_.size()) {
+    if (fingerprints_[index] != print)
+      throw std::runtime_error(name + " changed while it was being encoded (it differs from when it was first read)");
+    return frame;
+  }
+  if (index != fingerprints_.size()) throw std::logic_error("the frames are first read in order");
+  check_limits(frame, name);
+  if (index == 0) first_vertex_count_ = frame.positions.size();
+  else if (std::string change =
+               connectivity_change(previous_vertices_, previous_faces_, frame, name, input_.frame_names[index - 1]);
+           !change.empty())
+    changes_.push_back(std::move(change));
+  previous_vertices_ = frame.positions.size();
+  previous_faces_ = frame.faces;
+  fingerprints_.push_back(print);
+  return frame;
 }
 
 }  // namespace d3dmc::enc_cli

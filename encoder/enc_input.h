@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "animation_io.h"
+#include "encoder.h"
 #include "mesh_io.h"
 
 namespace d3dmc::enc_cli {
@@ -17,7 +18,10 @@ struct InputOptions {
 };
 
 struct Input {
+  // An animation file is read whole: its frames. Frame files (a folder, a pattern) are read one at
+  // a time as they are needed (InputFrames), unless read_input was asked to read them all.
   std::vector<meshio::Mesh> frames;
+  bool streamed = false;                   // the frames are frame_names' files, not read yet
   std::vector<std::string> frame_names;    // per frame: its file, or "FILE frame N"
   std::vector<std::string> files_read;     // every file read (none may be written)
   std::vector<meshio::SkippedFile> skipped;  // mesh files of the folder that are not frames
@@ -27,7 +31,31 @@ struct Input {
   meshio::WeldMap weld;
 };
 
-Input read_input(const std::string& input, const InputOptions& options);
+// stream: frame files are listed, not read (InputFrames reads them).
+Input read_input(const std::string& input, const InputOptions& options, bool stream = false);
+
+// The input's frames for the encoder, read from their files each time they are asked for (an
+// animation file's from memory). The first time a frame is read it is checked as check_frames
+// does (a frame that cannot be coded is an error naming its file; a connectivity change is noted
+// in changes()), and its contents are fingerprinted: a file that differs when it is read again
+// (changed while the encode runs) is an error.
+class InputFrames : public enc::FrameSource {
+ public:
+  InputFrames(const Input& input, const InputOptions& options) : input_(input), options_(options) {}
+  size_t size() const override { return input_.frame_names.size(); }
+  meshio::Mesh read(size_t index) override;
+  const std::vector<std::string>& changes() const { return changes_; }
+  size_t first_vertex_count() const { return first_vertex_count_; }
+
+ private:
+  const Input& input_;
+  const InputOptions& options_;
+  std::vector<uint32_t> fingerprints_;  // of the frames read so far, in order
+  std::vector<std::string> changes_;
+  size_t previous_vertices_ = 0;
+  std::vector<std::array<uint32_t, 3>> previous_faces_;
+  size_t first_vertex_count_ = 0;
+};
 
 // Mesh times in ticks of `time_scale` from times in seconds: rounded, and refused (naming the
 // frames) unless they increase.

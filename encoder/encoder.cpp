@@ -44,8 +44,7 @@ bool parse_mode(const std::string& name, Mode* mode) {
 
 namespace {
 
-void validate(const std::vector<meshio::Mesh>& frames, const EncoderConfig& config) {
-  if (frames.empty()) throw EncodeError("the sequence has no frames");
+void validate_options(const EncoderConfig& config) {
   if (config.position_bits < 0 || config.position_bits > kMaxPositionBits)
     throw EncodeError("position bits must be 1 to " + std::to_string(kMaxPositionBits) + " (or 0: from lambda)");
   const int max_bits = max_quant_bits(config.tools.any() ? 1 : 0);
@@ -61,49 +60,47 @@ void validate(const std::vector<meshio::Mesh>& frames, const EncoderConfig& conf
     throw EncodeError("the intra screen must be a finite number >= 0");
   if (config.overrides && config.overrides->permutation_mode == IntraOrderMode::edgebreaker_mapped && !config.tools.order_map)
     throw EncodeError("intra_order_mode 4 (the vertex map) needs the order-map tool");
-  if (frames.size() > uint64_t(info(SyntaxElement::frame_count).max)) throw EncodeError("too many frames");
+}
+
+// The checks of the frame count and the mesh times, before any frame is read.
+void validate_length(size_t frame_count, const EncoderConfig& config) {
+  if (frame_count == 0) throw EncodeError("the sequence has no frames");
+  if (frame_count > uint64_t(info(SyntaxElement::frame_count).max)) throw EncodeError("too many frames");
   if (!config.mesh_times.empty()) {
-    if (config.mesh_times.size() != frames.size())
+    if (config.mesh_times.size() != frame_count)
       throw EncodeError("there are " + std::to_string(config.mesh_times.size()) + " mesh times for " +
-                        std::to_string(frames.size()) + " frames");
-    for (size_t i = 1; i < frames.size(); ++i)
+                        std::to_string(frame_count) + " frames");
+    for (size_t i = 1; i < frame_count; ++i)
       if (config.mesh_times[i] <= config.mesh_times[i - 1])
         throw EncodeError("mesh times must increase: frame " + std::to_string(i) + " has time " +
                           std::to_string(config.mesh_times[i]) + " after " + std::to_string(config.mesh_times[i - 1]));
   }
-  for (size_t i = 0; i < frames.size(); ++i) {
-    const meshio::Mesh& frame = frames[i];
-    if (frame.positions.empty()) throw EncodeError("frame " + std::to_string(i) + " has no vertices");
-    if (frame.positions.size() > kMaxVertexCount) throw EncodeError("frame " + std::to_string(i) + " has too many vertices");
-    if (frame.faces.size() > uint64_t(info(SyntaxElement::face_count).max))
-      throw EncodeError("frame " + std::to_string(i) + " has too many faces");
-    for (const auto& x : frame.positions)
-      for (double v : x)
-        if (!std::isfinite(v)) throw EncodeError("frame " + std::to_string(i) + " has a coordinate that is not finite");
-    for (const auto& f : frame.faces)
-      for (uint32_t v : f)
-        if (v >= frame.positions.size()) throw EncodeError("frame " + std::to_string(i) + " has a face index out of range");
-  }
+}
+
+void validate_frame(const meshio::Mesh& frame, size_t i) {
+  if (frame.positions.empty()) throw EncodeError("frame " + std::to_string(i) + " has no vertices");
+  if (frame.positions.size() > kMaxVertexCount) throw EncodeError("frame " + std::to_string(i) + " has too many vertices");
+  if (frame.faces.size() > uint64_t(info(SyntaxElement::face_count).max))
+    throw EncodeError("frame " + std::to_string(i) + " has too many faces");
+  for (const auto& x : frame.positions)
+    for (double v : x)
+      if (!std::isfinite(v)) throw EncodeError("frame " + std::to_string(i) + " has a coordinate that is not finite");
+  for (const auto& f : frame.faces)
+    for (uint32_t v : f)
+      if (v >= frame.positions.size()) throw EncodeError("frame " + std::to_string(i) + " has a face index out of range");
 }
 
 // A bounding box wider than a double holds (coordinates near -+1.7e308) has no lattice step.
-void check_extent(const std::vector<meshio::Mesh>& frames, const Lattice& lattice) {
+void check_extent(const double lo[3], const double hi[3], const Lattice& lattice) {
   if (std::isfinite(lattice.step)) return;
   static constexpr const char* axis_names[] = {"x", "y", "z"};
-  for (int c = 0; c < 3; ++c) {
-    double lo = frames[0].positions[0][c], hi = lo;
-    for (const meshio::Mesh& frame : frames)
-      for (const auto& x : frame.positions) {
-        lo = std::min(lo, x[c]);
-        hi = std::max(hi, x[c]);
-      }
-    if (!std::isfinite(hi - lo)) {
+  for (int c = 0; c < 3; ++c)
+    if (!std::isfinite(hi[c] - lo[c])) {
       char text[160];
       std::snprintf(text, sizeof text, "the %s coordinates run from %.6g to %.6g, a range wider than a double holds",
-                    axis_names[c], lo, hi);
+                    axis_names[c], lo[c], hi[c]);
       throw EncodeError(text);
     }
-  }
   throw EncodeError("the lattice step is not finite");
 }
 
@@ -119,45 +116,155 @@ int position_bits_for(const EncoderConfig& config) {
   return int(std::lround(std::clamp(bits, 6.0, 20.0)));
 }
 
-EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const EncoderConfig& config) {
-  validate(frames, config);
-  const int position_bits = position_bits_for(config);
-  const OutlierReport outliers = config.outliers == OutlierPolicy::keep ? OutlierReport{} : find_outliers(frames);
-  if (outliers.any() && config.outliers == OutlierPolicy::refuse)
-    throw EncodeError(describe_outliers(outliers) +
-                      "; a lattice over it would put the other vertices on a few lattice points");
-  const Lattice lattice = Lattice::fit(frames, position_bits, config.outliers == OutlierPolicy::fit ? &outliers : nullptr);
-  check_extent(frames, lattice);
-  auto mesh_time = [&](size_t i) { return config.mesh_times.empty() ? uint32_t(i) : config.mesh_times[i]; };
+SequenceLayout analyse_sequence(FrameSource& frames, const EncoderConfig& config, OutlierReport* outliers_out) {
+  validate_options(config);
+  const size_t frame_count = frames.size();
+  validate_length(frame_count, config);
+  SequenceLayout layout;
+  layout.frame_count = frame_count;
+  layout.position_bits = position_bits_for(config);
+  const bool search = config.outliers != OutlierPolicy::keep || outliers_out;
+  OutlierFinder finder;
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  for (size_t i = 0; i < frame_count; ++i) {
+    const meshio::Mesh frame = frames.read(i);
+    validate_frame(frame, i);
+    if (i == 0)
+      for (int c = 0; c < 3; ++c) lo[c] = hi[c] = frame.positions[0][c];
+    for (const auto& x : frame.positions)
+      for (int c = 0; c < 3; ++c) {
+        lo[c] = std::min(lo[c], x[c]);
+        hi[c] = std::max(hi[c], x[c]);
+      }
+    if (search) finder.add(frame);
+  }
+  OutlierReport report;
+  if (search) {
+    while (finder.needs_pass()) {
+      for (size_t i = 0; i < frame_count; ++i) finder.pass_frame(i, frames.read(i));
+      finder.end_pass();
+    }
+    report = finder.report();
+  }
+  if (outliers_out) *outliers_out = report;
+  if (report.any() && config.outliers == OutlierPolicy::refuse)
+    throw EncodeError(describe_outliers(report) + "; a lattice over it would put the other vertices on a few lattice points");
+  if (report.any() && config.outliers == OutlierPolicy::fit) {
+    double in_lo[3], in_hi[3];
+    finder.inside_box(in_lo, in_hi);
+    layout.lattice = Lattice::from_box(in_lo, in_hi, layout.position_bits);
+  } else {
+    layout.lattice = Lattice::from_box(lo, hi, layout.position_bits);
+  }
+  check_extent(lo, hi, layout.lattice);
+  return layout;
+}
 
-  Tracer trace(config.trace);
+SequenceLayout declared_layout(size_t frame_count, const double lo[3], const double hi[3], const EncoderConfig& config) {
+  validate_options(config);
+  validate_length(frame_count, config);
+  for (int c = 0; c < 3; ++c)
+    if (!std::isfinite(lo[c]) || !std::isfinite(hi[c]) || !(lo[c] <= hi[c]))
+      throw EncodeError("the bounding box is not finite, or its minimum exceeds its maximum");
+  SequenceLayout layout;
+  layout.frame_count = frame_count;
+  layout.position_bits = position_bits_for(config);
+  layout.lattice = Lattice::from_box(lo, hi, layout.position_bits);
+  check_extent(lo, hi, layout.lattice);
+  layout.declared = true;
+  for (int c = 0; c < 3; ++c) {
+    layout.box_lo[c] = lo[c];
+    layout.box_hi[c] = hi[c];
+  }
+  return layout;
+}
+
+struct SequenceEncoder::State {
+  EncoderConfig config;
+  SequenceLayout layout;
+  EncodeOutput output;
+  Lattice lattice;
+  Tracer trace;
+  std::unique_ptr<StreamWriter> stream;
+  EncodeResult result;
+  // Set once the first frame is pushed (the mesh lattice is detected on it).
+  int version_minor = 0;
+  bool lattice_forced = false, lattice_enabled = false;
+  bool residual_context = false, residual_prediction = false;
+  IMeshSettings intra_settings;
+  PMeshSetup p_setup;
+  bool intra_switch = false;
+  double least_intra_cost = 0;  // of the I-meshes of the current connectivity
+  ContextTable contexts = initial_contexts();
+  FrameHasher hasher;
+  metrics::SequenceComparer comparer;
+  bool measuring = false;
+  size_t first_vertex_count = 0;
+  std::vector<uint32_t> source_vertex;  // output vertex -> input vertex, for the current GOM
+  std::vector<Triangle> gom_input_faces;
+  size_t gom_vertex_count = 0;
+  int meshes_in_gom = 0;
+  Neighbourhood neighbourhood;  // the GOM's, with spatial prediction
+  std::vector<double> grid_lattice;  // rate control: the grid's lambdas in lattice units, for every P-mesh
+  std::vector<LatticePoint> next_points;
+  // The reconstructions predicted from: the last mesh coded and the one before it.
+  LatticeFrame reference, before_reference;
+  bool have_reference = false;
+  std::optional<meshio::Mesh> pending;  // pushed, not yet coded
+  size_t pushed = 0, coded = 0;
+  bool finished = false;
+
+  State(const EncoderConfig& c, const SequenceLayout& l, EncodeOutput o)
+      : config(c), layout(l), output(std::move(o)), lattice(l.lattice), trace(c.trace) {}
+
+  std::vector<uint32_t> pushed_times;  // when the times come with the frames
+  uint32_t mesh_time(size_t i) const {
+    return !config.mesh_times.empty() ? config.mesh_times[i] : !pushed_times.empty() ? pushed_times[i] : uint32_t(i);
+  }
+
+  bool same_connectivity(const meshio::Mesh& frame) const {
+    return frame.positions.size() == gom_vertex_count && frame.faces == gom_input_faces;
+  }
+
+  void flush() {
+    if (!output.bytes) return;
+    const std::vector<uint8_t> bytes = stream->take();
+    if (!bytes.empty()) output.bytes(bytes);
+  }
+
+  void start(const meshio::Mesh& first);
+  void code(const meshio::Mesh& input, const meshio::Mesh* following);
+};
+
+// The stream header and the sequence's coding parameters.
+void SequenceEncoder::State::start(const meshio::Mesh& first) {
+  const int position_bits = layout.position_bits;
   // The mesh lattice is enabled when the first frame lies on a grid of its own (so that a stream
   // is version 1.2 only where the tool can serve).
   std::vector<LatticePoint> grid_points;
-  const bool lattice_forced = config.overrides && config.overrides->mesh_lattice;
-  const bool lattice_enabled =
-      config.tools.mesh_lattice && config.mode != Mode::fixed &&
-      (lattice_forced || detect_mesh_lattice(frames[0], lattice, &grid_points).has_value());
+  lattice_forced = config.overrides && config.overrides->mesh_lattice;
+  lattice_enabled = config.tools.mesh_lattice && config.mode != Mode::fixed &&
+                    (lattice_forced || detect_mesh_lattice(first, lattice, &grid_points).has_value());
   // The mesh lattice alone, unused, needs no tool of version 1.1 either.
   CodingTools tools_v1_1 = config.tools;
   tools_v1_1.mesh_lattice = false;
   tools_v1_1.residual_context = false;
   tools_v1_1.residual_prediction = false;
   // The residual tools serve only with spatial prediction (the residuals they code).
-  const bool residual_context = config.tools.residual_context && config.tools.spatial_prediction;
-  const bool residual_prediction = config.tools.residual_prediction && config.tools.spatial_prediction;
-  const int version_minor = std::max(residual_context || residual_prediction ? 3 : lattice_enabled ? 2 : tools_v1_1.any() ? 1 : 0,
-                                     config.overrides ? config.overrides->min_version_minor : 0);
-  StreamWriter stream(trace, version_minor);
+  residual_context = config.tools.residual_context && config.tools.spatial_prediction;
+  residual_prediction = config.tools.residual_prediction && config.tools.spatial_prediction;
+  version_minor = std::max(residual_context || residual_prediction ? 3 : lattice_enabled ? 2 : tools_v1_1.any() ? 1 : 0,
+                           config.overrides ? config.overrides->min_version_minor : 0);
+  stream = std::make_unique<StreamWriter>(trace, version_minor);
   {
     std::ostringstream text;
     Tracer payload_trace(trace.on() ? &text : nullptr);
-    BitWriter writer(stream.next_payload_bit());
+    BitWriter writer(stream->next_payload_bit());
     auto element = [&](SyntaxElement se, uint64_t value) {
       payload_trace.element(writer.stream_position(), se, int64_t(value));
       writer.write_bits(value, info(se).bits);
     };
-    element(SyntaxElement::frame_count, frames.size());
+    element(SyntaxElement::frame_count, layout.frame_count);
     element(SyntaxElement::position_bits, uint64_t(position_bits));
     auto f64 = [&](SyntaxElement se, double value, const std::string& indices) {
       uint64_t bits;
@@ -183,10 +290,9 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
         element(SyntaxElement::reserved_zero_6bits, 0);
       }
     }
-    stream.add_unit(UnitType::sequence_header, writer.bytes(), text.str());
+    stream->add_unit(UnitType::sequence_header, writer.bytes(), text.str());
   }
 
-  EncodeResult result;
   for (int c = 0; c < 3; ++c) result.lattice_origin[c] = lattice.origin[c];
   result.lattice_step = lattice.step;
   result.position_bits = position_bits;
@@ -195,7 +301,6 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
   const bool rdo = config.mode != Mode::direct && config.mode != Mode::fixed;
   // The I-mesh on the lattice 2^shift coarser whose J = D + lambda R is least (shift 0 when the
   // intra-shift tool is off), R its payload's bits and D its vertices' error as the RDO measures it.
-  IMeshSettings intra_settings;
   intra_settings.max_shift = version_minor >= 1 && config.tools.intra_shift && rdo ? std::min(3, position_bits - 1) : 0;
   intra_settings.position_bits = position_bits;
   const double lambda_lattice = config.lambda * double((int64_t{1} << position_bits) - 1);
@@ -206,7 +311,6 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
   intra_settings.draco_speed = config.draco_speed;
   intra_settings.permutation_mode = config.overrides ? config.overrides->permutation_mode : IntraOrderMode::sequential;
   intra_settings.order_map = config.tools.order_map;
-  PMeshSetup p_setup;
   p_setup.lattice = &lattice;
   p_setup.lattice_forced = lattice_forced;
   {
@@ -226,194 +330,275 @@ EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const Enco
     params.squared_error = config.squared_error;
   }
   // The intra switch serves the RDO modes, which have a J to compare (and not test streams).
-  const bool intra_switch = config.intra_switch && rdo && !config.overrides;
-  double least_intra_cost = 0;  // of the I-meshes of the current connectivity
-
-  ContextTable contexts = initial_contexts();
-  FrameHasher hasher;
-  metrics::SequenceComparer comparer;
-  bool measuring = config.measure_quality;
-  std::vector<uint32_t> source_vertex;  // output vertex -> input vertex, for the current GOM
-  const std::vector<Triangle>* gom_input_faces = nullptr;
-  size_t gom_vertex_count = 0;
-  int meshes_in_gom = 0;
-  Neighbourhood neighbourhood;  // the GOM's, with spatial prediction
-  std::vector<double> grid_lattice;  // rate control: the grid's lambdas in lattice units, for every P-mesh
+  intra_switch = config.intra_switch && rdo && !config.overrides;
+  measuring = config.measure_quality;
+  first_vertex_count = first.positions.size();
   for (double lambda : config.lambda_grid) grid_lattice.push_back(lambda * double((int64_t{1} << position_bits) - 1));
-  auto same_connectivity = [&](const meshio::Mesh& frame) {
-    return frame.positions.size() == gom_vertex_count && frame.faces == *gom_input_faces;
-  };
-  std::vector<LatticePoint> next_points;
-  for (size_t i = 0; i < frames.size(); ++i) {
-    const meshio::Mesh& input = frames[i];
-    const uint64_t start = stream.bytes().size();
-    MeshStats stats;
-    stats.mesh_index = uint32_t(i);
-    LatticeFrame recon;
-    recon.mesh_index = uint32_t(i);
-    recon.mesh_time = mesh_time(i);
-    IntraReason reason = i == 0                      ? IntraReason::first
-                         : !same_connectivity(input) ? IntraReason::connectivity
-                         : config.gom_length > 0 && meshes_in_gom >= config.gom_length ? IntraReason::gom_length
-                                                                                      : IntraReason::none;
-    std::vector<LatticePoint> points(input.positions.size());
-    for (size_t v = 0; v < points.size(); ++v) points[v] = lattice.to_lattice(input.positions[v]);
-    std::ostringstream text;
-    Tracer payload_trace(trace.on() ? &text : nullptr);
-    std::optional<IMeshChoice> intra_choice;
-    PMeshCoded coded;
-    ContextTable p_contexts;
-    if (reason == IntraReason::none) {
-      const LatticeFrame& reference = result.reconstruction.back();
-      PMeshJob job;
-      prepare_p_mesh(p_setup, input, points, source_vertex, uint32_t(i), recon.mesh_time - reference.mesh_time, &job);
-      if (config.tools.spatial_prediction) job.params.neighbourhood = &neighbourhood;
-      const std::vector<LatticePoint>* before_reference =
-          meshes_in_gom >= 2 ? &result.reconstruction[result.reconstruction.size() - 2].positions : nullptr;
-      job.params.before_reference = before_reference;
-      if (!grid_lattice.empty()) job.params.lambda_grid = &grid_lattice;
-      p_contexts = contexts;
-      coded = encode_p_mesh(reference.positions, job.current, job.params, p_contexts, stream.next_payload_bit(), trace.on());
-      if (intra_switch && coded.cost > config.intra_screen * least_intra_cost) {
-        // The next mesh is weighed with this one where it is a P-mesh after either choice.
-        NextMesh next;
-        const bool look_ahead = i + 1 < frames.size() && same_connectivity(frames[i + 1]) &&
-                                (config.gom_length == 0 || meshes_in_gom + 1 < config.gom_length);
-        if (look_ahead) {
-          const meshio::Mesh& following = frames[i + 1];
-          next_points.resize(following.positions.size());
-          for (size_t v = 0; v < next_points.size(); ++v) next_points[v] = lattice.to_lattice(following.positions[v]);
-          next.input = &following;
-          next.points = &next_points;
-          next.mesh_index = uint32_t(i + 1);
-          next.time_delta = mesh_time(i + 1) - recon.mesh_time;
-        }
-        CodingState state;
-        state.reference = &reference.positions;
-        state.before_reference = before_reference;
-        state.contexts = &contexts;
-        state.neighbourhood = job.params.neighbourhood;
-        state.source_vertex = &source_vertex;
-        IntraWeighing weighed = weigh_intra(p_setup, intra_settings, input, points, uint32_t(i), recon.mesh_time, job,
-                                            coded, p_contexts, state, look_ahead ? &next : nullptr);
-        stats.intra_weighed = true;
-        stats.cost_intra = weighed.cost_intra;
-        stats.cost_inter = weighed.cost_inter;
-        least_intra_cost = std::min(least_intra_cost, weighed.choice.cost);
-        if (weighed.intra) {
-          reason = IntraReason::cost;
-          intra_choice = std::move(weighed.choice);
-        }
+  flush();
+}
+
+// Codes mesh `coded` from its input; `following` is the next frame, when there is one.
+void SequenceEncoder::State::code(const meshio::Mesh& input, const meshio::Mesh* following) {
+  const size_t i = coded;
+  const uint64_t start = stream->size();
+  MeshStats stats;
+  stats.mesh_index = uint32_t(i);
+  LatticeFrame recon;
+  recon.mesh_index = uint32_t(i);
+  recon.mesh_time = mesh_time(i);
+  IntraReason reason = i == 0                      ? IntraReason::first
+                       : !same_connectivity(input) ? IntraReason::connectivity
+                       : config.gom_length > 0 && meshes_in_gom >= config.gom_length ? IntraReason::gom_length
+                                                                                    : IntraReason::none;
+  std::vector<LatticePoint> points(input.positions.size());
+  for (size_t v = 0; v < points.size(); ++v) points[v] = lattice.to_lattice(input.positions[v]);
+  std::ostringstream text;
+  Tracer payload_trace(trace.on() ? &text : nullptr);
+  std::optional<IMeshChoice> intra_choice;
+  PMeshCoded p_coded;
+  ContextTable p_contexts;
+  if (reason == IntraReason::none) {
+    PMeshJob job;
+    prepare_p_mesh(p_setup, input, points, source_vertex, uint32_t(i), recon.mesh_time - reference.mesh_time, &job);
+    if (config.tools.spatial_prediction) job.params.neighbourhood = &neighbourhood;
+    const std::vector<LatticePoint>* before = meshes_in_gom >= 2 ? &before_reference.positions : nullptr;
+    job.params.before_reference = before;
+    if (!grid_lattice.empty()) job.params.lambda_grid = &grid_lattice;
+    p_contexts = contexts;
+    p_coded = encode_p_mesh(reference.positions, job.current, job.params, p_contexts, stream->next_payload_bit(), trace.on());
+    if (intra_switch && p_coded.cost > config.intra_screen * least_intra_cost) {
+      // The next mesh is weighed with this one where it is a P-mesh after either choice.
+      NextMesh next;
+      const bool look_ahead = following && same_connectivity(*following) &&
+                              (config.gom_length == 0 || meshes_in_gom + 1 < config.gom_length);
+      if (look_ahead) {
+        next_points.resize(following->positions.size());
+        for (size_t v = 0; v < next_points.size(); ++v) next_points[v] = lattice.to_lattice(following->positions[v]);
+        next.input = following;
+        next.points = &next_points;
+        next.mesh_index = uint32_t(i + 1);
+        next.time_delta = mesh_time(i + 1) - recon.mesh_time;
+      }
+      CodingState state;
+      state.reference = &reference.positions;
+      state.before_reference = before;
+      state.contexts = &contexts;
+      state.neighbourhood = job.params.neighbourhood;
+      state.source_vertex = &source_vertex;
+      IntraWeighing weighed = weigh_intra(p_setup, intra_settings, input, points, uint32_t(i), recon.mesh_time, job,
+                                          p_coded, p_contexts, state, look_ahead ? &next : nullptr);
+      stats.intra_weighed = true;
+      stats.cost_intra = weighed.cost_intra;
+      stats.cost_inter = weighed.cost_inter;
+      least_intra_cost = std::min(least_intra_cost, weighed.choice.cost);
+      if (weighed.intra) {
+        reason = IntraReason::cost;
+        intra_choice = std::move(weighed.choice);
       }
     }
-    if (reason != IntraReason::none) {
-      if (!intra_choice) intra_choice = choose_i_mesh(points, input.faces, uint32_t(i), recon.mesh_time, intra_settings);
-      if (reason != IntraReason::cost) least_intra_cost = intra_choice->cost;
-      const IntraCoded& intra = intra_choice->intra;
-      const int shift = intra_choice->shift;
-      const std::vector<uint8_t> payload =
-          i_mesh_payload(intra, uint32_t(i), recon.mesh_time, uint32_t(intra.source_vertex.size()),
-                         version_minor >= 1 ? shift : -1, stream.next_payload_bit(), payload_trace, &stats.order_bytes);
-      stream.add_unit(UnitType::i_mesh, payload, text.str());
-      source_vertex = intra.source_vertex;
-      recon.positions = std::move(intra_choice->reconstruction);
-      stats.intra_shift = shift;
-      recon.faces = std::make_shared<const std::vector<Triangle>>(intra.faces);
-      contexts = initial_contexts();  // 9.3.1.2
-      hasher.set_connectivity(uint32_t(recon.positions.size()), recon.faces.get());
-      if (config.tools.spatial_prediction)  // 8.4.7, once per GOM
-        neighbourhood = build_neighbourhood(uint32_t(recon.positions.size()), *recon.faces);
-      gom_input_faces = &input.faces;
-      gom_vertex_count = input.positions.size();
-      meshes_in_gom = 0;
-      stats.intra = true;
-      stats.intra_reason = reason;
-      stats.order_mode = intra.mode;
-      stats.bits_intra = 8.0 * double(intra.draco.size() + stats.order_bytes);
-    } else {
-      const LatticeFrame& reference = result.reconstruction.back();
-      contexts = p_contexts;
-      stream.add_unit(UnitType::p_mesh, coded.payload, coded.trace);
-      recon.positions = std::move(coded.reconstruction);
-      recon.faces = reference.faces;
-      stats.mv_quant_bits = coded.mv_quant_bits;
-      stats.bits_structure = coded.bits_structure;
-      stats.bits_modes = coded.bits_modes;
-      stats.bits_vectors = coded.bits_vectors;
-      stats.bits_header = coded.bits_header;
-      stats.leaf_cells = coded.leaf_cells;
-      stats.zero_cells = coded.zero_cells;
-      for (int m = 0; m < 4; ++m) stats.mode_cells[m] = coded.mode_cells[m];
-      stats.temporal_weight = coded.temporal_weight;
-      stats.mesh_lattice = coded.mesh_lattice;
-      if (!coded.grid.empty()) {
-        result.lambda_grid.resize(coded.grid.size());
-        for (size_t j = 0; j < coded.grid.size(); ++j) {
-          result.lambda_grid[j].bits += coded.grid[j].bits;
-          result.lambda_grid[j].distortion += coded.grid[j].distortion;
-        }
-      }
-    }
-    ++meshes_in_gom;
-    if (config.frame_hash) {
-      const Md5Digest digest = hasher.frame_md5(recon);
-      std::ostringstream hash_text;
-      Tracer hash_trace(trace.on() ? &hash_text : nullptr);
-      const uint64_t base = stream.next_payload_bit();
-      for (int b = 0; b < kFrameMd5Bytes; ++b)
-        hash_trace.element(base + 8 * uint64_t(b), SyntaxElement::frame_md5, digest[b], "[" + std::to_string(b) + "]");
-      stream.add_unit(UnitType::frame_hash, std::vector<uint8_t>(digest.begin(), digest.end()), hash_text.str());
-    }
-    double sum = 0, worst = 0;
-    metrics::Positions original_out, reconstructed_out;
-    if (config.measure_quality) {
-      original_out.reserve(recon.positions.size());
-      reconstructed_out.reserve(recon.positions.size());
-    }
-    for (size_t v = 0; v < recon.positions.size(); ++v) {
-      const std::array<double, 3> x = lattice.to_input(recon.positions[v]);
-      const auto& original = input.positions[source_vertex[v]];
-      if (config.measure_quality) {
-        original_out.push_back(original);
-        reconstructed_out.push_back(x);
-      }
-      const double distance = std::sqrt((x[0] - original[0]) * (x[0] - original[0]) +
-                                        (x[1] - original[1]) * (x[1] - original[1]) +
-                                        (x[2] - original[2]) * (x[2] - original[2]));
-      sum += distance;
-      worst = std::max(worst, distance);
-    }
-    // The measures compare vertex to vertex: a sequence whose vertex count changes has none.
-    if (measuring && original_out.size() != frames[0].positions.size()) measuring = false;
-    if (measuring) comparer.add_frame(original_out, reconstructed_out, double(recon.mesh_time) / config.time_scale);
-    stats.mean_error = sum / double(recon.positions.size());
-    stats.max_error = worst;
-    stats.bytes = stream.bytes().size() - start;
-    // Everything the mesh's units hold that the categories above do not: framing, headers, hash.
-    stats.bits_header = 8.0 * double(stats.bytes) - stats.bits_intra - stats.bits_structure - stats.bits_modes - stats.bits_vectors;
-    result.meshes.push_back(stats);
-    result.reconstruction.push_back(std::move(recon));
-    if (config.progress) config.progress(i + 1, frames.size(), stream.bytes().size());
   }
-  stream.add_unit(UnitType::end_of_stream, {}, "");
-  result.stream = stream.take();
-  result.quality_measured = measuring;
-  if (measuring) result.quality = comparer.result();
-  return result;
+  if (reason != IntraReason::none) {
+    if (!intra_choice) intra_choice = choose_i_mesh(points, input.faces, uint32_t(i), recon.mesh_time, intra_settings);
+    if (reason != IntraReason::cost) least_intra_cost = intra_choice->cost;
+    const IntraCoded& intra = intra_choice->intra;
+    const int shift = intra_choice->shift;
+    const std::vector<uint8_t> payload =
+        i_mesh_payload(intra, uint32_t(i), recon.mesh_time, uint32_t(intra.source_vertex.size()),
+                       version_minor >= 1 ? shift : -1, stream->next_payload_bit(), payload_trace, &stats.order_bytes);
+    stream->add_unit(UnitType::i_mesh, payload, text.str());
+    source_vertex = intra.source_vertex;
+    recon.positions = std::move(intra_choice->reconstruction);
+    stats.intra_shift = shift;
+    recon.faces = std::make_shared<const std::vector<Triangle>>(intra.faces);
+    contexts = initial_contexts();  // 9.3.1.2
+    hasher.set_connectivity(uint32_t(recon.positions.size()), recon.faces.get());
+    if (config.tools.spatial_prediction)  // 8.4.7, once per GOM
+      neighbourhood = build_neighbourhood(uint32_t(recon.positions.size()), *recon.faces);
+    gom_input_faces = input.faces;
+    gom_vertex_count = input.positions.size();
+    meshes_in_gom = 0;
+    stats.intra = true;
+    stats.intra_reason = reason;
+    stats.order_mode = intra.mode;
+    stats.bits_intra = 8.0 * double(intra.draco.size() + stats.order_bytes);
+  } else {
+    contexts = p_contexts;
+    stream->add_unit(UnitType::p_mesh, p_coded.payload, p_coded.trace);
+    recon.positions = std::move(p_coded.reconstruction);
+    recon.faces = reference.faces;
+    stats.mv_quant_bits = p_coded.mv_quant_bits;
+    stats.bits_structure = p_coded.bits_structure;
+    stats.bits_modes = p_coded.bits_modes;
+    stats.bits_vectors = p_coded.bits_vectors;
+    stats.bits_header = p_coded.bits_header;
+    stats.leaf_cells = p_coded.leaf_cells;
+    stats.zero_cells = p_coded.zero_cells;
+    for (int m = 0; m < 4; ++m) stats.mode_cells[m] = p_coded.mode_cells[m];
+    stats.temporal_weight = p_coded.temporal_weight;
+    stats.mesh_lattice = p_coded.mesh_lattice;
+    if (!p_coded.grid.empty()) {
+      result.lambda_grid.resize(p_coded.grid.size());
+      for (size_t j = 0; j < p_coded.grid.size(); ++j) {
+        result.lambda_grid[j].bits += p_coded.grid[j].bits;
+        result.lambda_grid[j].distortion += p_coded.grid[j].distortion;
+      }
+    }
+  }
+  ++meshes_in_gom;
+  if (config.frame_hash) {
+    const Md5Digest digest = hasher.frame_md5(recon);
+    std::ostringstream hash_text;
+    Tracer hash_trace(trace.on() ? &hash_text : nullptr);
+    const uint64_t base = stream->next_payload_bit();
+    for (int b = 0; b < kFrameMd5Bytes; ++b)
+      hash_trace.element(base + 8 * uint64_t(b), SyntaxElement::frame_md5, digest[b], "[" + std::to_string(b) + "]");
+    stream->add_unit(UnitType::frame_hash, std::vector<uint8_t>(digest.begin(), digest.end()), hash_text.str());
+  }
+  double sum = 0, worst = 0;
+  metrics::Positions original_out, reconstructed_out;
+  if (config.measure_quality) {
+    original_out.reserve(recon.positions.size());
+    reconstructed_out.reserve(recon.positions.size());
+  }
+  for (size_t v = 0; v < recon.positions.size(); ++v) {
+    const std::array<double, 3> x = lattice.to_input(recon.positions[v]);
+    const auto& original = input.positions[source_vertex[v]];
+    if (config.measure_quality) {
+      original_out.push_back(original);
+      reconstructed_out.push_back(x);
+    }
+    const double distance = std::sqrt((x[0] - original[0]) * (x[0] - original[0]) +
+                                      (x[1] - original[1]) * (x[1] - original[1]) +
+                                      (x[2] - original[2]) * (x[2] - original[2]));
+    sum += distance;
+    worst = std::max(worst, distance);
+  }
+  // The measures compare vertex to vertex: a sequence whose vertex count changes has none.
+  if (measuring && original_out.size() != first_vertex_count) measuring = false;
+  if (measuring) comparer.add_frame(original_out, reconstructed_out, double(recon.mesh_time) / config.time_scale);
+  stats.mean_error = sum / double(recon.positions.size());
+  stats.max_error = worst;
+  stats.mesh_time = recon.mesh_time;
+  stats.vertex_count = uint32_t(recon.positions.size());
+  stats.bytes = stream->size() - start;
+  // Everything the mesh's units hold that the categories above do not: framing, headers, hash.
+  stats.bits_header = 8.0 * double(stats.bytes) - stats.bits_intra - stats.bits_structure - stats.bits_modes - stats.bits_vectors;
+  result.meshes.push_back(stats);
+  ++coded;
+  flush();
+  if (output.reconstruction) output.reconstruction(recon);
+  else result.reconstruction.push_back(recon);
+  // The frames predicted from: this one and the one before it (temporal prediction).
+  std::swap(before_reference, reference);
+  reference = std::move(recon);
+  have_reference = true;
+  if (config.progress) config.progress(coded, layout.frame_count, stream->size());
+}
+
+SequenceEncoder::SequenceEncoder(const EncoderConfig& config, const SequenceLayout& layout, EncodeOutput output) {
+  validate_options(config);
+  validate_length(layout.frame_count, config);
+  state_ = std::make_unique<State>(config, layout, std::move(output));
+}
+
+SequenceEncoder::~SequenceEncoder() = default;
+
+size_t SequenceEncoder::pushed() const { return state_->pushed; }
+
+void SequenceEncoder::push(meshio::Mesh frame, uint32_t mesh_time) {
+  State& s = *state_;
+  const size_t i = s.pushed;
+  if (!s.config.mesh_times.empty()) throw EncodeError("the mesh times were given with the options");
+  if (i > 0 && s.pushed_times.empty()) throw EncodeError("frame " + std::to_string(i) + " has a time: give every frame a time, or none");
+  if (i > 0 && mesh_time <= s.pushed_times.back())
+    throw EncodeError("mesh times must increase: frame " + std::to_string(i) + " has time " + std::to_string(mesh_time) +
+                      " after " + std::to_string(s.pushed_times.back()));
+  if (i < s.layout.frame_count && !s.finished) {
+    s.pushed_times.reserve(s.layout.frame_count);
+    s.pushed_times.push_back(mesh_time);
+  }
+  try {
+    push(std::move(frame));
+  } catch (...) {
+    if (s.pushed == i && s.pushed_times.size() > i) s.pushed_times.pop_back();
+    throw;
+  }
+}
+
+void SequenceEncoder::push(meshio::Mesh frame) {
+  State& s = *state_;
+  if (s.finished) throw EncodeError("the encode has finished");
+  const size_t i = s.pushed;
+  if (i > 0 && s.pushed_times.size() == i) throw EncodeError("frame " + std::to_string(i) + " has no time: give every frame a time, or none");
+  if (i >= s.layout.frame_count)
+    throw EncodeError("frame " + std::to_string(i) + " is one more than the " + std::to_string(s.layout.frame_count) +
+                      " frames of the sequence");
+  validate_frame(frame, i);
+  if (s.layout.declared)
+    for (size_t v = 0; v < frame.positions.size(); ++v)
+      for (int c = 0; c < 3; ++c) {
+        const double x = frame.positions[v][c];
+        if (x < s.layout.box_lo[c] || x > s.layout.box_hi[c]) {
+          char text[200];
+          std::snprintf(text, sizeof text, "frame %zu vertex %zu: %c = %.17g lies outside the bounding box given, %.17g to %.17g",
+                        i, v, "xyz"[c], x, s.layout.box_lo[c], s.layout.box_hi[c]);
+          throw EncodeError(text);
+        }
+      }
+  if (i == 0) s.start(frame);
+  ++s.pushed;
+  if (s.pending) {
+    const meshio::Mesh current = std::move(*s.pending);
+    s.pending = std::move(frame);
+    s.code(current, &*s.pending);
+  } else {
+    s.pending = std::move(frame);
+  }
+}
+
+EncodeResult SequenceEncoder::finish() {
+  State& s = *state_;
+  if (s.finished) throw EncodeError("the encode has finished");
+  if (s.pushed != s.layout.frame_count)
+    throw EncodeError(std::to_string(s.pushed) + " frames were given of the " + std::to_string(s.layout.frame_count) +
+                      " the sequence has");
+  s.finished = true;
+  const meshio::Mesh last = std::move(*s.pending);
+  s.pending.reset();
+  s.code(last, nullptr);
+  s.stream->add_unit(UnitType::end_of_stream, {}, "");
+  s.result.stream_bytes = s.stream->size();
+  if (s.output.bytes) s.flush();
+  else s.result.stream = s.stream->take();
+  s.result.quality_measured = s.measuring;
+  if (s.measuring) s.result.quality = s.comparer.result();
+  return std::move(s.result);
+}
+
+EncodeResult encode_frames(FrameSource& frames, const EncoderConfig& config, const EncodeOutput& output) {
+  const SequenceLayout layout = analyse_sequence(frames, config);
+  SequenceEncoder encoder(config, layout, output);
+  for (size_t i = 0; i < layout.frame_count; ++i) encoder.push(frames.read(i));
+  return encoder.finish();
+}
+
+EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const EncoderConfig& config) {
+  VectorFrameSource source(frames);
+  return encode_frames(source, config);
 }
 
 double result_bpvf(const EncodeResult& result) {
   double vertex_frames = 0;
-  for (const LatticeFrame& f : result.reconstruction) vertex_frames += double(f.positions.size());
-  return 8.0 * double(result.stream.size()) / vertex_frames;
+  for (const MeshStats& m : result.meshes) vertex_frames += double(m.vertex_count);
+  return 8.0 * double(result.stream_bytes) / vertex_frames;
 }
 
 double result_kbps(const EncodeResult& result, const EncoderConfig& config) {
-  const size_t n = result.reconstruction.size();
-  if (n < 2) return metrics::kbit_per_second(result.stream.size(), n, double(config.time_scale));
+  const size_t n = result.meshes.size();
+  if (n < 2) return metrics::kbit_per_second(result.stream_bytes, n, double(config.time_scale));
   std::vector<double> seconds(n);
-  for (size_t i = 0; i < n; ++i) seconds[i] = double(result.reconstruction[i].mesh_time) / double(config.time_scale);
-  return metrics::kbit_per_second(result.stream.size(), seconds);
+  for (size_t i = 0; i < n; ++i) seconds[i] = double(result.meshes[i].mesh_time) / double(config.time_scale);
+  return metrics::kbit_per_second(result.stream_bytes, seconds);
 }
 
 double result_mean_error(const EncodeResult& result) {

@@ -8,7 +8,10 @@
 #include <stdexcept>
 #include <vector>
 
+#include <memory>
+
 #include "canonical.h"
+#include "lattice.h"
 #include "mesh_io.h"
 #include "metrics.h"
 #include "octree_plan.h"
@@ -113,6 +116,8 @@ const char* intra_reason_name(IntraReason reason);  // "", "first", "connectivit
 
 struct MeshStats {
   uint32_t mesh_index = 0;
+  uint32_t mesh_time = 0;
+  uint32_t vertex_count = 0;
   bool intra = false;
   IntraReason intra_reason = IntraReason::none;
   // The intra switch weighed an I-mesh here: J of each choice (with the next P-mesh's, when the
@@ -140,8 +145,10 @@ struct MeshStats {
 };
 
 struct EncodeResult {
-  std::vector<uint8_t> stream;
-  std::vector<LatticeFrame> reconstruction;  // what a conforming decoder outputs
+  std::vector<uint8_t> stream;               // empty when EncodeOutput::bytes took it
+  uint64_t stream_bytes = 0;                 // the stream's size either way
+  std::vector<LatticeFrame> reconstruction;  // what a conforming decoder outputs (empty when
+                                             // EncodeOutput::reconstruction took it)
   std::vector<MeshStats> meshes;
   double lattice_origin[3] = {0, 0, 0};
   double lattice_step = 1;
@@ -161,6 +168,82 @@ class EncodeError : public std::runtime_error {
 };
 
 EncodeResult encode_sequence(const std::vector<meshio::Mesh>& frames, const EncoderConfig& config);
+
+// The frames of a sequence, read by index in order and possibly more than once: the encoder reads
+// a sequence once to check it and fit its lattice (a few times more where it searches for
+// outliers), then again as it codes it, holding only the frames it is coding.
+class FrameSource {
+ public:
+  virtual ~FrameSource() = default;
+  virtual size_t size() const = 0;
+  // Frame `index`; throws (naming its file) when it cannot be read.
+  virtual meshio::Mesh read(size_t index) = 0;
+};
+
+// Frames held in memory.
+class VectorFrameSource : public FrameSource {
+ public:
+  explicit VectorFrameSource(const std::vector<meshio::Mesh>& frames) : frames_(frames) {}
+  size_t size() const override { return frames_.size(); }
+  meshio::Mesh read(size_t index) override { return frames_.at(index); }
+
+ private:
+  const std::vector<meshio::Mesh>& frames_;
+};
+
+// What the sequence header needs before the first mesh is coded.
+struct SequenceLayout {
+  size_t frame_count = 0;
+  int position_bits = 0;
+  Lattice lattice;
+  // The lattice was given, not fitted to the frames: a vertex outside it is refused.
+  bool declared = false;
+  double box_lo[3] = {0, 0, 0}, box_hi[3] = {0, 0, 0};  // declared: the box every vertex lies in
+};
+
+// Checks the options and every frame (in order: the first error is the one encode_sequence
+// throws), searches for outliers (by config.outliers, and whatever the policy when `outliers` is
+// given for the report) and fits the lattice, reading the frames one at a time.
+SequenceLayout analyse_sequence(FrameSource& frames, const EncoderConfig& config, OutlierReport* outliers = nullptr);
+
+// A sequence known in advance by its frame count and bounding box (no outlier search): the same
+// layout as analyse_sequence gives a sequence of that box and length.
+SequenceLayout declared_layout(size_t frame_count, const double lo[3], const double hi[3], const EncoderConfig& config);
+
+// Where an encode's outputs go as they are complete; an output not set is gathered in the
+// EncodeResult.
+struct EncodeOutput {
+  std::function<void(const std::vector<uint8_t>& bytes)> bytes;  // whole units, in stream order
+  std::function<void(const LatticeFrame& frame)> reconstruction;  // each mesh once coded
+};
+
+// Codes a sequence frame by frame: push() each frame, then finish(). A mesh is coded (and its
+// units go out) when the frame after it is pushed, the intra switch weighing both, and the last
+// at finish(); the encoder holds two input frames, the GOM's connectivity and the reconstructed
+// frames it predicts from, whatever the length. The stream is byte for byte encode_sequence's.
+class SequenceEncoder {
+ public:
+  // Throws EncodeError for options that are not valid.
+  SequenceEncoder(const EncoderConfig& config, const SequenceLayout& layout, EncodeOutput output = {});
+  ~SequenceEncoder();
+  SequenceEncoder(const SequenceEncoder&) = delete;
+  SequenceEncoder& operator=(const SequenceEncoder&) = delete;
+  // Throws EncodeError for a frame that cannot be coded (and for more frames than the layout's).
+  void push(meshio::Mesh frame);
+  // A frame and its mesh time, when the times come with the frames (config.mesh_times empty):
+  // every frame then has one, increasing.
+  void push(meshio::Mesh frame, uint32_t mesh_time);
+  size_t pushed() const;
+  // Codes the last mesh and ends the stream; throws EncodeError unless every frame was pushed.
+  EncodeResult finish();
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
+// analyse_sequence, then a SequenceEncoder over the frames read again one at a time.
+EncodeResult encode_frames(FrameSource& frames, const EncoderConfig& config, const EncodeOutput& output = {});
 
 // The lattice resolution an encode uses: config.position_bits, or where that is 0 (automatic),
 // one from the RD trade-off: for the RDO modes 15 - 0.73 log2( lambda / 2e-5 ) (16 - ... with

@@ -21,6 +21,10 @@ Lattice Lattice::fit(const std::vector<meshio::Mesh>& frames, int bits, const Ou
       }
     }
   if (first) for (int c = 0; c < 3; ++c) lo[c] = hi[c] = frames.at(0).positions.at(0)[c];
+  return from_box(lo, hi, bits);
+}
+
+Lattice Lattice::from_box(const double lo[3], const double hi[3], int bits) {
   Lattice lattice;
   lattice.bits = bits;
   double extent = 0;

@@ -19,6 +19,8 @@ struct Lattice {
 
   // With `within`, only the vertices inside its bounds count (OutlierPolicy::fit).
   static Lattice fit(const std::vector<meshio::Mesh>& frames, int bits, const OutlierReport* within = nullptr);
+  // The same from the bounding box: origin lo, the longest side of [lo, hi] 2^bits - 1 steps.
+  static Lattice from_box(const double lo[3], const double hi[3], int bits);
   // The nearest lattice point, clamped to [0, 2^bits - 1].
   LatticePoint to_lattice(const std::array<double, 3>& x) const;
   std::array<double, 3> to_input(const LatticePoint& p) const {

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,35 @@ struct OutlierReport {
 // No outliers are found when the spread is 0 (three quarters of the vertices on one point) or
 // the sequence has fewer than 4 vertex-frames.
 OutlierReport find_outliers(const std::vector<meshio::Mesh>& frames);
+
+// The same from a sequence read a frame at a time, in a few passes, so that it is never held
+// whole: the quantiles are found by histograms of their leading bits, each pass narrowing them,
+// until they are exact or the bounds they leave show there is no outlier. Use:
+//   for each frame: add(frame)                     (the first pass)
+//   while (needs_pass()) { for each frame: pass_frame(index, frame); end_pass(); }
+//   report()
+// With outliers, the report is find_outliers' to the bit; without, median and spread may be left
+// at 0 (they are not needed then). Memory: about 2 MB of histograms, whatever the length.
+class OutlierFinder {
+ public:
+  OutlierFinder();
+  ~OutlierFinder();
+  OutlierFinder(const OutlierFinder&) = delete;
+  OutlierFinder& operator=(const OutlierFinder&) = delete;
+  void add(const meshio::Mesh& frame);
+  bool needs_pass();
+  void pass_frame(size_t index, const meshio::Mesh& frame);
+  void end_pass();
+  const OutlierReport& report() const { return report_; }
+  // The bounding box of the vertices inside the bounds (every vertex when there is no outlier);
+  // false when no vertex is inside (the box is then the first vertex, as Lattice::fit has it).
+  bool inside_box(double lo[3], double hi[3]) const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+  OutlierReport report_;
+};
 
 // "frame 3 vertex 17: y = 1e+30 is 1.9e+30 from the median (0.52) of the sequence, 3.8e+30 times
 // its spread (0.5)", and how many more there are.

@@ -47,10 +47,10 @@ std::vector<double> model(const Trial& t, const EncoderConfig& config, Target::K
     double p_bits = 0, intra_vertices = 0;
     for (size_t i = 0; i < r.meshes.size(); ++i) {
       const MeshStats& m = r.meshes[i];
-      if (m.intra) intra_vertices += double(r.reconstruction[i].positions.size());
+      if (m.intra) intra_vertices += double(m.vertex_count);
       else p_bits += m.bits_structure + m.bits_modes + m.bits_vectors;
     }
-    const double total = 8.0 * double(r.stream.size());
+    const double total = 8.0 * double(r.stream_bytes);
     const double fixed = total - p_bits;  // I-meshes, headers, hashes
     const double scale = own.bits > 0 ? p_bits / own.bits : 1;
     EncoderConfig at = config;
@@ -235,7 +235,7 @@ EncodeResult encode_to_target(const std::vector<meshio::Mesh>& frames, const Enc
         intra_bits += m.bits_intra;
         ++intra_meshes;
       }
-    const double intra_share = 100.0 * intra_bits / (8.0 * double(r.stream.size()));
+    const double intra_share = 100.0 * intra_bits / (8.0 * double(r.stream_bytes));
     std::string text = std::string("--target-") + target_name(target.kind) + " " + number(T) + " not met: reached " +
                        number(c.value) + " at lambda " + number(c.lambda) + " with " + std::to_string(r.position_bits) +
                        " position bits after " + std::to_string(trials.size()) + " encodes";

@@ -57,8 +57,8 @@ SequenceTotals totals(const EncodeResult& result, const EncoderConfig& config) {
     if (!m.intra) ++t.quant_bits_meshes[m.mv_quant_bits];
   }
   // The stream header and end_of_stream belong to no mesh.
-  t.bits_header += 8.0 * double(result.stream.size() - t.bytes);
-  t.bytes = result.stream.size();
+  t.bits_header += 8.0 * double(result.stream_bytes - t.bytes);
+  t.bytes = result.stream_bytes;
   t.bpvf = result_bpvf(result);
   t.kbps = result_kbps(result, config);
   t.mean_error = result_mean_error(result);
@@ -81,7 +81,7 @@ void print_report(std::FILE* out, const EncodeResult& result, const EncoderConfi
   const SequenceTotals t = totals(result, config);
   const double bits = 8.0 * double(t.bytes);
   std::fprintf(out, "%zu frames x %zu vertices: %llu bytes, %.4f bpvf, %.2f kbit/s at %u ticks/s\n",
-               result.meshes.size(), result.reconstruction[0].positions.size(), (unsigned long long)t.bytes, t.bpvf,
+               result.meshes.size(), size_t(result.meshes[0].vertex_count), (unsigned long long)t.bytes, t.bpvf,
                t.kbps, config.time_scale);
   size_t weighed = 0;
   for (const MeshStats& m : result.meshes) weighed += m.intra_weighed;
@@ -123,7 +123,7 @@ void write_json(std::ostream& out, const EncodeResult& result, const EncoderConf
                        ", \"met\": " + (target->met ? "true" : "false") +
                        ", \"encodes\": " + std::to_string(target->encodes) + "}"
                  : std::string())
-      << ",\n  \"frames\": " << result.meshes.size() << ",\n  \"vertices\": " << result.reconstruction[0].positions.size()
+      << ",\n  \"frames\": " << result.meshes.size() << ",\n  \"vertices\": " << result.meshes[0].vertex_count
       << ",\n  \"bytes\": " << t.bytes << ",\n  \"bpvf\": " << json_number(t.bpvf) << ",\n  \"kbps\": " << json_number(t.kbps)
       << ",\n  \"encode_seconds\": " << json_number(seconds) << ",\n  \"bits\": {\"intra\": " << json_number(t.bits_intra)
       << ", \"header\": " << json_number(t.bits_header) << ", \"structure\": " << json_number(t.bits_structure)

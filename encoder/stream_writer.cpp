@@ -20,13 +20,14 @@ StreamWriter::StreamWriter(Tracer& trace, int version_minor) : trace_(trace) {
 }
 
 void StreamWriter::add_unit(UnitType type, const std::vector<uint8_t>& payload, const std::string& payload_trace) {
-  const uint64_t offset = bytes_.size();
+  const uint64_t offset = size();
+  const size_t at = bytes_.size();
   BitWriter header;
   header.write_bits(uint8_t(type), 8);
   header.write_bits(payload.size(), 32);
   bytes_.insert(bytes_.end(), header.bytes().begin(), header.bytes().end());
   bytes_.insert(bytes_.end(), payload.begin(), payload.end());
-  const uint32_t crc = uint32_t(crc32(crc32(0L, Z_NULL, 0), bytes_.data() + offset, uInt(bytes_.size() - offset)));
+  const uint32_t crc = uint32_t(crc32(crc32(0L, Z_NULL, 0), bytes_.data() + at, uInt(bytes_.size() - at)));
   for (int i = 3; i >= 0; --i) bytes_.push_back(uint8_t(crc >> (8 * i)));
   if (trace_.on()) {
     trace_.comment("unit " + std::to_string(unit_index_) + " at byte " + std::to_string(offset));

@@ -16,17 +16,25 @@ class StreamWriter {
   StreamWriter(Tracer& trace, int version_minor);
 
   // Stream bit position of the first payload bit of the next unit.
-  uint64_t next_payload_bit() const { return (uint64_t(bytes_.size()) + kUnitHeaderBytes) * 8; }
+  uint64_t next_payload_bit() const { return (size() + kUnitHeaderBytes) * 8; }
 
   // payload_trace: the payload's trace lines, printed after the unit header as the decoder does.
   void add_unit(UnitType type, const std::vector<uint8_t>& payload, const std::string& payload_trace);
 
-  const std::vector<uint8_t>& bytes() const { return bytes_; }
-  std::vector<uint8_t> take() { return std::move(bytes_); }
+  // Bytes of the stream so far, those taken included.
+  uint64_t size() const { return taken_ + bytes_.size(); }
+  // The bytes written since the last take (whole units), which the writer no longer holds.
+  std::vector<uint8_t> take() {
+    taken_ += bytes_.size();
+    std::vector<uint8_t> out;
+    out.swap(bytes_);
+    return out;
+  }
 
  private:
   Tracer& trace_;
   std::vector<uint8_t> bytes_;
+  uint64_t taken_ = 0;
   int64_t unit_index_ = 0;
 };
 

@@ -112,3 +112,5 @@ target_link_libraries(formats_test PRIVATE d3dmc_formats ZLIB::ZLIB LibLZMA::Lib
 d3dmc_test(cli_formats_test)
 target_link_libraries(cli_formats_test PRIVATE d3dmc_formats)
 add_dependencies(cli_formats_test d3dmc-enc d3dmc-dec)
+d3dmc_test(streaming_test)
+target_link_libraries(streaming_test PRIVATE d3dmc_encoder d3dmc_meshio)
