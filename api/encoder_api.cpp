@@ -14,10 +14,16 @@ struct Encoder::State {
   std::vector<meshio::Mesh> frames;
   std::vector<uint32_t> times;
   bool timed = false;
+  // Frame by frame (begin): the encoder, and the bytes it has completed that were not taken.
+  std::unique_ptr<enc::SequenceEncoder> streaming;
+  std::vector<uint8_t> output;
+  size_t streamed = 0;
+
+  size_t count() const { return streaming ? streamed : frames.size(); }
 
   template <typename Real>
   void add(const Real* xyz, size_t vertex_count, const uint32_t* triangles, size_t triangle_count) {
-    const std::string where = "frame " + std::to_string(frames.size());
+    const std::string where = "frame " + std::to_string(count());
     if (vertex_count == 0) throw Error(where + " has no vertices", "input");
     if (!xyz || (triangle_count > 0 && !triangles)) throw Error(where + ": a null array", "input");
     meshio::Mesh mesh;
@@ -39,26 +45,47 @@ struct Encoder::State {
                       "input");
         mesh.faces[f][k] = v;
       }
-    frames.push_back(std::move(mesh));
+    if (!streaming) {
+      frames.push_back(std::move(mesh));
+      return;
+    }
+    try {
+      if (timed) streaming->push(std::move(mesh), times.back());
+      else streaming->push(std::move(mesh));
+    } catch (const enc::EncodeError& error) {
+      throw Error(error.what(), "input");
+    }
+    ++streamed;
   }
 
   template <typename Real>
   void add_timed(const Real* xyz, size_t vertex_count, const uint32_t* triangles, size_t triangle_count, uint32_t time) {
     check_timing(true);
     if (!times.empty() && time <= times.back())
-      throw Error("frame " + std::to_string(frames.size()) + " has time " + std::to_string(time) +
+      throw Error("frame " + std::to_string(count()) + " has time " + std::to_string(time) +
                       ", not after the previous frame's " + std::to_string(times.back()),
                   "input");
-    add(xyz, vertex_count, triangles, triangle_count);
     times.push_back(time);
+    try {
+      add(xyz, vertex_count, triangles, triangle_count);
+    } catch (...) {
+      times.pop_back();
+      throw;
+    }
   }
 
   void check_timing(bool with_time) {
-    if (!frames.empty() && with_time != timed)
-      throw Error("frame " + std::to_string(frames.size()) + (with_time ? " has a time" : " has no time") +
+    if (count() > 0 && with_time != timed)
+      throw Error("frame " + std::to_string(count()) + (with_time ? " has a time" : " has no time") +
                       ": give every frame a time, or none",
                   "input");
     timed = with_time;
+  }
+
+  void take(std::vector<uint8_t>* out) {
+    if (out->empty()) out->swap(output);
+    else out->insert(out->end(), output.begin(), output.end());
+    output.clear();
   }
 };
 
@@ -116,21 +143,50 @@ void Encoder::add_frame(const float* xyz, size_t vertex_count, const uint32_t* t
   state_->add_timed(xyz, vertex_count, triangles, triangle_count, time);
 }
 
-size_t Encoder::frame_count() const { return state_->frames.size(); }
+size_t Encoder::frame_count() const { return state_->count(); }
+
+void Encoder::begin(size_t frame_count, const double box_min[3], const double box_max[3]) {
+  State& s = *state_;
+  if (s.count() > 0 || s.streaming) throw Error("begin() comes before the first frame", "settings");
+  if (!box_min || !box_max) throw Error("begin(): a null box", "settings");
+  try {
+    const enc::SequenceLayout layout = enc::declared_layout(frame_count, box_min, box_max, s.config);
+    enc::EncodeOutput output;
+    output.bytes = [&s](const std::vector<uint8_t>& bytes) { s.output.insert(s.output.end(), bytes.begin(), bytes.end()); };
+    output.reconstruction = [](const LatticeFrame&) {};  // not kept
+    s.streaming = std::make_unique<enc::SequenceEncoder>(s.config, layout, std::move(output));
+  } catch (const enc::EncodeError& error) {
+    throw Error(std::string("begin(): ") + error.what(), "settings");
+  }
+  s.streamed = 0;
+}
+
+std::vector<uint8_t> Encoder::take_output() {
+  std::vector<uint8_t> out;
+  state_->take(&out);
+  return out;
+}
 
 std::vector<uint8_t> Encoder::finish(EncodeSummary* summary) {
   State& s = *state_;
-  if (s.frames.empty()) throw Error("no frames were added", "input");
+  if (s.count() == 0) throw Error("no frames were added", "input");
   enc::EncoderConfig config = s.config;
   config.mesh_times = s.times;
   enc::EncodeResult result;
   try {
-    result = enc::encode_sequence(s.frames, config);
+    if (s.streaming) {
+      result = s.streaming->finish();
+      s.take(&result.stream);
+      s.streaming.reset();
+      s.streamed = 0;
+    } else {
+      result = enc::encode_sequence(s.frames, config);
+    }
   } catch (const enc::EncodeError& error) {
     throw Error(error.what(), "input");
   }
   if (summary) {
-    summary->bytes = result.stream.size();
+    summary->bytes = result.stream_bytes;
     summary->bits_per_vertex_frame = enc::result_bpvf(result);
     summary->position_bits = result.position_bits;
     for (int c = 0; c < 3; ++c) summary->lattice_origin[c] = result.lattice_origin[c];

@@ -47,7 +47,10 @@ const char* kUsage =
     "Prints one line per frame: index, time, MD5 of its canonical record, hash check, and the\n"
     "stream MD5 (of the canonical output) after the last frame (on stderr when an output is\n"
     "standard output). Outputs are written only when the whole stream decodes and\n"
-    "every frame_md5 matches: all of them, or none.\n"
+    "every frame_md5 matches: all of them, or none (to temporary files, put in place at the end).\n"
+    "The stream is read unit by unit and each frame written (OBJ, PLY, --canonical) as it is\n"
+    "decoded and then freed, so memory does not grow with the number of frames; one file of all\n"
+    "frames (.glb, .gltf, .pc2, .mdd, .wrl) keeps them until the last is decoded.\n"
     "Every option is checked before the stream is read.\n"
     "Exit status: 0 decoded, 1 the stream is not conforming (or beyond --level), 2 usage error\n"
     "(an unknown option, a bad or out-of-range value) or a file that cannot be read or written.\n";

@@ -94,8 +94,15 @@ const char* kUsage =
     "  -n                     never overwrite existing outputs (the default without a terminal)\n"
     "  -q, --quiet            print nothing but errors\n"
     "  --version              print the encoder's version and the stream versions it writes\n"
-    "Outputs (stream, --recon, --stats, --trace) are written together once the encode succeeds;\n"
-    "'-' is standard output (the report then goes to standard error). Every option is checked\n"
+    "Frame files are read one at a time: once to check them and fit the lattice (a few times more\n"
+    "where outliers must be searched for), once to code them, so that memory does not grow with\n"
+    "the number of frames; an animation file (.glb, .md2, ...) is read whole. A target\n"
+    "(--target-*) keeps every frame in memory, as it encodes the sequence several times.\n"
+    "Outputs (stream, --recon, --stats, --trace) are written to temporary files as the frames are\n"
+    "coded and put in place together once the encode succeeds (a failed encode leaves none);\n"
+    "'-' is standard output (the report then goes to standard error), where the stream goes out\n"
+    "unit by unit: an encode that fails leaves it without its end_of_stream unit, which a decoder\n"
+    "reports as truncated. Every option is checked\n"
     "before the input is read; an option that has no effect with the others is warned about.\n"
     "Exit status: 0 encoded, 1 the input cannot be coded or a target is not met, 2 usage error\n"
     "(an unknown option, a bad or out-of-range value, options that exclude each other).\n";
@@ -395,12 +402,12 @@ int main(int argc, char** argv) {
                        meshio::printable(change).c_str());
     };
     if (targeted) warn_changes(enc_cli::check_frames(source));
-    std::vector<std::string> inputs = source.files_read;
+    std::vector<std::string> inputs = std::move(source.files_read);  // not needed beyond here
     if (!times_path.empty()) inputs.push_back(times_path);
     if (!weld_map_path.empty() && source.weld.empty())
       throw std::runtime_error("--weld-map: " + input + " has no vertices to weld (the map would be the identity)");
     // Every output is checked before the encode starts and written only when all are complete.
-    cli::OutputSet outputs(overwrite, inputs);
+    cli::OutputSet outputs(overwrite, std::move(inputs));
     const std::string stream_target = outputs.add(output);
     const std::string recon_target = recon_path.empty() ? "" : outputs.add(recon_path);
     const std::string stats_target = stats_path.empty() ? "" : outputs.add(stats_path);
@@ -492,6 +499,8 @@ int main(int argc, char** argv) {
       sinks.reconstruction = [&](const LatticeFrame& frame) {
         if (recon_out) recon_out->write(canonical_record(frame));
       };
+      // Quiet and without --stats, nothing reads the per-mesh statistics.
+      if (quiet && stats_path.empty()) sinks.mesh_stats = [](const enc::MeshStats&) {};
       enc::SequenceEncoder encoder(config, layout, sinks);
       for (size_t i = 0; i < layout.frame_count; ++i) encoder.push(frames.read(i));
       result = encoder.finish();

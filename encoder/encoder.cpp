@@ -333,6 +333,7 @@ void SequenceEncoder::State::start(const meshio::Mesh& first) {
   intra_switch = config.intra_switch && rdo && !config.overrides;
   measuring = config.measure_quality;
   first_vertex_count = first.positions.size();
+  if (!output.mesh_stats) result.meshes.reserve(layout.frame_count);
   for (double lambda : config.lambda_grid) grid_lattice.push_back(lambda * double((int64_t{1} << position_bits) - 1));
   flush();
 }
@@ -483,7 +484,8 @@ void SequenceEncoder::State::code(const meshio::Mesh& input, const meshio::Mesh*
   stats.bytes = stream->size() - start;
   // Everything the mesh's units hold that the categories above do not: framing, headers, hash.
   stats.bits_header = 8.0 * double(stats.bytes) - stats.bits_intra - stats.bits_structure - stats.bits_modes - stats.bits_vectors;
-  result.meshes.push_back(stats);
+  if (output.mesh_stats) output.mesh_stats(stats);
+  else result.meshes.push_back(stats);
   ++coded;
   flush();
   if (output.reconstruction) output.reconstruction(recon);

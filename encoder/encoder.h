@@ -215,6 +215,8 @@ SequenceLayout declared_layout(size_t frame_count, const double lo[3], const dou
 struct EncodeOutput {
   std::function<void(const std::vector<uint8_t>& bytes)> bytes;  // whole units, in stream order
   std::function<void(const LatticeFrame& frame)> reconstruction;  // each mesh once coded
+  std::function<void(const MeshStats& mesh)> mesh_stats;          // each mesh's statistics (then
+                                                                  // EncodeResult::meshes is empty)
 };
 
 // Codes a sequence frame by frame: push() each frame, then finish(). A mesh is coded (and its

@@ -176,4 +176,260 @@ TEST(Api, TheCApiDecodesTheSameFrames) {
   EXPECT_NE(std::string(d3dmc_last_error()).find("/no/such.d3dmc"), std::string::npos);
 }
 
+// A wave over a grid whose second half is turned upside down (an I-mesh by the intra switch),
+// as float positions, and its triangles.
+struct Wave {
+  int side = 8;
+  int frames = 10;
+  std::vector<uint32_t> triangles;
+  Wave() {
+    for (int y = 0; y + 1 < side; ++y)
+      for (int x = 0; x + 1 < side; ++x) {
+        const uint32_t v = uint32_t(y * side + x);
+        triangles.insert(triangles.end(), {v, v + 1, v + uint32_t(side), v + 1, v + uint32_t(side) + 1, v + uint32_t(side)});
+      }
+  }
+  size_t vertices() const { return size_t(side * side); }
+  std::vector<float> frame(int f) const {
+    std::vector<float> xyz;
+    for (int i = 0; i < side * side; ++i) {
+      const float z = float(std::sin(0.4 * (i % side) + 0.2 * f) * std::cos(0.3 * (i / side)));
+      xyz.insert(xyz.end(), {float(i % side), float(i / side), f < frames / 2 ? z : -3 * z});
+    }
+    return xyz;
+  }
+  void box(double lo[3], double hi[3]) const {
+    for (int c = 0; c < 3; ++c) {
+      lo[c] = 1e300;
+      hi[c] = -1e300;
+    }
+    for (int f = 0; f < frames; ++f) {
+      const std::vector<float> xyz = frame(f);
+      for (size_t i = 0; i < xyz.size(); ++i) {
+        lo[i % 3] = std::min(lo[i % 3], double(xyz[i]));
+        hi[i % 3] = std::max(hi[i % 3], double(xyz[i]));
+      }
+    }
+  }
+};
+
+TEST(Api, FrameByFrameEncodeGivesTheWholeSequenceBytes) {
+  const Wave wave;
+  double lo[3], hi[3];
+  wave.box(lo, hi);
+  for (const bool timed : {false, true}) {
+    d3dmc::EncoderSettings settings;
+    settings.gom_length = 4;
+    settings.threads = 2;
+    d3dmc::Encoder whole(settings);
+    for (int f = 0; f < wave.frames; ++f) {
+      if (timed) whole.add_frame(wave.frame(f).data(), wave.vertices(), wave.triangles.data(), wave.triangles.size() / 3, uint32_t(3 * f + 1));
+      else whole.add_frame(wave.frame(f).data(), wave.vertices(), wave.triangles.data(), wave.triangles.size() / 3);
+    }
+    const std::vector<uint8_t> expected = whole.finish();
+
+    d3dmc::Encoder encoder(settings);
+    encoder.begin(size_t(wave.frames), lo, hi);
+    std::vector<uint8_t> stream;
+    for (int f = 0; f < wave.frames; ++f) {
+      if (timed) encoder.add_frame(wave.frame(f).data(), wave.vertices(), wave.triangles.data(), wave.triangles.size() / 3, uint32_t(3 * f + 1));
+      else encoder.add_frame(wave.frame(f).data(), wave.vertices(), wave.triangles.data(), wave.triangles.size() / 3);
+      const std::vector<uint8_t> bytes = encoder.take_output();
+      stream.insert(stream.end(), bytes.begin(), bytes.end());
+      // Each mesh's units come out once the frame after it is added, and are the stream's own.
+      if (f >= 1) {
+        EXPECT_FALSE(bytes.empty()) << "frame " << f;
+      }
+      ASSERT_LE(stream.size(), expected.size());
+      EXPECT_TRUE(std::equal(stream.begin(), stream.end(), expected.begin())) << "frame " << f;
+    }
+    EXPECT_EQ(encoder.frame_count(), size_t(wave.frames));
+    EXPECT_LT(stream.size(), expected.size());  // the last mesh and the end are still to come
+    d3dmc::EncodeSummary summary;
+    const std::vector<uint8_t> rest = encoder.finish(&summary);
+    stream.insert(stream.end(), rest.begin(), rest.end());
+    EXPECT_EQ(stream, expected) << (timed ? "timed" : "untimed");
+    EXPECT_EQ(summary.bytes, expected.size());
+  }
+}
+
+TEST(Api, FrameByFrameEncodeRefusesWhatTheDeclarationExcludes) {
+  const Wave wave;
+  double lo[3], hi[3];
+  wave.box(lo, hi);
+  d3dmc::Encoder encoder;
+  encoder.begin(3, lo, hi);
+  EXPECT_THROW(encoder.begin(3, lo, hi), d3dmc::Error);
+  encoder.add_frame(wave.frame(0).data(), wave.vertices(), wave.triangles.data(), wave.triangles.size() / 3);
+  std::vector<float> outside = wave.frame(1);
+  outside[3 * 7 + 2] = float(hi[2] + 1);
+  try {
+    encoder.add_frame(outside.data(), wave.vertices(), wave.triangles.data(), wave.triangles.size() / 3);
+    FAIL() << "a vertex outside the box was taken";
+  } catch (const d3dmc::Error& error) {
+    EXPECT_EQ(error.kind(), "input");
+    EXPECT_NE(std::string(error.what()).find("frame 1 vertex 7"), std::string::npos) << error.what();
+  }
+  encoder.add_frame(wave.frame(1).data(), wave.vertices(), wave.triangles.data(), wave.triangles.size() / 3);
+  EXPECT_THROW(encoder.finish(), d3dmc::Error);  // one frame short
+  double bad[3] = {0, 0, std::nan("")};
+  d3dmc::Encoder other;
+  EXPECT_THROW(other.begin(3, bad, hi), d3dmc::Error);
+}
+
+std::vector<d3dmc::Frame> pull_all(const std::vector<uint8_t>& bytes) {
+  d3dmc::Decoder decoder = d3dmc::Decoder::open_memory(bytes.data(), bytes.size());
+  std::vector<d3dmc::Frame> frames;
+  d3dmc::Frame frame;
+  while (decoder.next(&frame)) frames.push_back(frame);
+  return frames;
+}
+
+void expect_same(const d3dmc::Frame& a, const d3dmc::Frame& b) {
+  EXPECT_EQ(a.index, b.index);
+  EXPECT_EQ(a.time, b.time);
+  EXPECT_EQ(a.intra, b.intra);
+  EXPECT_EQ(a.lattice, b.lattice);
+  ASSERT_TRUE(a.faces && b.faces);
+  EXPECT_EQ(*a.faces, *b.faces);
+  EXPECT_EQ(a.hash_checked, b.hash_checked);
+  EXPECT_EQ(a.md5, b.md5);
+}
+
+TEST(Api, PushDecodeInSmallChunksGivesTheWholeBufferFrames) {
+  const std::vector<uint8_t> bytes = read_file(kStream);
+  const std::vector<d3dmc::Frame> expected = pull_all(bytes);
+  ASSERT_EQ(expected.size(), 12u);
+  for (const size_t chunk : {size_t(1), size_t(7), size_t(500), bytes.size()}) {
+    d3dmc::PushDecoder decoder;
+    EXPECT_EQ(decoder.info(), nullptr);
+    std::vector<d3dmc::Frame> frames;
+    d3dmc::Frame frame;
+    size_t fed = 0, fed_at_first = 0;
+    while (fed < bytes.size()) {
+      const size_t n = std::min(chunk, bytes.size() - fed);
+      decoder.feed(bytes.data() + fed, n);
+      fed += n;
+      if (decoder.info()) {
+        EXPECT_EQ(decoder.info()->frame_count, 12u);
+      }
+      d3dmc::PushDecoder::Status status;
+      while ((status = decoder.next(&frame)) == d3dmc::PushDecoder::Status::frame) {
+        if (frames.empty()) fed_at_first = fed;
+        frames.push_back(frame);
+      }
+      EXPECT_EQ(status, d3dmc::PushDecoder::Status::need_data);
+    }
+    // The last frame waits for the end of the input (bytes after end_of_stream are an error).
+    EXPECT_EQ(frames.size(), 11u) << "chunk " << chunk;
+    decoder.end_of_input();
+    while (decoder.next(&frame) == d3dmc::PushDecoder::Status::frame) frames.push_back(frame);
+    EXPECT_EQ(decoder.next(&frame), d3dmc::PushDecoder::Status::end);
+    EXPECT_EQ(decoder.bytes_buffered(), 0u);
+    ASSERT_EQ(frames.size(), expected.size()) << "chunk " << chunk;
+    for (size_t i = 0; i < frames.size(); ++i) expect_same(frames[i], expected[i]);
+    if (chunk < bytes.size()) EXPECT_LT(fed_at_first, bytes.size() / 2) << "chunk " << chunk;
+    const std::vector<float> xyz = decoder.positions_float(frames[3]);
+    EXPECT_FLOAT_EQ(xyz[5], float(decoder.info()->lattice_origin[2] + decoder.info()->lattice_step * frames[3].lattice[1][2]));
+  }
+}
+
+TEST(Api, PushDecodeErrorsComeAsSoonAsTheirBytes) {
+  const std::vector<uint8_t> bytes = read_file(kStream);
+  {
+    d3dmc::PushDecoder decoder;
+    decoder.feed("D3MX", 4);
+    d3dmc::Frame frame;
+    try {
+      decoder.next(&frame);
+      FAIL() << "a wrong magic was taken";
+    } catch (const d3dmc::Error& error) {
+      EXPECT_EQ(error.kind(), "bad_magic");
+    }
+    EXPECT_THROW(decoder.next(&frame), d3dmc::Error);
+  }
+  d3dmc::PushDecoder decoder;
+  decoder.feed(bytes.data(), bytes.size() * 2 / 3);
+  d3dmc::Frame frame;
+  size_t frames = 0;
+  while (decoder.next(&frame) == d3dmc::PushDecoder::Status::frame) ++frames;
+  EXPECT_GT(frames, 3u);
+  decoder.end_of_input();  // truncated
+  try {
+    while (decoder.next(&frame) == d3dmc::PushDecoder::Status::frame) ++frames;
+    FAIL() << "a truncated stream ended normally";
+  } catch (const d3dmc::Error& error) {
+    EXPECT_EQ(error.kind(), "truncated") << error.what();
+  }
+  EXPECT_LT(frames, 12u);
+}
+
+TEST(Api, TheCApiEncodesFrameByFrameAndDecodesPushedBytes) {
+  const Wave wave;
+  double lo[3], hi[3];
+  wave.box(lo, hi);
+  d3dmc_encoder_settings settings;
+  d3dmc_encoder_default_settings(&settings);
+  settings.threads = 2;
+  const uint8_t* data = nullptr;
+  size_t size = 0;
+  d3dmc_encoder* whole = nullptr;
+  ASSERT_EQ(d3dmc_encoder_create(&settings, &whole), D3DMC_OK) << d3dmc_last_error();
+  for (int f = 0; f < wave.frames; ++f)
+    ASSERT_EQ(d3dmc_encoder_add_frame(whole, wave.frame(f).data(), uint32_t(wave.vertices()), wave.triangles.data(),
+                                      uint32_t(wave.triangles.size() / 3)),
+              D3DMC_OK);
+  ASSERT_EQ(d3dmc_encoder_finish(whole, &data, &size), D3DMC_OK) << d3dmc_last_error();
+  const std::vector<uint8_t> expected(data, data + size);
+  d3dmc_encoder_close(whole);
+
+  d3dmc_encoder* encoder = nullptr;
+  ASSERT_EQ(d3dmc_encoder_create(&settings, &encoder), D3DMC_OK);
+  ASSERT_EQ(d3dmc_encoder_begin(encoder, uint32_t(wave.frames), lo, hi), D3DMC_OK) << d3dmc_last_error();
+  d3dmc_decoder* decoder = nullptr;
+  ASSERT_EQ(d3dmc_decoder_open_push(&decoder), D3DMC_OK);
+  EXPECT_EQ(d3dmc_decoder_info(decoder), nullptr);
+  std::vector<uint8_t> stream;
+  size_t frames = 0;
+  d3dmc_frame frame;
+  auto pass_on = [&](const uint8_t* bytes, size_t n) {
+    stream.insert(stream.end(), bytes, bytes + n);
+    ASSERT_EQ(d3dmc_decoder_feed(decoder, bytes, n), D3DMC_OK);
+    int status;
+    while ((status = d3dmc_decoder_next(decoder, &frame)) == D3DMC_FRAME) {
+      EXPECT_EQ(frame.index, frames);
+      EXPECT_EQ(frame.vertex_count, wave.vertices());
+      ++frames;
+    }
+    EXPECT_EQ(status, D3DMC_NEED_DATA) << d3dmc_last_error();
+  };
+  for (int f = 0; f < wave.frames; ++f) {
+    ASSERT_EQ(d3dmc_encoder_add_frame(encoder, wave.frame(f).data(), uint32_t(wave.vertices()), wave.triangles.data(),
+                                      uint32_t(wave.triangles.size() / 3)),
+              D3DMC_OK)
+        << d3dmc_last_error();
+    ASSERT_EQ(d3dmc_encoder_output(encoder, &data, &size), D3DMC_OK);
+    pass_on(data, size);
+  }
+  // Frames decoded while the encode still runs: each a mesh behind the encoder, and one more
+  // behind for its frame_hash.
+  EXPECT_EQ(frames, size_t(wave.frames) - 2);
+  ASSERT_NE(d3dmc_decoder_info(decoder), nullptr);
+  EXPECT_EQ(d3dmc_decoder_info(decoder)->frame_count, uint32_t(wave.frames));
+  ASSERT_EQ(d3dmc_encoder_finish(encoder, &data, &size), D3DMC_OK) << d3dmc_last_error();
+  pass_on(data, size);
+  d3dmc_encoder_close(encoder);
+  EXPECT_EQ(stream, expected);
+  ASSERT_EQ(d3dmc_decoder_feed_end(decoder), D3DMC_OK);
+  while (d3dmc_decoder_next(decoder, &frame) == D3DMC_FRAME) ++frames;
+  EXPECT_EQ(d3dmc_decoder_next(decoder, &frame), D3DMC_END) << d3dmc_last_error();
+  EXPECT_EQ(frames, size_t(wave.frames));
+  std::vector<float> xyz(3 * frame.vertex_count);
+  EXPECT_EQ(d3dmc_frame_positions(decoder, &frame, xyz.data()), D3DMC_OK);
+  d3dmc_decoder_close(decoder);
+  EXPECT_EQ(d3dmc_encoder_create(nullptr, &encoder), D3DMC_OK);
+  EXPECT_EQ(d3dmc_encoder_finish(encoder, &data, &size), D3DMC_ERROR);  // no frames
+  d3dmc_encoder_close(encoder);
+}
+
 }  // namespace

@@ -122,6 +122,52 @@ class Decoder {
   std::unique_ptr<State> state_;
 };
 
+// Push decoding, for bytes that come in pieces the caller receives (a network callback, a
+// stream being written): feed() them as they arrive, and next() gives every frame that the bytes
+// so far complete, then says it needs more.
+//
+//   d3dmc::PushDecoder decoder;
+//   while (receive(&chunk)) {
+//     decoder.feed(chunk.data(), chunk.size());
+//     d3dmc::Frame frame;
+//     while (decoder.next(&frame) == d3dmc::PushDecoder::Status::frame) show(frame);
+//   }
+//   decoder.end_of_input();   // the last frame, and the end-of-stream checks
+//   while (decoder.next(&frame) == d3dmc::PushDecoder::Status::frame) show(frame);
+//
+// A unit is decoded once all of its bytes are fed; a frame is delivered with the unit after it
+// (which shows whether a frame_hash checks it), the last one after end_of_input(). The decoder
+// holds the bytes fed and not yet decoded (at most a unit, when fed no faster than it is asked
+// for frames) and the frames it predicts from. The frames are those Decoder delivers for the same
+// bytes, and so are the errors: a d3dmc::Error, as soon as the bytes that show it are fed.
+class PushDecoder {
+ public:
+  enum class Status {
+    frame,      // *frame holds the next frame
+    need_data,  // no frame can be decoded from the bytes fed so far
+    end,        // the stream ended (end_of_input) and passed every check
+  };
+  explicit PushDecoder(const DecoderOptions& options = {});  // throws Error (kind "settings")
+  PushDecoder(PushDecoder&&) noexcept;
+  PushDecoder& operator=(PushDecoder&&) noexcept;
+  ~PushDecoder();
+
+  void feed(const void* data, size_t size);
+  void end_of_input();  // no more bytes will come
+  // The stream header, once the bytes that hold it are fed (else null).
+  const StreamInfo* info();
+  Status next(Frame* frame);
+  size_t frames_decoded() const;
+  size_t bytes_buffered() const;  // fed and not yet decoded
+
+  std::vector<float> positions_float(const Frame& frame) const;
+  std::vector<double> positions_double(const Frame& frame) const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
+
 // "1.0.0": the library version; the stream versions are 1.0 to 1.D3DMC_STREAM_VERSION_MINOR_MAX.
 const char* library_version();
 

@@ -8,6 +8,20 @@
 // Frames are kept until finish(), which codes the sequence (the encoder chooses the lattice
 // from the whole sequence's bounding box). A frame whose connectivity differs from the previous
 // one starts a new group of meshes.
+//
+// Frame by frame, when the frame count and a box that holds every vertex are known beforehand:
+//
+//   encoder.begin(frame_count, box_min, box_max);
+//   for (each frame) {
+//     encoder.add_frame(xyz, vertex_count, triangles, triangle_count);
+//     std::vector<uint8_t> bytes = encoder.take_output();  // the units completed so far
+//   }
+//   std::vector<uint8_t> rest = encoder.finish();
+//
+// The lattice then spans the box given; with the sequence's own bounding box the stream is the
+// whole-sequence encode's byte for byte. A mesh is coded when the frame after it is added (the
+// choice of an I-mesh looks one mesh ahead), the last one by finish(); the encoder holds two
+// frames and the reconstructed frames it predicts from, whatever the sequence's length.
 #pragma once
 
 #include <cstddef>
@@ -61,9 +75,19 @@ class Encoder {
                  uint32_t time);
   void add_frame(const float* xyz, size_t vertex_count, const uint32_t* triangles, size_t triangle_count,
                  uint32_t time);
-  size_t frame_count() const;
+  size_t frame_count() const;  // frames added so far
 
-  // Codes every frame added and returns the stream; the encoder is empty afterwards.
+  // Starts a frame-by-frame encode of frame_count frames whose vertices all lie in the box
+  // [box_min, box_max] (a vertex outside it is an Error of kind "input"); before the first frame.
+  // Throws Error (kind "settings") for a box that is not finite or a count of no frames.
+  void begin(size_t frame_count, const double box_min[3], const double box_max[3]);
+  // Frame by frame: the stream's bytes of the units completed since the last call (the first
+  // call after the first frame has the stream's header).
+  std::vector<uint8_t> take_output();
+
+  // Codes every frame added and returns the stream; frame by frame, codes the last frame and
+  // returns the bytes not yet taken (an Error unless frame_count frames were added). The encoder
+  // is empty afterwards.
   std::vector<uint8_t> finish(EncodeSummary* summary = nullptr);
 
  private:
