@@ -43,10 +43,11 @@ inline Seed load_seed(const std::string& name) {
   return seed;
 }
 
-// Streams of both versions and every tool, chosen by the first byte of a fuzz input.
+// Streams of every version and tool, chosen by the first byte of a fuzz input.
 inline const std::vector<Seed>& seeds() {
   static const std::vector<Seed> all = {load_seed("BASIC_A_1"), load_seed("TOOLS_A_1"), load_seed("TOOLS_C_1"),
-                                        load_seed("TOOLS_D_1"), load_seed("MODES_A_1"), load_seed("MAP_B_1")};
+                                        load_seed("TOOLS_D_1"), load_seed("MODES_A_1"), load_seed("MAP_B_1"),
+                                        load_seed("RESID_A_1"), load_seed("AFFINE_A_1")};
   return all;
 }
 
