@@ -6,14 +6,21 @@
 
 namespace d3dmc::dec {
 
-const NextStateTable kNextState = [] {
-  NextStateTable table{};
+const CabacDecodeTables kCabacDecodeTables = [] {
+  CabacDecodeTables t{};
   for (int state = 0; state < kCabacStateCount; ++state)
     for (int mps = 0; mps < 2; ++mps) {
-      table[0][size_t(2 * state + mps)] = ContextState{kTransIdxMps[state], uint8_t(mps)};
-      table[1][size_t(2 * state + mps)] = ContextState{kTransIdxLps[state], uint8_t(state == 0 ? 1 - mps : mps)};
+      const int s = 2 * state + mps;
+      for (int q = 0; q < 4; ++q) t.lps_range[q * 2 * kCabacStateCount + s] = kRangeTabLps[state][q];
+      t.next[s] = ContextState{kTransIdxMps[state], uint8_t(mps)};
+      t.next[255 - s] = ContextState{kTransIdxLps[state], uint8_t(state == 0 ? 1 - mps : mps)};
     }
-  return table;
+  for (int range = 1; range < 512; ++range) {
+    int shift = 0;
+    while ((range << shift) < 256) ++shift;
+    t.renorm_shift[range] = uint8_t(shift);
+  }
+  return t;
 }();
 
 uint32_t CabacDecoder::read_tail(const uint8_t* data, uint64_t size_bits, uint64_t position) {
@@ -26,14 +33,13 @@ uint32_t CabacDecoder::read_tail(const uint8_t* data, uint64_t size_bits, uint64
 int CabacDecoder::decode_terminate() {
   ++bins_;
   range_ -= 2;
-  const uint64_t scaled_range = uint64_t(range_) << bits_;
+  const uint64_t scaled_range = uint64_t(range_) << kOffsetShift;
   if (value_ >= scaled_range) return 1;  // no renormalization: the stop bit was the last bit read
-  if (range_ < 256) {
-    const int shift = __builtin_clz(range_) - 23;
-    range_ <<= shift;
-    bits_ -= shift;
-    if (bits_ < 16) refill();
-  }
+  const int shift = kCabacDecodeTables.renorm_shift[range_];
+  range_ <<= shift;
+  value_ <<= shift;
+  bits_ -= shift;
+  if (bits_ < kMinLookahead) refill();
   return 0;
 }
 

@@ -13,14 +13,38 @@
 
 namespace d3dmc::dec {
 
-// codIOffset is kept with lookahead bits below it, value_ = codIOffset * 2^bits_ + the next
-// bits_ bits of the data, so that renormalization is a subtraction and the data is read 32 bits
-// at a time straight from the payload's bytes; the arithmetic is that of 9.3.3 exactly.
-// The state after a bin: [ 0 ] after the MPS, [ 1 ] after the LPS, by 2 pStateIdx + valMPS
-// (Table 9-3, valMPS flipped after an LPS in state 0).
-using NextStateTable = std::array<std::array<ContextState, 2 * kCabacStateCount>, 2>;
-extern const NextStateTable kNextState;
+// Portable hints: the bin decoding inlined where it is used, error paths kept out of line.
+#if defined(__GNUC__) || defined(__clang__)
+#define D3DMC_ALWAYS_INLINE inline __attribute__((always_inline))
+#define D3DMC_COLD __attribute__((noinline, cold))
+#define D3DMC_LIKELY(x) __builtin_expect(!!(x), 1)
+#define D3DMC_UNLIKELY(x) __builtin_expect(!!(x), 0)
+#else
+#define D3DMC_ALWAYS_INLINE inline
+#define D3DMC_COLD
+#define D3DMC_LIKELY(x) (x)
+#define D3DMC_UNLIKELY(x) (x)
+#endif
 
+// The engine's tables, indexed so that one bin needs one look-up of each: the packed state
+// s = 2 pStateIdx + valMPS of a context.
+struct CabacDecodeTables {
+  // rangeTabLPS (Table 9-2) by qCodIRangeIdx * 128 + s.
+  uint8_t lps_range[4 * 2 * kCabacStateCount];
+  // The context after a bin (Table 9-3, valMPS flipped after an LPS in state 0): [ s ] after
+  // the MPS, [ 255 - s ] after the LPS, so that the index's lowest bit is the bin's value.
+  ContextState next[4 * kCabacStateCount];
+  // RenormD's shift for a codIRange (1 .. 511): until codIRange >= 256.
+  uint8_t renorm_shift[512];
+};
+extern const CabacDecodeTables kCabacDecodeTables;
+
+// codIOffset is kept at a fixed position of a 64-bit word with lookahead bits of the data below
+// it, value_ = codIOffset * 2^kOffsetShift + the next bits_ data bits (then zeros), so that the
+// comparisons with codIRange are of constant shifts, renormalization shifts the word, and the
+// data is read 32 bits at a time straight from the payload's bytes; the arithmetic is that of
+// 9.3.3 exactly. codIOffset < codIRange <= 510 keeps value_ below 2^63.
+//
 // The engine is a small value type: the binarizations below copy it into a local for the bins
 // of one syntax element and back, so that its state lives in registers while context variables
 // (bytes, which may alias anything) are updated.
@@ -38,61 +62,77 @@ class CabacDecoder {
     bits_ = -9;  // the 9 bits of codIOffset come with the first refill
     bins_ = 0;
     refill();
-    return (value_ >> bits_) < 510;
+    return (value_ >> kOffsetShift) < 510;
   }
 
-  // 9.3.3.2 DecodeDecision (inline: it is the decoder's innermost loop). Branch-light: the
-  // MPS and LPS paths are selected by a mask, the state transition is one table look-up on
-  // ( pStateIdx, valMPS ) and the renormalization shift is counted, not looped.
+  // 9.3.3.2 DecodeDecision, counted in bin_count().
   int decode_decision(ContextState& ctx) {
     ++bins_;
-    const unsigned state = ctx.p_state_idx;
-    const unsigned mps = ctx.val_mps;
-    const uint32_t lps = kRangeTabLps[state][(range_ >> 6) & 3];
-    const uint32_t mps_range = range_ - lps;
-    const uint64_t scaled_range = uint64_t(mps_range) << bits_;
-    const unsigned is_lps = value_ >= scaled_range;
-    value_ -= scaled_range & (uint64_t{0} - is_lps);
-    range_ = is_lps ? lps : mps_range;
-    ctx = kNextState[is_lps][2 * state + mps];
-    // 9.3.3.2.1 RenormD: shift until codIRange >= 256 (codIRange >= 6 here).
-    const int shift = renorm_shift(range_);
-    range_ <<= shift;
-    bits_ -= shift;
-    if (bits_ < 16) refill();
-    return int(mps ^ is_lps);
+    return decision(ctx);
   }
-  // 9.3.3.3 DecodeBypass.
+  // 9.3.3.3 DecodeBypass, counted.
   int decode_bypass() {
     ++bins_;
-    if (--bits_ < 16) refill();
-    const uint64_t scaled_range = uint64_t(range_) << bits_;
-    if (value_ >= scaled_range) {
-      value_ -= scaled_range;
-      return 1;
-    }
-    return 0;
+    return bypass();
   }
-  // n consecutive DecodeBypass bins (0 < n <= 16), the first in the most significant bit.
-  // Bypass decoding doubles codIOffset and subtracts codIRange where it can: n of them are the
-  // long division of codIOffset * 2^n + the next n bits by codIRange, done at once (bin by bin
-  // when they are too few to pay for a division).
+  // n consecutive DecodeBypass bins (0 < n <= 16), the first in the most significant bit, counted.
   uint32_t decode_bypass_bins(int n) {
+    bins_ += uint64_t(n);
+    return bypass_bins(n);
+  }
+  // 9.3.3.4 DecodeTerminate, counted.
+  int decode_terminate();
+
+  // The same bins uncounted, for binarizations that count the bins of a syntax element at once
+  // (count_bins()).
+  //
+  // DecodeDecision: branch-free; the LPS and MPS paths are selected by the comparison, the state
+  // transition is one look-up by the packed state and the bin's outcome, and the
+  // renormalization shift is looked up, not looped.
+  D3DMC_ALWAYS_INLINE int decision(ContextState& ctx) {
+    const CabacDecodeTables& t = kCabacDecodeTables;
+    const unsigned s = 2u * ctx.p_state_idx + ctx.val_mps;
+    const uint32_t lps = t.lps_range[((range_ & 0xC0u) << 1) | s];
+    const uint32_t mps_range = range_ - lps;
+    const uint64_t scaled_range = uint64_t(mps_range) << kOffsetShift;
+    const bool is_lps = value_ >= scaled_range;
+    value_ -= is_lps ? scaled_range : 0;
+    range_ = is_lps ? lps : mps_range;
+    const unsigned outcome = is_lps ? 255u - s : s;
+    ctx = t.next[outcome];
+    const int shift = t.renorm_shift[range_];
+    range_ <<= shift;
+    value_ <<= shift;
+    bits_ -= shift;
+    if (D3DMC_UNLIKELY(bits_ < kMinLookahead)) refill();
+    return int(outcome & 1);
+  }
+  // DecodeBypass: codIOffset doubled with the next bit, codIRange subtracted where it can be.
+  D3DMC_ALWAYS_INLINE int bypass() {
+    value_ <<= 1;  // below 2^64: codIOffset * 2 + 1 < 2^10
+    --bits_;
+    const uint64_t scaled_range = uint64_t(range_) << kOffsetShift;
+    const bool one = value_ >= scaled_range;
+    value_ -= one ? scaled_range : 0;
+    if (D3DMC_UNLIKELY(bits_ < kMinLookahead)) refill();
+    return int(one);
+  }
+  // n bypass bins at once (n <= 16): they are the long division of codIOffset * 2^n + the next n
+  // bits by codIRange (bin by bin when they are too few to pay for a division).
+  D3DMC_ALWAYS_INLINE uint32_t bypass_bins(int n) {
     if (n <= 3) {
       uint32_t bins = 0;
-      for (int i = 0; i < n; ++i) bins = (bins << 1) | uint32_t(decode_bypass());
+      for (int i = 0; i < n; ++i) bins = (bins << 1) | uint32_t(bypass());
       return bins;
     }
-    bins_ += uint64_t(n);
-    bits_ -= n;
-    const uint32_t numerator = uint32_t(value_ >> bits_);  // < codIRange * 2^n <= 2^25
+    const uint32_t numerator = uint32_t(value_ >> (kOffsetShift - n));  // < codIRange * 2^n <= 2^25
     const uint32_t bins = numerator / range_;
-    value_ -= (uint64_t(bins) * range_) << bits_;
-    if (bits_ < 16) refill();
+    value_ = (value_ - ((uint64_t(bins) * range_) << (kOffsetShift - n))) << n;
+    bits_ -= n;
+    if (D3DMC_UNLIKELY(bits_ < kMinLookahead)) refill();
     return bins;
   }
-  // 9.3.3.4 DecodeTerminate.
-  int decode_terminate();
+  void count_bins(uint64_t n) { bins_ += n; }
 
   // The stream bit position after the last bit the arithmetic decoder consumed, and whether it
   // lies beyond the data.
@@ -103,33 +143,41 @@ class CabacDecoder {
   uint64_t bin_count() const { return bins_; }
 
  private:
-  static int renorm_shift(uint32_t range) {
-    const int shift = __builtin_clz(range) - 23;
-    return shift > 0 ? shift : 0;
-  }
-  // The 32 bits of the data from bit position next_bit_ on (zeros past its end).
+  static constexpr int kOffsetShift = 54;
+  // Every operation consumes at most 16 lookahead bits (bypass_bins( 16 )); a refill adds 32.
+  static constexpr int kMinLookahead = 16;
+
+  // The 32 bits of the data from bit position next_bit_ on (zeros past its end), put below the
+  // lookahead bits there are.
   void refill() {
     uint32_t word;
     const uint64_t byte = next_bit_ >> 3;
-    if (next_bit_ + 64 <= size_bits_) {
+    if (D3DMC_LIKELY(next_bit_ + 64 <= size_bits_)) {
       uint64_t window;  // eight bytes, big-endian
       std::memcpy(&window, data_ + byte, sizeof window);
 #if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
       window = __builtin_bswap64(window);
+#elif !(defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_BIG_ENDIAN__)
+      window = big_endian_64(data_ + byte);
 #endif
       word = uint32_t(window >> (32 - (next_bit_ & 7)));
     } else {
       word = read_tail(data_, size_bits_, next_bit_);
     }
-    value_ = (value_ << 32) | word;
+    value_ |= uint64_t(word) << (kOffsetShift - 32 - bits_);
     bits_ += 32;
     next_bit_ += 32;
   }
+  static uint64_t big_endian_64(const uint8_t* p) {
+    uint64_t v = 0;
+    for (int i = 0; i < 8; ++i) v = (v << 8) | p[i];
+    return v;
+  }
   static uint32_t read_tail(const uint8_t* data, uint64_t size_bits, uint64_t position);
 
-  uint32_t range_ = 0;
   uint64_t value_ = 0;
-  int bits_ = 0;
+  uint32_t range_ = 0;
+  int bits_ = 0;  // lookahead bits in value_
   uint64_t bins_ = 0;
   uint64_t next_bit_ = 0;  // of the first data bit not yet in value_
   const uint8_t* data_ = nullptr;
@@ -143,21 +191,26 @@ int decode_cell_mode_bins(CabacDecoder& cabac, ContextState* ctx, ContextState* 
 // 9.2.3 signed UEGk: a truncated-unary prefix of at most unary_cutoff context-coded bins
 // (bin i uses prefix_ctx[i]), an Exp-Golomb suffix of order eg_order in bypass bins, and a
 // bypass sign bin. Returns false on an Exp-Golomb prefix longer than kMaxEgPrefix.
-inline bool decode_uegk(CabacDecoder& cabac, ContextState* prefix_ctx, int unary_cutoff, int eg_order,
-                        int64_t* value) {
+D3DMC_ALWAYS_INLINE bool decode_uegk(CabacDecoder& cabac, ContextState* prefix_ctx, int unary_cutoff, int eg_order,
+                                     int64_t* value) {
   CabacDecoder engine = cabac;  // in registers for the element's bins
-  int64_t magnitude = 0;
-  while (magnitude < unary_cutoff && engine.decode_decision(prefix_ctx[magnitude]) == 1) ++magnitude;
+  int prefix = 0;
+  while (prefix < unary_cutoff && engine.decision(prefix_ctx[prefix]) == 1) ++prefix;
+  uint64_t bins = uint64_t(prefix);  // the bins, counted at the end
+  int64_t magnitude = prefix;
   if (unary_cutoff == 0) D3DMC_COVER("uegk:cutoff_0");
   if (unary_cutoff == kMaxUnaryCutoff) D3DMC_COVER("uegk:cutoff_max");
   if (eg_order == 0) D3DMC_COVER("uegk:order_0");
   if (eg_order == kMaxEgOrder) D3DMC_COVER("uegk:order_max");
-  if (magnitude == unary_cutoff) {
+  if (prefix == unary_cutoff) {
     D3DMC_COVER("uegk:suffix");
     int k = eg_order;
-    while (engine.decode_bypass() == 1) {
+    for (;;) {
+      ++bins;
+      if (engine.bypass() == 0) break;
       magnitude += int64_t{1} << k;
       if (++k - eg_order > kMaxEgPrefix) {
+        engine.count_bins(bins);
         cabac = engine;
         return false;
       }
@@ -166,24 +219,33 @@ inline bool decode_uegk(CabacDecoder& cabac, ContextState* prefix_ctx, int unary
     // The k suffix bins, and the sign bin with them when the magnitude cannot be 0.
     const bool sign_follows = magnitude != 0;
     int n = k + (sign_follows ? 1 : 0);
-    uint64_t bins = 0;
+    bins += uint64_t(n);
+    uint64_t suffix = 0;
     while (n > 16) {
-      bins = (bins << 16) | engine.decode_bypass_bins(16);
+      suffix = (suffix << 16) | engine.bypass_bins(16);
       n -= 16;
     }
-    if (n > 0) bins = (bins << n) | engine.decode_bypass_bins(n);
+    if (n > 0) suffix = (suffix << n) | engine.bypass_bins(n);
     if (sign_follows) {
-      magnitude += int64_t(bins >> 1);
-      if (bins & 1) magnitude = -magnitude;
+      magnitude += int64_t(suffix >> 1);
+      if (suffix & 1) magnitude = -magnitude;
     } else {
-      magnitude += int64_t(bins);
-      if (magnitude != 0 && engine.decode_bypass() == 1) magnitude = -magnitude;
+      magnitude += int64_t(suffix);
+      if (magnitude != 0) {
+        ++bins;
+        if (engine.bypass() == 1) magnitude = -magnitude;
+      }
     }
   } else {
     D3DMC_COVER("uegk:prefix_only");
-    if (magnitude != 0 && engine.decode_bypass() == 1) magnitude = -magnitude;
+    ++bins;  // the prefix's 0
+    if (magnitude != 0) {
+      ++bins;
+      if (engine.bypass() == 1) magnitude = -magnitude;
+    }
   }
   D3DMC_COVER(magnitude < 0 ? "uegk:negative" : magnitude > 0 ? "uegk:positive" : "uegk:zero");
+  engine.count_bins(bins);
   cabac = engine;
   *value = magnitude;
   return true;

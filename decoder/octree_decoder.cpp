@@ -184,25 +184,36 @@ class OctreeDecoder {
   int decode_flag(SyntaxElement se, int ctx_idx, int depth) {
     const uint64_t position = cabac_.bin_count();
     const int value = cabac_.decode_decision(contexts_[size_t(ctx_idx)]);
-    if (trace_.on()) trace_.element(position, se, value, "[d" + std::to_string(depth) + "]");
+    if (D3DMC_UNLIKELY(trace_.on())) trace_flag(position, se, value, depth);
     return value;
+  }
+  D3DMC_COLD void trace_flag(uint64_t position, SyntaxElement se, int value, int depth) {
+    trace_.element(position, se, value, "[d" + std::to_string(depth) + "]");
   }
 
   // One ae(v) motion value of component c, binarized UEGk (9.2.3) with the prefix contexts
   // prefix, checked against 7.4.7. index: the vertex of a direct_mv or mv_residual, the corner
   // of a corner_mv, -1 for mean_mv (for the trace).
-  int64_t decode_level(SyntaxElement se, int c, int64_t index, ContextState* prefix, int unary_cutoff, int eg_order) {
+  D3DMC_ALWAYS_INLINE int64_t decode_level(SyntaxElement se, int c, int64_t index, ContextState* prefix,
+                                           int unary_cutoff, int eg_order) {
     const uint64_t position = cabac_.bin_count();
     int64_t q = 0;
-    if (!decode_uegk(cabac_, prefix, unary_cutoff, eg_order, &q))
-      fail(ErrorClass::out_of_range, std::string(info(se).name) + ": Exp-Golomb prefix longer than " +
-                                         std::to_string(kMaxEgPrefix));
-    if (trace_.on())
-      trace_.element(position, se, q, (index >= 0 ? "[" + std::to_string(index) + "]" : std::string()) + "[" + std::to_string(c) + "]");
-    if (q < -max_coded_ || q > max_coded_)
-      fail(ErrorClass::out_of_range, range_message(info(se).name, q, -max_coded_, max_coded_));
+    if (D3DMC_UNLIKELY(!decode_uegk(cabac_, prefix, unary_cutoff, eg_order, &q))) prefix_failure(se);
+    if (D3DMC_UNLIKELY(trace_.on())) trace_level(position, se, q, c, index);
+    if (D3DMC_UNLIKELY(q < -max_coded_ || q > max_coded_)) range_failure(se, q);
     if (q == max_coded_ || q == -max_coded_) D3DMC_COVER("uegk:magnitude_max");
     return q;
+  }
+  [[noreturn]] D3DMC_COLD void prefix_failure(SyntaxElement se) const {
+    fail(ErrorClass::out_of_range,
+         std::string(info(se).name) + ": Exp-Golomb prefix longer than " + std::to_string(kMaxEgPrefix));
+  }
+  [[noreturn]] D3DMC_COLD void range_failure(SyntaxElement se, int64_t q) const {
+    fail(ErrorClass::out_of_range, range_message(info(se).name, q, -max_coded_, max_coded_));
+  }
+  D3DMC_COLD void trace_level(uint64_t position, SyntaxElement se, int64_t q, int c, int64_t index) {
+    trace_.element(position, se, q,
+                   (index >= 0 ? "[" + std::to_string(index) + "]" : std::string()) + "[" + std::to_string(c) + "]");
   }
 
   // Reads one motion vector of a direct, mean or trilinear cell, dequantized (components with
