@@ -11,7 +11,12 @@ const CabacDecodeTables kCabacDecodeTables = [] {
   for (int state = 0; state < kCabacStateCount; ++state)
     for (int mps = 0; mps < 2; ++mps) {
       const int s = 2 * state + mps;
-      for (int q = 0; q < 4; ++q) t.lps_range[q * 2 * kCabacStateCount + s] = kRangeTabLps[state][q];
+      for (int q = 0; q < 4; ++q) {
+        const int lps = kRangeTabLps[state][q];
+        int shift = 0;
+        while ((lps << shift) < 256) ++shift;
+        t.lps[s] |= uint64_t(lps) << (8 * q) | uint64_t(shift) << (8 * (4 + q));
+      }
       t.next[s] = ContextState{kTransIdxMps[state], uint8_t(mps)};
       t.next[255 - s] = ContextState{kTransIdxLps[state], uint8_t(state == 0 ? 1 - mps : mps)};
     }

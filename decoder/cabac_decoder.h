@@ -29,8 +29,9 @@ namespace d3dmc::dec {
 // The engine's tables, indexed so that one bin needs one look-up of each: the packed state
 // s = 2 pStateIdx + valMPS of a context.
 struct CabacDecodeTables {
-  // rangeTabLPS (Table 9-2) by qCodIRangeIdx * 128 + s.
-  uint8_t lps_range[4 * 2 * kCabacStateCount];
+  // By s: rangeTabLPS[ pStateIdx ][ qCodIRangeIdx ] (Table 9-2) in byte qCodIRangeIdx, and
+  // RenormD's shift after the LPS, for that codIRange, in byte 4 + qCodIRangeIdx.
+  uint64_t lps[2 * kCabacStateCount];
   // The context after a bin (Table 9-3, valMPS flipped after an LPS in state 0): [ s ] after
   // the MPS, [ 255 - s ] after the LPS, so that the index's lowest bit is the bin's value.
   ContextState next[4 * kCabacStateCount];
@@ -92,15 +93,22 @@ class CabacDecoder {
   D3DMC_ALWAYS_INLINE int decision(ContextState& ctx) {
     const CabacDecodeTables& t = kCabacDecodeTables;
     const unsigned s = 2u * ctx.p_state_idx + ctx.val_mps;
-    const uint32_t lps = t.lps_range[((range_ & 0xC0u) << 1) | s];
-    const uint32_t mps_range = range_ - lps;
+    // The look-up depends on the context alone, not on codIRange: it is out of the chain of
+    // dependent steps from one bin to the next.
+    const uint64_t lps_word = t.lps[s];
+    const unsigned q8 = (range_ >> 3) & 0x18u;  // 8 qCodIRangeIdx
+    const uint32_t lps = uint32_t(lps_word >> q8) & 0xFFu;
+    const uint32_t mps_range = range_ - lps;  // >= 128: at most one renormalization step
     const uint64_t scaled_range = uint64_t(mps_range) << kOffsetShift;
-    const bool is_lps = value_ >= scaled_range;
-    value_ -= is_lps ? scaled_range : 0;
-    range_ = is_lps ? lps : mps_range;
-    const unsigned outcome = is_lps ? 255u - s : s;
+    // All ones after the LPS, else 0 (arithmetic, not a branch: the outcome is unpredictable).
+    const uint64_t lps_mask = uint64_t{0} - uint64_t(value_ >= scaled_range);
+    value_ -= scaled_range & lps_mask;
+    range_ = mps_range ^ ((mps_range ^ lps) & uint32_t(lps_mask));
+    const uint32_t mps_shift = (mps_range >> 8) ^ 1u;
+    const uint32_t lps_shift = uint32_t(lps_word >> (q8 + 32)) & 0xFFu;
+    const int shift = int(mps_shift ^ ((mps_shift ^ lps_shift) & uint32_t(lps_mask)));
+    const unsigned outcome = s ^ (unsigned(lps_mask) & 0xFFu);  // 255 - s after the LPS
     ctx = t.next[outcome];
-    const int shift = t.renorm_shift[range_];
     range_ <<= shift;
     value_ <<= shift;
     bits_ -= shift;
@@ -112,8 +120,8 @@ class CabacDecoder {
     value_ <<= 1;  // below 2^64: codIOffset * 2 + 1 < 2^10
     --bits_;
     const uint64_t scaled_range = uint64_t(range_) << kOffsetShift;
-    const bool one = value_ >= scaled_range;
-    value_ -= one ? scaled_range : 0;
+    const uint64_t one = uint64_t(value_ >= scaled_range);
+    value_ -= scaled_range & (uint64_t{0} - one);
     if (D3DMC_UNLIKELY(bits_ < kMinLookahead)) refill();
     return int(one);
   }
