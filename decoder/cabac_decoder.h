@@ -87,9 +87,9 @@ class CabacDecoder {
   // The same bins uncounted, for binarizations that count the bins of a syntax element at once
   // (count_bins()).
   //
-  // DecodeDecision: branch-free; the LPS and MPS paths are selected by the comparison, the state
-  // transition is one look-up by the packed state and the bin's outcome, and the
-  // renormalization shift is looked up, not looped.
+  // DecodeDecision: the LPS range and shift are one look-up by the packed state, the state
+  // transition one look-up by the packed state and the bin's outcome, and the renormalization
+  // shift is selected, not looped.
   D3DMC_ALWAYS_INLINE int decision(ContextState& ctx) {
     const CabacDecodeTables& t = kCabacDecodeTables;
     const unsigned s = 2u * ctx.p_state_idx + ctx.val_mps;
@@ -100,14 +100,16 @@ class CabacDecoder {
     const uint32_t lps = uint32_t(lps_word >> q8) & 0xFFu;
     const uint32_t mps_range = range_ - lps;  // >= 128: at most one renormalization step
     const uint64_t scaled_range = uint64_t(mps_range) << kOffsetShift;
-    // All ones after the LPS, else 0 (arithmetic, not a branch: the outcome is unpredictable).
-    const uint64_t lps_mask = uint64_t{0} - uint64_t(value_ >= scaled_range);
-    value_ -= scaled_range & lps_mask;
-    range_ = mps_range ^ ((mps_range ^ lps) & uint32_t(lps_mask));
+    // Selections, which compilers may make a branch: most bins are the MPS, and a predicted
+    // branch lets the next bin start before this one's comparison is resolved (measured faster
+    // than arithmetic masks).
+    const bool is_lps = value_ >= scaled_range;
+    value_ = is_lps ? value_ - scaled_range : value_;
+    range_ = is_lps ? lps : mps_range;
     const uint32_t mps_shift = (mps_range >> 8) ^ 1u;
     const uint32_t lps_shift = uint32_t(lps_word >> (q8 + 32)) & 0xFFu;
-    const int shift = int(mps_shift ^ ((mps_shift ^ lps_shift) & uint32_t(lps_mask)));
-    const unsigned outcome = s ^ (unsigned(lps_mask) & 0xFFu);  // 255 - s after the LPS
+    const int shift = int(is_lps ? lps_shift : mps_shift);
+    const unsigned outcome = is_lps ? 255u - s : s;
     ctx = t.next[outcome];
     range_ <<= shift;
     value_ <<= shift;

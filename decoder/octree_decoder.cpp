@@ -33,8 +33,10 @@ OctreeRoot octree_root(const std::vector<LatticePoint>& reference) {
 }
 
 // 8.4.5: one linear interpolation step between a (offset 0) and b (offset 2^s), rounded.
+// ( a * ( 2^s - u ) + b * u + half ) >> s, as a + ( ( b - a ) * u + half ) >> s: a * 2^s is a
+// multiple of 2^s, so the floor is the same with one product.
 inline int64_t lerp(int64_t a, int64_t b, int64_t u, int s) {
-  return (a * ((int64_t{1} << s) - u) + b * u + ((int64_t{1} << s) >> 1)) >> s;
+  return a + (((b - a) * u + ((int64_t{1} << s) >> 1)) >> s);
 }
 
 // The integer quotients of 8.4.7 (a >= 0, d >= 1) without a division where they can: with
@@ -77,6 +79,7 @@ struct VertexState {
 struct Workspace {
   std::vector<uint32_t> lists[2];  // the vertices of the cells of even and of odd depth
   std::vector<uint8_t> child;  // child index of lists[ depth % 2 ][ i ] during a split
+  std::vector<uint32_t> rank;  // and its rank among that child's vertices
   std::vector<int64_t> dequantized[3];  // by component and magnitude, filled up to the largest seen
   std::vector<VertexState> vertices;  // spatial prediction
 };
@@ -124,6 +127,7 @@ class OctreeDecoder {
     for (std::vector<uint32_t>& list : w_.lists) list.resize(count);
     for (uint32_t i = 0; i < count; ++i) w_.lists[0][i] = i;
     w_.child.resize(count);
+    w_.rank.resize(count);
     output_.resize(count);
     // Every vertex lies in one leaf, which sets its record: nothing to clear from mesh to mesh.
     if (header_.spatial_prediction) w_.vertices.resize(count);
@@ -411,18 +415,24 @@ class OctreeDecoder {
     const uint32_t* order = w_.lists[depth & 1].data();
     uint32_t* children = w_.lists[(depth + 1) & 1].data();
     uint8_t* child = w_.child.data();
+    uint32_t* rank = w_.rank.data();
+    // In locals: the byte stores below may alias any member.
+    const LatticePoint* reference = reference_.data();
+    const int32_t x0 = root_origin_[0], y0 = root_origin_[1], z0 = root_origin_[2];
     uint32_t counts[9] = {0};
+    // Each vertex's child and its rank among the child's vertices, so that the second pass is
+    // a plain scatter with no chain of dependent counter updates.
     for (uint32_t i = begin; i < end; ++i) {
-      const LatticePoint& p = reference_[order[i]];
-      const uint8_t k = uint8_t((((p[0] - root_origin_[0]) >> bit) & 1) | ((((p[1] - root_origin_[1]) >> bit) & 1) << 1) |
-                                ((((p[2] - root_origin_[2]) >> bit) & 1) << 2));
-      child[i] = k;
-      ++counts[k + 1];
+      const LatticePoint& p = reference[order[i]];
+      const unsigned k = (unsigned((p[0] - x0) >> bit) & 1) | ((unsigned((p[1] - y0) >> bit) & 1) << 1) |
+                         ((unsigned((p[2] - z0) >> bit) & 1) << 2);
+      child[i] = uint8_t(k);
+      rank[i] = counts[k + 1]++;
     }
     for (int k = 1; k < 9; ++k) counts[k] += counts[k - 1];
-    uint32_t fill[8];
-    for (int k = 0; k < 8; ++k) fill[k] = begin + counts[k];
-    for (uint32_t i = begin; i < end; ++i) children[fill[child[i]]++] = order[i];
+    uint32_t* base[8];
+    for (int k = 0; k < 8; ++k) base[k] = children + begin + counts[k];
+    for (uint32_t i = begin; i < end; ++i) base[child[i]][rank[i]] = order[i];
     for (int k = 0; k < 8; ++k) {
       LatticePoint child_origin = origin;
       for (int c = 0; c < 3; ++c) child_origin[c] += ((k >> c) & 1) << bit;
