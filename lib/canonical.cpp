@@ -64,17 +64,22 @@ void hash_record(const LatticeFrame& frame, Md5* md5) {
 }
 
 void FrameHasher::set_connectivity(uint32_t vertex_count, const std::vector<Triangle>* faces) {
-  after_connectivity_ = Md5();
-  {
-    WordSink sink(&after_connectivity_, nullptr);
-    put_connectivity(sink, vertex_count, faces);
-  }
+  hashed_ = false;
   faces_ = faces;
   vertex_count_ = vertex_count;
 }
 
 Md5Digest FrameHasher::frame_md5(const LatticeFrame& frame) const {
   if (frame.faces.get() != faces_ || frame.positions.size() != vertex_count_) return d3dmc::frame_md5(frame);
+  // The frame holds the faces: they are those of set_connectivity( ), still alive.
+  if (!hashed_) {
+    after_connectivity_ = Md5();
+    {
+      WordSink sink(&after_connectivity_, nullptr);
+      put_connectivity(sink, vertex_count_, faces_);
+    }
+    hashed_ = true;
+  }
   Md5 md5 = after_connectivity_;
   {
     WordSink sink(&md5, nullptr);

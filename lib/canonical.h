@@ -30,14 +30,16 @@ std::vector<uint8_t> canonical_record(const LatticeFrame& frame);
 // Feeds the record to an MD5 without building it.
 void hash_record(const LatticeFrame& frame, Md5* md5);
 
-// Frame hashes of the frames of one GOM: the connectivity is hashed once.
+// Frame hashes of the frames of one GOM: the connectivity is hashed once, when the first of
+// them is hashed (not at all when none is).
 class FrameHasher {
  public:
   void set_connectivity(uint32_t vertex_count, const std::vector<Triangle>* faces);
   Md5Digest frame_md5(const LatticeFrame& frame) const;
 
  private:
-  Md5 after_connectivity_;
+  mutable Md5 after_connectivity_;
+  mutable bool hashed_ = false;
   const std::vector<Triangle>* faces_ = nullptr;
   uint32_t vertex_count_ = 0;
 };
