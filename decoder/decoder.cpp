@@ -184,7 +184,7 @@ class StreamDecoder {
                                 uint32_t(crc_bytes[2]) << 8 | uint32_t(crc_bytes[3]);
     const uint32_t computed_crc =
         uint32_t(crc32(crc32(0L, Z_NULL, 0), unit_.data(), uInt(kUnitHeaderBytes + unit_size)));
-    trace_.comment("unit " + std::to_string(unit_index) + " at byte " + std::to_string(offset));
+    if (trace_.on()) trace_.comment("unit " + std::to_string(unit_index) + " at byte " + std::to_string(offset));
     trace_.element(offset * 8, SyntaxElement::unit_type, unit_type);
     trace_.element(offset * 8 + 8, SyntaxElement::unit_size, int64_t(unit_size));
     if (stored_crc != computed_crc) {
@@ -330,7 +330,7 @@ class StreamDecoder {
         for (int i = 0; i < kFrameMd5Bytes; ++i) {
           const uint64_t position = reader.stream_position();
           stored[i] = uint8_t(reader.read_bits(8));
-          trace_.element(position, SyntaxElement::frame_md5, stored[i], "[" + std::to_string(i) + "]");
+          if (trace_.on()) trace_.element(position, SyntaxElement::frame_md5, stored[i], "[" + std::to_string(i) + "]");
         }
         if (reader.error()) throw SyntaxFailure{ErrorClass::truncated, "frame_hash payload shorter than 16 bytes"};
         if (reader.bits_left() != 0) throw SyntaxFailure{ErrorClass::trailing_data, "frame_hash payload longer than 16 bytes"};

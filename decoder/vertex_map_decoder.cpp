@@ -55,7 +55,7 @@ class VertexMapParser {
     if (reuse_count > 0) {
       const uint64_t position = cabac_.bin_count();
       const int reuse_flag = cabac_.decode_decision(contexts_[kMapCtxReuse]);
-      trace_.element(position, SyntaxElement::vertex_map_reuse_flag, reuse_flag, at(j));
+      if (trace_.on()) trace_.element(position, SyntaxElement::vertex_map_reuse_flag, reuse_flag, at(j));
       if (reuse_flag) {
         D3DMC_COVER("vertex_map:reuse");
         uint32_t idx = 0;
@@ -63,7 +63,7 @@ class VertexMapParser {
           D3DMC_COVER("vertex_map:reuse_choice");
           const uint64_t idx_position = cabac_.bin_count();
           for (int b = permutation_bits(reuse_count); b > 0; --b) idx = idx << 1 | uint32_t(cabac_.decode_bypass());
-          trace_.element(idx_position, SyntaxElement::vertex_map_reuse_idx, idx, at(j));
+          if (trace_.on()) trace_.element(idx_position, SyntaxElement::vertex_map_reuse_idx, idx, at(j));
           if (idx >= reuse_count)
             fail(ErrorClass::out_of_range, "vertex_map_reuse_idx" + at(j) + " = " + std::to_string(idx) +
                                                " is not below the " + std::to_string(reuse_count) +
@@ -88,7 +88,7 @@ class VertexMapParser {
         while (idx + 1 < candidates.size() &&
                cabac_.decode_decision(contexts_[kMapCtxCandidate + std::min<uint32_t>(idx, kMapCandidateContexts - 1)]) == 1)
           ++idx;
-        trace_.element(position, SyntaxElement::vertex_map_candidate_idx, idx, at(j));
+        if (trace_.on()) trace_.element(position, SyntaxElement::vertex_map_candidate_idx, idx, at(j));
       }
       D3DMC_COVER("vertex_map:near");
       prediction = candidates[idx];
@@ -96,7 +96,7 @@ class VertexMapParser {
       delta = cabac_.decode_bypass() ? -magnitude : magnitude;
     }
     D3DMC_COVER(delta < 0 ? "vertex_map:delta_negative" : delta > 0 ? "vertex_map:delta_positive" : "vertex_map:delta_zero");
-    trace_.element(delta_start_, SyntaxElement::vertex_map_delta, delta, at(j));
+    if (trace_.on()) trace_.element(delta_start_, SyntaxElement::vertex_map_delta, delta, at(j));
     // Map[ j ] = StepUnused( Pred, vertex_map_delta[ j ] ): counted among the vertices no earlier point has.
     const int64_t value = model_.step_unused(uint32_t(prediction), delta);
     if (value < 0 && delta == 0)
