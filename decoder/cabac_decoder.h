@@ -26,8 +26,8 @@ namespace d3dmc::dec {
 #define D3DMC_UNLIKELY(x) (x)
 #endif
 
-// The engine's tables, indexed so that one bin needs one look-up of each: the packed state
-// s = 2 pStateIdx + valMPS of a context.
+// The engine's tables, indexed by the packed state s = 2 pStateIdx + valMPS of a context, so
+// that a decision needs one look-up in lps and one in next.
 struct CabacDecodeTables {
   // By s: rangeTabLPS[ pStateIdx ][ qCodIRangeIdx ] (Table 9-2) in byte qCodIRangeIdx, and
   // RenormD's shift after the LPS, for that codIRange, in byte 4 + qCodIRangeIdx.
@@ -35,7 +35,7 @@ struct CabacDecodeTables {
   // The context after a bin (Table 9-3, valMPS flipped after an LPS in state 0): [ s ] after
   // the MPS, [ 255 - s ] after the LPS, so that the index's lowest bit is the bin's value.
   ContextState next[4 * kCabacStateCount];
-  // RenormD's shift for a codIRange (1 .. 511): until codIRange >= 256.
+  // RenormD's shift for a codIRange (1 .. 511): until codIRange >= 256 (DecodeTerminate).
   uint8_t renorm_shift[512];
 };
 extern const CabacDecodeTables kCabacDecodeTables;
