@@ -19,8 +19,9 @@ namespace d3dmc::bench {
 
 struct Run {
   int status;
-  double seconds;
+  double seconds;      // wall time
   double peak_mb;
+  double cpu_seconds;  // user and system time of the child: what other load on the machine changes least
 };
 
 // Runs argv with stdout and stderr discarded; peak memory from the child's rusage.
@@ -41,14 +42,16 @@ inline Run measure(const std::vector<std::string>& argv) {
   struct rusage usage {};
   wait4(pid, &status, 0, &usage);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, seconds, double(usage.ru_maxrss) / 1024.0};
+  const double cpu = double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                     1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, seconds, double(usage.ru_maxrss) / 1024.0, cpu};
 }
 
 // The same from a fresh, small copy of this program, so that the memory this process holds
 // is not counted in the child (a forked child starts with its parent's pages).
 inline Run run(const std::vector<std::string>& argv) {
   int pipe_fds[2];
-  if (pipe(pipe_fds) != 0) return {-1, 0, 0};
+  if (pipe(pipe_fds) != 0) return {-1, 0, 0, 0};
   const pid_t pid = fork();
   if (pid == 0) {
     dup2(pipe_fds[1], 1);
@@ -66,15 +69,15 @@ inline Run run(const std::vector<std::string>& argv) {
   const ssize_t n = read(pipe_fds[0], text, sizeof text - 1);
   close(pipe_fds[0]);
   waitpid(pid, nullptr, 0);
-  Run r{-1, 0, 0};
-  if (n > 0) std::sscanf(text, "%d %lf %lf", &r.status, &r.seconds, &r.peak_mb);
+  Run r{-1, 0, 0, 0};
+  if (n > 0) std::sscanf(text, "%d %lf %lf %lf", &r.status, &r.seconds, &r.peak_mb, &r.cpu_seconds);
   return r;
 }
 
-// The --measure entry point: measures argv[2..] and prints status, seconds and peak MB.
+// The --measure entry point: measures argv[2..] and prints status, seconds, peak MB and CPU seconds.
 inline int measure_main(int argc, char** argv) {
   const Run r = measure(std::vector<std::string>(argv + 2, argv + argc));
-  std::printf("%d %.6f %.3f\n", r.status, r.seconds, r.peak_mb);
+  std::printf("%d %.6f %.3f %.6f\n", r.status, r.seconds, r.peak_mb, r.cpu_seconds);
   return 0;
 }
 

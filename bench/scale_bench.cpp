@@ -69,12 +69,12 @@ void print(const Row& r, const Row& base) {
   std::printf("%5d x %-5d %6d frames  encode %8.2f s %8.1f MB  %7.3f us/vf  %7.1f B/vertex  |  "
               "decode %7.2f s %7.1f MB  %7.3f us/vf  |  vs first: enc mem x%.2f, time/vf x%.2f; "
               "dec mem x%.2f, time/vf x%.2f%s\n",
-              r.grid, r.grid, r.frames, r.encode.seconds, r.encode.peak_mb, 1e6 * r.encode.seconds / r.vertex_frames(),
+              r.grid, r.grid, r.frames, r.encode.seconds, r.encode.peak_mb, 1e6 * r.encode.cpu_seconds / r.vertex_frames(),
               r.encode.peak_mb * 1048576.0 / vertices, r.decode.seconds, r.decode.peak_mb,
-              1e6 * r.decode.seconds / r.vertex_frames(), r.encode.peak_mb / base.encode.peak_mb,
-              (r.encode.seconds / r.vertex_frames()) / (base.encode.seconds / base.vertex_frames()),
+              1e6 * r.decode.cpu_seconds / r.vertex_frames(), r.encode.peak_mb / base.encode.peak_mb,
+              (r.encode.cpu_seconds / r.vertex_frames()) / (base.encode.cpu_seconds / base.vertex_frames()),
               r.decode.peak_mb / base.decode.peak_mb,
-              (r.decode.seconds / r.vertex_frames()) / (base.decode.seconds / base.vertex_frames()),
+              (r.decode.cpu_seconds / r.vertex_frames()) / (base.decode.cpu_seconds / base.vertex_frames()),
               r.encode.status || r.decode.status ? "  (A TOOL FAILED)" : "");
 }
 
@@ -116,7 +116,8 @@ int main(int argc, char** argv) {
   const fs::path work = fs::temp_directory_path() / ("d3dmc-scale-" + std::to_string(getpid()));
   fs::create_directories(work);
   std::printf("encoder %s\ndecoder %s\nfull RDO, every tool, one thread, no frame hashes; peak resident memory of each "
-              "process; us/vf: microseconds per vertex-frame\n\n",
+              "process; s: wall time; us/vf: CPU microseconds (user and system) per vertex-frame, which the machine's other\n"
+              "load changes least; the ratios to the first row are of memory and of CPU time per vertex-frame\n\n",
               encoder.c_str(), decoder.c_str());
   try {
     std::vector<Row> rows;
