@@ -1,6 +1,7 @@
 """The Python module against the decoder: every frame's canonical-record MD5 (clause 8.6:
 vertex_count, face_count, the faces, mesh_index, mesh_time, the positions, little-endian 32-bit
-words), computed from what the module returns, equals the one d3dmc-dec prints.
+words), computed from what the module returns, equals the one d3dmc-dec prints; the push decoder
+fed in pieces gives the same frames; frames encoded one by one decode to their reconstruction.
     python3 python_test.py DECODER STREAM"""
 import hashlib
 import re
@@ -39,4 +40,65 @@ try:
     raise AssertionError("a truncated stream decoded")
 except d3dmc.Error as error:
     assert "truncated" in str(error), error
-print("python module: %d frames match d3dmc-dec (numpy %s)" % (len(got), "used" if d3dmc.numpy is not None else "absent"))
+
+def record_md5(frame):
+    lattice = [tuple(int(v) for v in row) for row in frame.lattice]
+    faces = [tuple(int(v) for v in row) for row in frame.faces]
+    record = struct.pack("<II", len(lattice), len(faces))
+    record += b"".join(struct.pack("<III", *f) for f in faces)
+    record += struct.pack("<II", frame.index, frame.time)
+    record += b"".join(struct.pack("<iii", *p) for p in lattice)
+    return hashlib.md5(record).hexdigest()
+
+
+# Push decoding, the stream fed 97 bytes at a time: the same frames, each as soon as it is complete.
+push = d3dmc.PushDecoder()
+pushed = []
+for at in range(0, len(data), 97):
+    pushed += [(f.index, f.time, record_md5(f)) for f in push.feed(data[at:at + 97])]
+    if at == 0:
+        assert push.info is not None and push.info["frame_count"] == len(expected), push.info
+early = len(pushed)
+pushed += [(f.index, f.time, record_md5(f)) for f in push.end()]
+assert pushed == expected, (pushed, expected)
+assert early >= len(expected) - 1, "frames came only at the end"
+try:
+    truncated = d3dmc.PushDecoder()
+    truncated.feed(data[: len(data) // 2])
+    truncated.end()
+    raise AssertionError("a truncated stream ended cleanly")
+except d3dmc.Error as error:
+    assert "truncated" in str(error), error
+
+# Frame by frame: a small sheet waving, encoded with the bytes taken as they complete, decodes
+# to frames whose positions follow the input within the lattice step.
+import math
+n, count = 6, 5
+triangles = []
+for y in range(n - 1):
+    for x in range(n - 1):
+        a = y * n + x
+        triangles += [(a, a + 1, a + n + 1), (a, a + n + 1, a + n)]
+frames = [[(x, y, 0.5 * math.sin(0.7 * x + 0.4 * f)) for y in range(n) for x in range(n)] for f in range(count)]
+encoder = d3dmc.Encoder(lambda_=1e-6, threads=1)
+encoder.begin(count, (0.0, 0.0, -1.0), (n - 1.0, n - 1.0, 1.0))
+stream_bytes = b""
+sizes = []
+for positions in frames:
+    stream_bytes += encoder.add_frame(positions, triangles)
+    sizes.append(len(stream_bytes))
+stream_bytes += encoder.finish()
+assert sizes[0] > 0 and sizes[-1] > sizes[0], sizes  # units came out before the end
+decoded = list(d3dmc.Decoder(stream_bytes))
+assert len(decoded) == count, len(decoded)
+step = d3dmc.Decoder(stream_bytes).info["lattice_step"]
+for f, frame in enumerate(decoded):
+    worst = max(abs(float(frame.positions[v][c]) - frames[f][v][c]) for v in range(n * n) for c in range(3))
+    assert worst < 0.05, (f, worst, step)
+try:
+    d3dmc.Encoder(bogus=1)
+    raise AssertionError("an unknown setting was accepted")
+except TypeError:
+    pass
+
+print("python module: %d frames match d3dmc-dec, pulled and pushed; %d frames encoded one by one (numpy %s)" % (len(got), count, "used" if d3dmc.numpy is not None else "absent"))
