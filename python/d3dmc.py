@@ -246,6 +246,7 @@ class Encoder:
     time_scale, frame_hash, threads."""
 
     def __init__(self, **settings):
+        self._handle = ctypes.c_void_p()
         s = _EncoderSettings()
         _lib.d3dmc_encoder_default_settings(ctypes.byref(s))
         self._keep = []
@@ -256,7 +257,6 @@ class Encoder:
                 value = value.encode()
                 self._keep.append(value)
             setattr(s, name, value)
-        self._handle = ctypes.c_void_p()
         if _lib.d3dmc_encoder_create(ctypes.byref(s), ctypes.byref(self._handle)) != 0:
             raise _error()
 

@@ -11,6 +11,16 @@ import sys
 
 import d3dmc
 
+def record_md5(frame):
+    lattice = [tuple(int(v) for v in row) for row in frame.lattice]
+    faces = [tuple(int(v) for v in row) for row in frame.faces]
+    record = struct.pack("<II", len(lattice), len(faces))
+    record += b"".join(struct.pack("<III", *f) for f in faces)
+    record += struct.pack("<II", frame.index, frame.time)
+    record += b"".join(struct.pack("<iii", *p) for p in lattice)
+    return hashlib.md5(record).hexdigest()
+
+
 decoder_path, stream = sys.argv[1], sys.argv[2]
 printed = subprocess.run([decoder_path, stream], check=True, capture_output=True, text=True).stdout
 expected = [(int(i), int(t), md5) for i, t, md5 in re.findall(r"frame +(\d+) +time +(\d+) +md5 ([0-9a-f]+)", printed)]
@@ -22,15 +32,9 @@ with d3dmc.Decoder(stream) as decoder:
     assert info["frame_count"] == len(expected), info
     step, origin = info["lattice_step"], info["lattice_origin"]
     for frame in decoder:
-        lattice = [tuple(int(v) for v in row) for row in frame.lattice]
-        faces = [tuple(int(v) for v in row) for row in frame.faces]
-        record = struct.pack("<II", len(lattice), len(faces))
-        record += b"".join(struct.pack("<III", *f) for f in faces)
-        record += struct.pack("<II", frame.index, frame.time)
-        record += b"".join(struct.pack("<iii", *p) for p in lattice)
-        got.append((frame.index, frame.time, hashlib.md5(record).hexdigest()))
-        x = float(frame.positions[0][0])
-        assert abs(x - (origin[0] + step * lattice[0][0])) <= 1e-4 * max(1.0, abs(x)), (x, lattice[0])
+        got.append((frame.index, frame.time, record_md5(frame)))
+        x, first = float(frame.positions[0][0]), int(frame.lattice[0][0])
+        assert abs(x - (origin[0] + step * first)) <= 1e-4 * max(1.0, abs(x)), (x, first)
 assert got == expected, (got, expected)
 
 with open(stream, "rb") as f:
@@ -40,15 +44,6 @@ try:
     raise AssertionError("a truncated stream decoded")
 except d3dmc.Error as error:
     assert "truncated" in str(error), error
-
-def record_md5(frame):
-    lattice = [tuple(int(v) for v in row) for row in frame.lattice]
-    faces = [tuple(int(v) for v in row) for row in frame.faces]
-    record = struct.pack("<II", len(lattice), len(faces))
-    record += b"".join(struct.pack("<III", *f) for f in faces)
-    record += struct.pack("<II", frame.index, frame.time)
-    record += b"".join(struct.pack("<iii", *p) for p in lattice)
-    return hashlib.md5(record).hexdigest()
 
 
 # Push decoding, the stream fed 97 bytes at a time: the same frames, each as soon as it is complete.
