@@ -1,6 +1,7 @@
 #include "affine_prediction.h"
 
 #include "coverage.h"
+#include "rounded_division.h"
 #include "syntax.h"
 
 namespace d3dmc::dec {
@@ -8,12 +9,6 @@ namespace d3dmc::dec {
 namespace {
 
 int64_t magnitude(int64_t x) { return x < 0 ? -x : x; }
-
-// Sign( a ) * ( ( Abs( a ) + bias ) / d ), d > 0.
-int64_t signed_quotient(int64_t a, int64_t bias, int64_t d) {
-  const int64_t q = (magnitude(a) + bias) / d;
-  return a < 0 ? -q : q;
-}
 
 // Sign( a ) * ( Abs( a ) >> s ).
 int64_t signed_shift(int64_t a, int s) {

@@ -7,6 +7,7 @@
 #include "affine_prediction.h"
 #include "cabac_decoder.h"
 #include "coverage.h"
+#include "rounded_division.h"
 #include "syntax.h"
 
 namespace d3dmc::dec {
@@ -38,27 +39,6 @@ OctreeRoot octree_root(const std::vector<LatticePoint>& reference) {
 // multiple of 2^s, so the floor is the same with one product.
 inline int64_t lerp(int64_t a, int64_t b, int64_t u, int s) {
   return a + (((b - a) * u + ((int64_t{1} << s) >> 1)) >> s);
-}
-
-// The integer quotients of 8.4.7 (a >= 0, d >= 1) without a division where they can: with
-// M = Ceil( 2^40 / d ), ( a * M ) >> 40 = Floor( a / d ) whenever a < 2^24 and d <= 2^16, as
-// a * M / 2^40 exceeds a / d by less than 2^-16 <= 1 / d, too little to reach the next integer.
-constexpr int kReciprocals = 1024;
-const std::array<uint64_t, kReciprocals> kReciprocal = [] {
-  std::array<uint64_t, kReciprocals> m{};
-  for (uint64_t d = 1; d < uint64_t(kReciprocals); ++d) m[d] = ((uint64_t{1} << 40) + d - 1) / d;
-  return m;
-}();
-
-inline int64_t quotient(int64_t a, int64_t d) {
-  if (a < (int64_t{1} << 24) && d < kReciprocals) return int64_t((uint64_t(a) * kReciprocal[size_t(d)]) >> 40);
-  return a / d;
-}
-
-// 8.4.7 Round( a / d ) for either sign of a: Sign( a ) * ( ( Abs( a ) + bias ) / d ).
-inline int64_t signed_quotient(int64_t a, int64_t bias, int64_t d) {
-  const int64_t magnitude = quotient((a < 0 ? -a : a) + bias, d);
-  return a < 0 ? -magnitude : magnitude;
 }
 
 // What spatial prediction (8.4.7) and the residual contexts (9.3.2) know of a vertex while its

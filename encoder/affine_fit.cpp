@@ -3,15 +3,11 @@
 #include <algorithm>
 #include <cstdlib>
 
+#include "spatial_prediction.h"
+
 namespace d3dmc::enc {
 
 namespace {
-
-// Round( a / d ) with halves away from zero, as 8.4.7 divides: Sign( a ) * ( ( |a| + bias ) / d ).
-int64_t rounded_quotient(int64_t a, int64_t bias, int64_t d) {
-  const int64_t q = (std::llabs(a) + bias) / d;
-  return a < 0 ? -q : q;
-}
 
 // Sign( a ) * ( |a| >> s ).
 int64_t shifted(int64_t a, int s) {
@@ -30,7 +26,7 @@ void affine_fit_correction(int ridge, const FitNeighbours& fit, const int32_t* r
   for (int c = 0; c < 3; ++c) {
     int64_t sum = 0;
     for (int i = 0; i < n; ++i) sum += fit.reference[i][c];
-    centre[c] = rounded_quotient(sum, n / 2, n);
+    centre[c] = rounded_mean(sum, n);
   }
   // The neighbourhood's offsets, scaled so that the largest stays below 2^kAffineOffsetBits.
   int64_t widest = 0;
@@ -66,11 +62,11 @@ void affine_fit_correction(int ridge, const FitNeighbours& fit, const int32_t* r
   int64_t solved[3];
   for (int j = 0; j < 3; ++j) {
     const int64_t t = cof[j][0] * target[0] + cof[j][1] * target[1] + cof[j][2] * target[2];
-    solved[j] = rounded_quotient(t * (int64_t{1} << kAffineFractionBits), det / 2, det);
+    solved[j] = rounded_mean(t * (int64_t{1} << kAffineFractionBits), det);
   }
   for (int c = 0; c < 3; ++c)
-    correction[c] = rounded_quotient(cross[c][0] * solved[0] + cross[c][1] * solved[1] + cross[c][2] * solved[2],
-                                     int64_t{1} << (kAffineFractionBits - 1), int64_t{1} << kAffineFractionBits);
+    correction[c] = rounded_mean(cross[c][0] * solved[0] + cross[c][1] * solved[1] + cross[c][2] * solved[2],
+                                 int64_t{1} << kAffineFractionBits);
 }
 
 }  // namespace d3dmc::enc
