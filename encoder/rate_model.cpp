@@ -23,8 +23,6 @@ struct StateBits {
 };
 const StateBits kStateBits;
 
-int exp_golomb_bits(uint64_t value, int k) { return ValueRates::exp_golomb_bits(value, k); }
-
 double binary_entropy_bits(double ones, double total) {
   if (ones <= 0 || ones >= total) return 0;
   const double p = ones / total;
