@@ -24,35 +24,51 @@ const std::vector<ToolInfo>& coding_tool_table() {
        "alone it changes nothing)",
        &CodingTools::residual_context},
       {"residual-prediction", "(version 1.3) a predicted vertex's prediction plus 0, 1/4, 1/2 or 3/4 of the mean "
-       "residual of its neighbours coded before it, the share chosen per P-mesh (with spatial prediction only)",
-       &CodingTools::residual_prediction},
+       "residual of its neighbours coded before it, the share chosen per P-mesh (with spatial prediction only); "
+       "not in all: with affine prediction and the uniform step it no longer pays for its encode time",
+       &CodingTools::residual_prediction, false},
       {"affine-prediction", "(version 1.4) a predicted vertex's prediction corrected by a ridge-regularized affine "
        "fit of the reference positions of its known neighbours to their decoded motion (rotation, shear, scaling "
        "of the neighbourhood), the ridge chosen per P-mesh (with spatial prediction only)",
        &CodingTools::affine_prediction},
+      {"uniform-step", "(encoder only, no syntax) one quantization step for the x, y and z motion of a P-mesh, every "
+       "coded mv_range the largest of the three, rather than a step per component's own range: the squared error "
+       "weighs the components alike, so a finer step on the component that moves least buys little",
+       &CodingTools::uniform_step},
   };
   return table;
 }
 
 CodingTools CodingTools::all() {
   CodingTools tools;
-  for (const ToolInfo& t : coding_tool_table()) tools.*t.flag = true;
+  for (const ToolInfo& t : coding_tool_table()) tools.*t.flag = t.in_all;
   return tools;
 }
 
 CodingTools CodingTools::up_to_version_1_2() {
-  CodingTools tools = all();
-  tools.residual_context = tools.residual_prediction = tools.affine_prediction = false;
+  CodingTools tools = up_to_version_1_3();
+  tools.residual_context = tools.residual_prediction = false;
   return tools;
 }
 
 CodingTools CodingTools::up_to_version_1_3() {
-  CodingTools tools = all();
+  CodingTools tools = up_to_version_1_4();
   tools.affine_prediction = false;
   return tools;
 }
 
-bool CodingTools::any() const { return !(*this == paper()); }
+CodingTools CodingTools::up_to_version_1_4() {
+  CodingTools tools;
+  for (const ToolInfo& t : coding_tool_table()) tools.*t.flag = true;
+  tools.uniform_step = false;
+  return tools;
+}
+
+bool CodingTools::any() const {
+  CodingTools with_syntax = *this;
+  with_syntax.uniform_step = false;
+  return !(with_syntax == paper());
+}
 
 bool parse_tools(const std::string& text, CodingTools* tools, std::string* error) {
   CodingTools out = CodingTools::paper();

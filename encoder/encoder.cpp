@@ -340,6 +340,7 @@ void SequenceEncoder::State::start(const meshio::Mesh& first) {
     params.affine_prediction = affine_prediction;
     params.max_quant_bits = max_quant_bits(version_minor);
     params.squared_error = config.squared_error;
+    params.uniform_step = config.tools.uniform_step;
   }
   // The intra switch serves the RDO modes, which have a J to compare (and not test streams).
   intra_switch = config.intra_switch && rdo && !config.overrides;

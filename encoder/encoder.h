@@ -45,17 +45,24 @@ struct CodingTools {
   bool residual_context = false;     // mv_residual contexts chosen by the neighbours' residuals (version 1.3)
   bool residual_prediction = false;  // a share of the neighbours' residuals added to the prediction (1.3)
   bool affine_prediction = false;    // the prediction corrected by an affine fit of the neighbours (1.4)
+  // Encoder only (no syntax): one quantization step for the three motion components of a P-mesh.
+  bool uniform_step = false;
 
   static CodingTools paper() { return CodingTools{}; }
-  static CodingTools all();
+  static CodingTools all();  // every tool of the table that is in_all
+  // The tools of the encoder as it was when a stream version was the newest (the conformance
+  // streams of those versions are made with them).
   static CodingTools up_to_version_1_2();  // every tool of versions 1.1 and 1.2 (all but the residual tools)
   static CodingTools up_to_version_1_3();  // every tool of versions 1.1 to 1.3 (all but affine prediction)
-  bool any() const;                  // some tool is on (version 1.1 or 1.2; the lattice alone may go unused)
+  static CodingTools up_to_version_1_4();  // every tool of versions 1.1 to 1.4 (all but the uniform step)
+  // Some tool with syntax is on (version 1.1 or later; the lattice alone may go unused); the
+  // encoder-only uniform step does not count.
+  bool any() const;
   bool operator==(const CodingTools& o) const {
     return spatial_prediction == o.spatial_prediction && temporal_prediction == o.temporal_prediction &&
            order_map == o.order_map && intra_shift == o.intra_shift && mesh_lattice == o.mesh_lattice &&
            residual_context == o.residual_context && residual_prediction == o.residual_prediction &&
-           affine_prediction == o.affine_prediction;
+           affine_prediction == o.affine_prediction && uniform_step == o.uniform_step;
   }
 };
 
@@ -64,6 +71,9 @@ struct ToolInfo {
   const char* name;
   const char* description;
   bool CodingTools::*flag;
+  // In CodingTools::all() (the encoder's default). A tool that no longer pays for itself is left
+  // out, still available by name: its syntax stays, and the proposal shows it added to all.
+  bool in_all = true;
 };
 const std::vector<ToolInfo>& coding_tool_table();
 // "paper" (all off), "all", or a comma-separated list applied left to right: "all,-temporal",

@@ -7,10 +7,16 @@
 
 namespace d3dmc::enc {
 
-Quantizer::Quantizer(const std::vector<Motion>& motion, int mv_quant_bits, int range_scale)
+Quantizer::Quantizer(const std::vector<Motion>& motion, int mv_quant_bits, int range_scale, bool uniform_step)
     : levels(quant_levels(mv_quant_bits)), max_coded(max_coded_mv(mv_quant_bits)) {
   for (const Motion& d : motion)
     for (int c = 0; c < 3; ++c) range[c] = std::max<int64_t>(range[c], d[c] < 0 ? -d[c] : d[c]);
+  if (uniform_step) {
+    // A component without motion stays uncoded (mv_range 0); the others share the widest range.
+    const int64_t widest = std::max({range[0], range[1], range[2]});
+    for (int c = 0; c < 3; ++c)
+      if (range[c] > 0) range[c] = widest;
+  }
   if (range_scale != 256)
     for (int c = 0; c < 3; ++c) range[c] = (range[c] * range_scale + 255) / 256;
 }

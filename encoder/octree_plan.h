@@ -26,7 +26,9 @@ struct Quantizer {
   // range_scale: mv_range[ c ] is the largest motion magnitude times range_scale / 256, rounded
   // up; a scale below 256 gives a finer step, the motions above mv_range using the levels up
   // to MaxCodedMv (at least 128: every motion stays codable).
-  Quantizer(const std::vector<Motion>& motion, int mv_quant_bits, int range_scale = 256);
+  // uniform_step: every coded component's mv_range is the largest of the three, so that one
+  // quantization step serves x, y and z (the squared error weighs the components alike).
+  Quantizer(const std::vector<Motion>& motion, int mv_quant_bits, int range_scale = 256, bool uniform_step = false);
 
   int32_t quantize(double d, int c) const;
   int64_t dequantize(int64_t q, int c) const {

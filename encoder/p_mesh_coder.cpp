@@ -210,12 +210,12 @@ Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<
   }
   if (overrides && overrides->plan) {
     if (quant_bits == 0) quant_bits = 8;
-    out.quantizer = Quantizer(motion, quant_bits);
+    out.quantizer = Quantizer(motion, quant_bits, 256, params.uniform_step);
     out.max_depth = geometry.root_log2;
     out.plan = overrides->plan(PlanInputs{params.mesh_index, reference, motion, out.quantizer, geometry, out.max_depth});
   } else if (params.mode == Mode::fixed) {
     if (quant_bits == 0) quant_bits = 8;
-    out.quantizer = Quantizer(motion, quant_bits);
+    out.quantizer = Quantizer(motion, quant_bits, 256, params.uniform_step);
     out.max_depth = geometry.root_log2;
     double threshold = params.threshold_lattice;
     if (threshold <= 0) {
@@ -228,6 +228,7 @@ Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<
     rd.modes = rd_modes(params.mode);
     rd.lambda = rd_lambda(params);
     rd.squared_error = params.squared_error;
+    rd.uniform_step = params.uniform_step;
     rd.threads = params.threads;
     std::vector<double> rd_grid;
     if (params.lambda_grid) {

@@ -30,6 +30,7 @@ struct PMeshParams {
   bool temporal_enabled = false;                 // temporal_prediction_enabled_flag
   int max_quant_bits = kMaxQuantBits;            // of the stream's version
   bool squared_error = false;                    // RDO distortion: squared rather than Euclidean error
+  bool uniform_step = false;                     // one quantization step for x, y and z (Quantizer)
   // The mesh before the reference, when the reference is a P-mesh (temporal prediction).
   const std::vector<LatticePoint>* before_reference = nullptr;
   bool lattice_enabled = false;            // mesh_lattice_enabled_flag (version 1.2)

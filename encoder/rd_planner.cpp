@@ -67,7 +67,7 @@ class Search {
     const Tried& chosen = tried[best_of(tried)];
     std::vector<const Evaluation*> evaluations;
     for (const Tried& t : tried) evaluations.push_back(&t.evaluation);
-    return result(chosen.evaluation, Quantizer(motion_, chosen.candidate.bits, chosen.candidate.range_scale),
+    return result(chosen.evaluation, Quantizer(motion_, chosen.candidate.bits, chosen.candidate.range_scale, params_.uniform_step),
                   chosen.candidate.bits, evaluations);
   }
 
@@ -147,7 +147,7 @@ class Search {
     const int threads = std::max(1, std::min(params_.threads, n));
     auto work = [&](int t) {
       for (int j = t; j < n; j += threads)
-        results[size_t(j)] = evaluate(Quantizer(motion_, todo[size_t(j)].bits, todo[size_t(j)].range_scale));
+        results[size_t(j)] = evaluate(Quantizer(motion_, todo[size_t(j)].bits, todo[size_t(j)].range_scale, params_.uniform_step));
     };
     std::vector<std::thread> pool;
     for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);

@@ -105,7 +105,10 @@ Ctc proposal_ctc(const Ctc& conditions) {
   add_config(&out, base, kPaperConfig, "paper (no tools)", "paper");
   for (const enc::ToolInfo& t : enc::coding_tool_table()) {
     const std::string name = t.name;
-    add_config(&out, base, "all-minus-" + name, "all tools but " + name, "all,-" + name);
+    if (t.in_all)
+      add_config(&out, base, "all-minus-" + name, "all tools but " + name, "all,-" + name);
+    else
+      add_config(&out, base, "all-plus-" + name, "all tools + " + name, "all," + name);
     add_config(&out, base, "paper-plus-" + name, "paper + " + name, "paper," + name);
   }
   return out;
@@ -148,8 +151,11 @@ ProposalReport compute_proposal(const Ctc& proposal, const std::vector<PointResu
       test.tool = name;
       test.description = t.description;
       test.switched_on = on;
-      test.test = proposal_config_for(proposal, on ? "paper," + name : "all,-" + name);
-      test.reference = proposal_config_for(proposal, on ? "paper" : "all");
+      test.in_all = t.in_all;
+      // Off: all tools without the tool against all tools with it (for a tool not in all, all
+      // against all plus the tool), so that a positive BD-rate is what the tool saves.
+      test.test = proposal_config_for(proposal, on ? "paper," + name : t.in_all ? "all,-" + name : "all");
+      test.reference = proposal_config_for(proposal, on ? "paper" : t.in_all ? "all" : "all," + name);
       if (test.test.empty() || test.reference.empty())
         throw std::runtime_error("the CTC is not a proposal's: no configuration runs the tools of the " + name + " test");
       for (const std::string& sequence : report.sequences) {

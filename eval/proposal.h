@@ -22,7 +22,8 @@ inline const char* kPaperConfig = "paper";
 
 // The configurations of a proposal run, made from the conditions' one d3dmc configuration (its
 // mode, parameters and points; it sets no tools): "all", "paper", then for every tool
-// "all-minus-<tool>" and "paper-plus-<tool>". A tool set already in the list is not run twice
+// "all-minus-<tool>" (for a tool not in enc::CodingTools::all(), "all-plus-<tool>") and
+// "paper-plus-<tool>". A tool set already in the list is not run twice
 // (with one tool, all-minus-it is paper). The anchor becomes "all". Throws CtcError naming the
 // line when the conditions do not have exactly one d3dmc configuration, or when it sets tools.
 Ctc proposal_ctc(const Ctc& conditions);
@@ -41,8 +42,10 @@ struct ToolTestSequence {
 
 struct ToolTest {
   std::string tool, description;
-  bool switched_on = false;  // false: all tools but this one, against all tools;
+  bool switched_on = false;  // false: all tools but this one, against all tools (a tool not in
+                             // all: all tools against all plus this one);
                              // true: the paper's configuration plus this tool, against the paper's
+  bool in_all = true;        // enc::ToolInfo::in_all
   std::string test, reference;  // configuration names
   std::vector<ToolTestSequence> sequences;  // in CTC order
 };

@@ -50,7 +50,8 @@ std::string transform_name(const std::string& codec) {
 }
 
 std::string test_text(const ToolTest& t) {
-  return t.switched_on ? "on, from the paper" : "off, from all tools";
+  if (t.switched_on) return "on, from the paper";
+  return t.in_all ? "off, from all tools" : "off (not in all tools), against all + it";
 }
 
 // The mean over sequences of the valid BD-rates of one test and metric; *count: how many.

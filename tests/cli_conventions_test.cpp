@@ -119,6 +119,23 @@ TEST_F(CliConventions, DashIsStandardOutputForTheEncoderAndStandardInputForTheDe
   EXPECT_NE(decode.output.find("22 frames, stream md5"), std::string::npos) << decode.output;
 }
 
+TEST_F(CliConventions, EncoderHelpNamesEveryCodingTool) {
+  // The tool table speaks through the refusal of an unknown tool: "(paper, all, a, b, ...)".
+  const CommandResult refused = run(kEncoder + " " + kSample + " -o " + path("x.d3dmc") + " --tools frobnicate");
+  ASSERT_EQ(refused.status, 2) << refused.output;
+  const size_t open = refused.output.find("(paper, all, "), close = refused.output.find(')', open);
+  ASSERT_NE(open, std::string::npos) << refused.output;
+  std::stringstream names(refused.output.substr(open + 13, close - open - 13));
+  const CommandResult help = run(kEncoder + " --help");
+  ASSERT_EQ(help.status, 0);
+  int count = 0;
+  for (std::string name; std::getline(names >> std::ws, name, ',');) {
+    ++count;
+    EXPECT_NE(help.output.find(name), std::string::npos) << name;
+  }
+  EXPECT_GE(count, 9);
+}
+
 TEST_F(CliConventions, BenchHandlesHelpAndRefusesBadArguments) {
   CommandResult r = run(kBench + " --help");
   EXPECT_EQ(r.status, 0);

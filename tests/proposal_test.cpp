@@ -201,15 +201,21 @@ TEST(Proposal, OneConfigurationPerToolSetOfTheToolTable) {
     for (const enc::ToolInfo& t : enc::coding_tool_table()) key += tool_on(c, t) ? '1' : '0';
     EXPECT_TRUE(sets.insert(key).second) << c.name << " repeats a tool set";
   }
+  // A tool not in all (residual prediction) is tested added to all instead.
+  int not_in_all = 0;
   for (const enc::ToolInfo& t : enc::coding_tool_table()) {
     const std::string name = t.name;
-    for (const std::string& tools : {"all,-" + name, "paper," + name}) {
+    not_in_all += !t.in_all;
+    for (const std::string& tools : {(t.in_all ? "all,-" : "all,") + name, "paper," + name}) {
       const CtcConfig* c = proposal.find_config(proposal_config_for(proposal, tools));
       ASSERT_NE(c, nullptr) << tools;
-      for (const enc::ToolInfo& other : enc::coding_tool_table())
-        EXPECT_EQ(tool_on(*c, other), tools[0] == 'a' ? other.name != name : other.name == name) << tools;
+      for (const enc::ToolInfo& other : enc::coding_tool_table()) {
+        const bool expected = tools[0] == 'a' ? (other.name == name ? !t.in_all : other.in_all) : other.name == name;
+        EXPECT_EQ(tool_on(*c, other), expected) << tools << ": " << other.name;
+      }
     }
   }
+  EXPECT_GE(not_in_all, 1);
   EXPECT_EQ(proposal_config_for(proposal, "paper"), "paper");
 
   // The conditions hold one d3dmc configuration, which sets no tools.
@@ -262,7 +268,8 @@ TEST(Proposal, TablesOfSyntheticResultsHaveTheKnownAnswers) {
     }
   // FAMC: LD at twice all tools' rate, lifting at three times: all tools are at half of FAMC's best.
   double all_rate = 1;
-  for (size_t t = 0; t < table.size(); ++t) all_rate *= rate_factor(t);
+  for (size_t t = 0; t < table.size(); ++t)
+    if (table[t].in_all) all_rate *= rate_factor(t);
   FamcAnchors famc;
   for (const std::string sequence : {"a", "b"})
     for (const auto& [codec, factor] : std::vector<std::pair<std::string, double>>{{"famc-ld", 2.0}, {"famc-lifting", 3.0}})
@@ -286,7 +293,10 @@ TEST(Proposal, TablesOfSyntheticResultsHaveTheKnownAnswers) {
       SCOPED_TRACE(test.tool + (on ? " on" : " off"));
       EXPECT_EQ(test.tool, table[t].name);
       EXPECT_EQ(test.switched_on, on);
-      EXPECT_EQ(test.reference, on ? "paper" : "all");
+      // Off: all without the tool against all with it, whether or not all has it.
+      EXPECT_EQ(test.reference, on ? "paper" : table[t].in_all ? "all" : "all-plus-" + std::string(table[t].name));
+      EXPECT_EQ(test.test, on ? "paper-plus-" + std::string(table[t].name)
+                              : table[t].in_all ? "all-minus-" + std::string(table[t].name) : "all");
       const double rate = on ? rate_factor(t) : 1 / rate_factor(t);
       const double time = on ? time_factor(t) : 1 / time_factor(t);
       ASSERT_EQ(test.sequences.size(), 3u);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include "decode_frames.h"
 #include "decoder.h"
@@ -83,12 +84,55 @@ TEST(Tools, ToolListsParseAndBadOnesAreNamed) {
   EXPECT_FALSE(t.temporal_prediction);
   EXPECT_TRUE(t.order_map);
   EXPECT_TRUE(t.intra_shift);
-  EXPECT_EQ(enc::tools_text(t), "spatial,order-map,intra-shift,lattice,residual-contexts,residual-prediction,affine-prediction");
+  EXPECT_EQ(enc::tools_text(t),
+            "spatial,order-map,intra-shift,lattice,residual-contexts,affine-prediction,uniform-step");
+  // Residual prediction no longer pays: not in all, and still there by name.
+  EXPECT_FALSE(tools("all").residual_prediction);
+  EXPECT_TRUE(tools("all,residual-prediction").residual_prediction);
+  // The encoder-only uniform step needs no stream version beyond the paper's.
+  EXPECT_TRUE(tools("paper,uniform-step").uniform_step);
+  EXPECT_FALSE(tools("paper,uniform-step").any());
+  EXPECT_FALSE(tools("all,-uniform-step").uniform_step);
   std::string error;
   EXPECT_FALSE(enc::parse_tools("spatial,bogus", &t, &error));
   EXPECT_NE(error.find("bogus"), std::string::npos);
   EXPECT_FALSE(enc::parse_tools("spatial,all", &t, &error));
   EXPECT_FALSE(enc::parse_tools("", &t, &error));
+}
+
+// The mv_range values of each P-mesh header, from the encoder's trace.
+std::vector<std::vector<int64_t>> traced_mv_ranges(const std::vector<meshio::Mesh>& frames, const enc::CodingTools& set) {
+  std::ostringstream trace;
+  enc::EncoderConfig config;
+  config.tools = set;
+  config.lambda = 5e-5;
+  config.measure_quality = false;
+  config.trace = &trace;
+  enc::encode_sequence(frames, config);
+  std::vector<std::vector<int64_t>> meshes;
+  std::istringstream lines(trace.str());
+  for (std::string line; std::getline(lines, line);) {
+    if (line.find(" mv_range[") == std::string::npos) continue;
+    if (line.find("mv_range[0]") != std::string::npos) meshes.emplace_back();
+    meshes.back().push_back(std::stoll(line.substr(line.rfind(':') + 1)));
+  }
+  return meshes;
+}
+
+TEST(Tools, TheUniformStepGivesTheThreeComponentsOneRange) {
+  const std::vector<meshio::Mesh> frames = sample(6);
+  const auto uniform = traced_mv_ranges(frames, tools("all"));
+  const auto own = traced_mv_ranges(frames, tools("all,-uniform-step"));
+  ASSERT_EQ(uniform.size(), frames.size() - 1);
+  ASSERT_EQ(own.size(), frames.size() - 1);
+  int unequal = 0;
+  for (size_t m = 0; m < uniform.size(); ++m) {
+    ASSERT_EQ(uniform[m].size(), 3u);
+    const int64_t widest = *std::max_element(uniform[m].begin(), uniform[m].end());
+    for (int64_t r : uniform[m]) EXPECT_TRUE(r == widest || r == 0) << "P-mesh " << m + 1 << ": " << r << " of " << widest;
+    unequal += own[m][0] != own[m][1] || own[m][1] != own[m][2];
+  }
+  EXPECT_GT(unequal, 0) << "the sample's walk moves each component by its own range";
 }
 
 using test::RdPoint;  // bits: the whole stream's
@@ -126,6 +170,7 @@ TEST(Tools, EachToolPaysForItselfOnTheSample) {
   // On average over the shared range, all tools save at least 5 % of the paper's rate.
   EXPECT_LT(std::exp(log_ratio / compared), 0.95);
   for (const enc::ToolInfo& t : enc::coding_tool_table()) {
+    if (!t.in_all) continue;  // left out of all because it does not
     enc::CodingTools without = enc::CodingTools::all();
     without.*t.flag = false;
     const std::vector<RdPoint> partial = curve(frames, without);

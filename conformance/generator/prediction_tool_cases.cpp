@@ -61,7 +61,7 @@ std::vector<Case> prediction_tool_cases(const CaseBuilders& build) {
   // Version 1.4: affine prediction.
   {
     enc::EncoderConfig a;
-    a.tools = enc::CodingTools::all();
+    a.tools = enc::CodingTools::up_to_version_1_4();
     out.push_back(build.encoded_case(
         "AFFINE_A_1",
         "Affine prediction (version 1.4) as the reference encoder uses it, every tool on: the prediction of each "
