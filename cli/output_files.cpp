@@ -128,7 +128,13 @@ OutputSet::~OutputSet() {
   }
 }
 
+void OutputSet::forget_inputs() {
+  std::vector<std::string>().swap(inputs_);
+  inputs_forgotten_ = true;
+}
+
 void OutputSet::check_not_input(const std::string& path, const std::string& shown) {
+  if (inputs_forgotten_) throw std::logic_error("an output was added after the inputs were forgotten: " + shown);
   for (const std::string& input : inputs_)
     if (same_file(path, input)) throw OutputError("the output " + shown + " is the input " + input + "; not overwritten");
 }

@@ -47,6 +47,11 @@ class OutputSet {
   // them. Returns the number of matching files found.
   size_t add_pattern(const std::string& pattern);
 
+  // Every output has been added: the list of inputs is released (a long sequence's frame names
+  // are then not held twice while it is coded). A later add or add_pattern throws
+  // std::logic_error, as it could no longer be checked against the inputs.
+  void forget_inputs();
+
   // True when `add` returned a direct (not temporary) target for standard output.
   bool uses_stdout() const { return uses_stdout_; }
 
@@ -65,6 +70,7 @@ class OutputSet {
 
   Overwrite policy_;
   std::vector<std::string> inputs_;
+  bool inputs_forgotten_ = false;
   std::vector<Pending> pending_;
   std::vector<std::string> stale_candidates_;
   std::vector<std::string> removed_stale_;

@@ -424,6 +424,7 @@ int main(int argc, char** argv) {
       }
     }
     const std::string weld_map_target = weld_map_path.empty() ? "" : outputs.add(weld_map_path);
+    outputs.forget_inputs();  // every output is checked against them; the frame list stays in source
     if (!times_path.empty()) config.mesh_times = read_times(times_path);
     else if (!source.times.empty()) config.mesh_times = enc_cli::ticks_of(source.times, config.time_scale, files);
     enc_cli::InputFrames frames(source, input_options);
@@ -500,8 +501,12 @@ int main(int argc, char** argv) {
       sinks.reconstruction = [&](const LatticeFrame& frame) {
         if (recon_out) recon_out->write(canonical_record(frame));
       };
-      // Quiet and without --stats, nothing reads the per-mesh statistics.
-      if (quiet && stats_path.empty()) sinks.mesh_stats = [](const enc::MeshStats&) {};
+      // Quiet and without --stats, nothing reads the per-mesh statistics or the measures of the
+      // reconstruction (whose per-frame values would grow with the sequence).
+      if (quiet && stats_path.empty()) {
+        sinks.mesh_stats = [](const enc::MeshStats&) {};
+        config.measure_quality = false;
+      }
       enc::SequenceEncoder encoder(config, layout, sinks);
       for (size_t i = 0; i < layout.frame_count; ++i) encoder.push(frames.read(i));
       result = encoder.finish();
