@@ -79,8 +79,13 @@ double from_order_key(uint64_t key) {
   return x;
 }
 
+// The first pass's histograms have kBinBits-bit bins; a quantile's bin that holds too many values
+// to collect is narrowed by kRefineBits per pass (16 + 4 * 12 = 64), with histograms of 4,096
+// bins, so that the search holds less than 300 KB for them however long the sequence.
 constexpr int kBinBits = 16;
 constexpr size_t kBins = size_t{1} << kBinBits;
+constexpr int kRefineBits = 12;
+constexpr size_t kRefineBins = size_t{1} << kRefineBits;
 // A quantile whose bin holds at most this many values is found exactly in the next pass.
 constexpr uint64_t kCollectAtMost = uint64_t{1} << 16;
 
@@ -100,6 +105,10 @@ struct OutlierFinder::State {
     bool collecting = false;
     std::vector<double> collected;
     std::vector<uint64_t> histogram;
+    // The least and greatest value with the prefix seen in the pass: when they are equal, every
+    // value of the bin is that value, and so is the quantile (a grid's integer coordinates).
+    bool seen = false;
+    double seen_min = 0, seen_max = 0;
   };
   enum class Phase { first, quantiles, count, done } phase = Phase::first;
   uint64_t total = 0;
@@ -111,12 +120,12 @@ struct OutlierFinder::State {
   double inside_lo[3] = {0, 0, 0}, inside_hi[3] = {0, 0, 0};
 
   // Narrows q to the bin of `histogram` that holds its rank.
-  static void narrow(Quantile& q, const std::vector<uint64_t>& histogram) {
+  static void narrow(Quantile& q, const std::vector<uint64_t>& histogram, int bin_bits) {
     uint64_t before = 0;
     size_t bin = 0;
-    while (bin + 1 < kBins && before + histogram[bin] <= q.rank) before += histogram[bin++];
-    q.prefix = (q.prefix << kBinBits) | bin;
-    q.bits += kBinBits;
+    while (bin + 1 < histogram.size() && before + histogram[bin] <= q.rank) before += histogram[bin++];
+    q.prefix = (q.prefix << bin_bits) | bin;
+    q.bits += bin_bits;
     q.rank -= before;
     q.count = histogram[bin];
     if (q.bits == 64) {
@@ -124,7 +133,8 @@ struct OutlierFinder::State {
       q.value = from_order_key(q.prefix);
     }
     q.collecting = !q.done && q.count <= kCollectAtMost;
-    if (!q.done && !q.collecting) q.histogram.assign(kBins, 0);
+    if (!q.done && !q.collecting) q.histogram.assign(kRefineBins, 0);
+    q.seen = false;
   }
 
   // The least and the greatest value q may still have.
@@ -231,7 +241,7 @@ bool OutlierFinder::needs_pass() {
           State::Quantile& q = s.quantiles[3 * c + k];
           q.axis = c;
           q.rank = ranks[k];
-          State::narrow(q, s.first_histogram[c]);
+          State::narrow(q, s.first_histogram[c], kBinBits);
         }
       s.decide(report_);
     }
@@ -248,8 +258,18 @@ void OutlierFinder::pass_frame(size_t index, const meshio::Mesh& frame) {
         if (q.done) continue;
         const uint64_t key = order_key(x[q.axis]);
         if (key >> (64 - q.bits) != q.prefix) continue;
-        if (q.collecting) q.collected.push_back(x[q.axis]);
-        else ++q.histogram[(key >> (64 - q.bits - kBinBits)) & (kBins - 1)];
+        if (q.collecting) {
+          q.collected.push_back(x[q.axis]);
+          continue;
+        }
+        ++q.histogram[(key >> (64 - q.bits - kRefineBits)) & (kRefineBins - 1)];
+        if (!q.seen) {
+          q.seen = true;
+          q.seen_min = q.seen_max = x[q.axis];
+        } else {
+          q.seen_min = std::min(q.seen_min, x[q.axis]);
+          q.seen_max = std::max(q.seen_max, x[q.axis]);
+        }
       }
     return;
   }
@@ -293,9 +313,13 @@ void OutlierFinder::end_pass() {
       q.value = rank(q.collected, size_t(q.rank));
       q.done = true;
       std::vector<double>().swap(q.collected);
+    } else if (q.seen && q.seen_min == q.seen_max) {
+      q.value = q.seen_min;
+      q.done = true;
+      std::vector<uint64_t>().swap(q.histogram);
     } else {
       std::vector<uint64_t> histogram = std::move(q.histogram);
-      State::narrow(q, histogram);
+      State::narrow(q, histogram, kRefineBits);
     }
   }
   s.decide(report_);
