@@ -12,6 +12,9 @@
 #include "md5.h"
 #include "syntax.h"
 
+static_assert(D3DMC_STREAM_VERSION_MAJOR == d3dmc::kVersionMajor && D3DMC_STREAM_VERSION_MINOR_MAX == d3dmc::kVersionMinor,
+              "d3dmc/version.h names the stream versions the codec reads and writes");
+
 namespace d3dmc {
 inline namespace api_v1 {
 

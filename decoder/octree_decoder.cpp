@@ -90,8 +90,17 @@ class OctreeDecoder {
     const OctreeRoot root = octree_root(reference_);
     root_origin_ = root.origin;
     root_log2_ = root.log2_size;
-    if (header_.octree_max_depth > root_log2_)
-      fail(ErrorClass::out_of_range, range_message("octree_max_depth", header_.octree_max_depth, 0, root_log2_));
+    if (header_.octree_depth_reduction >= 0) {
+      // 8.4.1 (version 1.5): octree_max_depth = RootLog2 - octree_depth_reduction.
+      if (header_.octree_depth_reduction > root_log2_)
+        fail(ErrorClass::out_of_range,
+             range_message("octree_depth_reduction", header_.octree_depth_reduction, 0, root_log2_));
+      max_depth_ = root_log2_ - header_.octree_depth_reduction;
+    } else {
+      if (header_.octree_max_depth > root_log2_)
+        fail(ErrorClass::out_of_range, range_message("octree_max_depth", header_.octree_max_depth, 0, root_log2_));
+      max_depth_ = header_.octree_max_depth;
+    }
     if (!cabac_.init(&reader)) {
       D3DMC_COVER("rule:cabac_init_p_mesh");
       fail(ErrorClass::out_of_range, "CABAC codIOffset is 510 or 511 at initialization");
@@ -258,7 +267,7 @@ class OctreeDecoder {
       return;
     }
     int split_flag = 0;
-    if (depth < header_.octree_max_depth && end - begin >= 2)
+    if (depth < max_depth_ && end - begin >= 2)
       split_flag = decode_flag(SyntaxElement::split_flag, kCtxSplit + std::min(depth, kDepthContexts - 1), depth);
     if (split_flag) {
       D3DMC_COVER("cell:split:d" + std::to_string(depth));
@@ -271,7 +280,7 @@ class OctreeDecoder {
     if (trace_.on()) trace_.element(position, SyntaxElement::cell_mode, int(mode));
     D3DMC_COVER(std::string("cell:") + cell_mode_name(mode) + ":d" + std::to_string(depth));
     if (depth == root_log2_) D3DMC_COVER("cell:unit_side");
-    if (depth == header_.octree_max_depth && end - begin >= 2) D3DMC_COVER("cell:at_max_depth_multi");
+    if (depth == max_depth_ && end - begin >= 2) D3DMC_COVER("cell:at_max_depth_multi");
     if (leaves_) report_leaf(depth, origin, int(mode), end - begin);
     switch (mode) {
       case CellMode::predicted:
@@ -459,6 +468,7 @@ class OctreeDecoder {
   CabacDecoder cabac_;
   LatticePoint root_origin_{};
   int root_log2_ = 0;
+  int max_depth_ = 0;  // octree_max_depth, coded or derived (8.4.1)
   // dequantize( ): mv_range = quotient * L + remainder, and the next magnitude's numerator.
   int64_t range_quotient_[3] = {0, 0, 0}, range_remainder_[3] = {0, 0, 0};
   int64_t next_quotient_[3] = {0, 0, 0}, next_remainder_[3] = {0, 0, 0};

@@ -20,7 +20,8 @@ struct PMeshHeader {
   int temporal_prediction_weight = 0;
   int mv_quant_bits = 0;
   int64_t mv_range[3] = {0, 0, 0};
-  int octree_max_depth = 0;
+  int octree_max_depth = 0;        // coded (versions 1.0 to 1.4)
+  int octree_depth_reduction = -1;  // version 1.5: octree_max_depth = RootLog2 - this; -1: not coded
   int mv_unary_cutoff = 0;
   int mv_eg_order = 0;
   bool spatial_prediction = false;  // spatial_prediction_enabled_flag of the sequence

@@ -35,6 +35,11 @@ const std::vector<ToolInfo>& coding_tool_table() {
        "coded mv_range the largest of the three, rather than a step per component's own range: the squared error "
        "weighs the components alike, so a finer step on the component that moves least buys little",
        &CodingTools::uniform_step},
+      {"lean-header", "(version 1.5) the P-mesh header codes one mv_range where the three are equal (as the "
+       "uniform step makes them) and octree_max_depth as its distance below the octree's RootLog2, one bit where "
+       "cells may split down to unit size (the RD search and the fixed coder): a stream with any tool of version 1.1 "
+       "or later is then version 1.5",
+       &CodingTools::lean_header},
   };
   return table;
 }
@@ -61,12 +66,14 @@ CodingTools CodingTools::up_to_version_1_4() {
   CodingTools tools;
   for (const ToolInfo& t : coding_tool_table()) tools.*t.flag = true;
   tools.uniform_step = false;
+  tools.lean_header = false;
   return tools;
 }
 
 bool CodingTools::any() const {
   CodingTools with_syntax = *this;
   with_syntax.uniform_step = false;
+  with_syntax.lean_header = false;
   return !(with_syntax == paper());
 }
 

@@ -261,6 +261,8 @@ void SequenceEncoder::State::start(const meshio::Mesh& first) {
                            : tools_v1_1.any()                        ? 1
                                                                      : 0,
                            config.overrides ? config.overrides->min_version_minor : 0);
+  // The lean P-mesh header (version 1.5) goes with any stream of version 1.1 or later.
+  if (config.tools.lean_header && version_minor >= 1) version_minor = std::max(version_minor, kLeanHeaderVersionMinor);
   stream = std::make_unique<StreamWriter>(trace, version_minor);
   {
     std::ostringstream text;
@@ -341,6 +343,7 @@ void SequenceEncoder::State::start(const meshio::Mesh& first) {
     params.max_quant_bits = max_quant_bits(version_minor);
     params.squared_error = config.squared_error;
     params.uniform_step = config.tools.uniform_step;
+    params.lean_header = lean_p_mesh_header(version_minor);
   }
   // The intra switch serves the RDO modes, which have a J to compare (and not test streams).
   intra_switch = config.intra_switch && rdo && !config.overrides;

@@ -47,6 +47,9 @@ struct CodingTools {
   bool affine_prediction = false;    // the prediction corrected by an affine fit of the neighbours (1.4)
   // Encoder only (no syntax): one quantization step for the three motion components of a P-mesh.
   bool uniform_step = false;
+  // The P-mesh header of version 1.5: one mv_range where the three are equal, octree_max_depth as
+  // its distance below RootLog2. With a tool of version 1.1 or later on, the stream is version 1.5.
+  bool lean_header = false;
 
   static CodingTools paper() { return CodingTools{}; }
   static CodingTools all();  // every tool of the table that is in_all
@@ -54,15 +57,17 @@ struct CodingTools {
   // streams of those versions are made with them).
   static CodingTools up_to_version_1_2();  // every tool of versions 1.1 and 1.2 (all but the residual tools)
   static CodingTools up_to_version_1_3();  // every tool of versions 1.1 to 1.3 (all but affine prediction)
-  static CodingTools up_to_version_1_4();  // every tool of versions 1.1 to 1.4 (all but the uniform step)
+  static CodingTools up_to_version_1_4();  // every tool of versions 1.1 to 1.4 (all but the uniform step
+                                           // and the lean header)
   // Some tool with syntax is on (version 1.1 or later; the lattice alone may go unused); the
-  // encoder-only uniform step does not count.
+  // encoder-only uniform step does not count, nor the lean header, which alone leaves version 1.0.
   bool any() const;
   bool operator==(const CodingTools& o) const {
     return spatial_prediction == o.spatial_prediction && temporal_prediction == o.temporal_prediction &&
            order_map == o.order_map && intra_shift == o.intra_shift && mesh_lattice == o.mesh_lattice &&
            residual_context == o.residual_context && residual_prediction == o.residual_prediction &&
-           affine_prediction == o.affine_prediction && uniform_step == o.uniform_step;
+           affine_prediction == o.affine_prediction && uniform_step == o.uniform_step &&
+           lean_header == o.lean_header;
   }
 };
 

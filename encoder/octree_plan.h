@@ -112,6 +112,12 @@ struct StreamOverrides {
   // 1/256 lattice units), whatever its input.
   std::function<bool(uint32_t mesh_index, int64_t origin[3], int64_t period[3])> mesh_lattice;
   int min_version_minor = 0;  // the stream's version_minor is at least this (1.2 without the lattice)
+  // Version 1.5 P-mesh headers: where set, the P-mesh is coded with octree_max_depth this far
+  // below RootLog2 (at most RootLog2), the planner splitting no deeper; -1: the encoder's depth.
+  std::function<int(uint32_t mesh_index)> depth_reduction;
+  // Where set and true, the P-mesh is quantized with a step per component (as without the
+  // uniform-step tool), so that its mv_range values may differ.
+  std::function<bool(uint32_t mesh_index)> per_component_range;
   // With the residual-prediction tool: residual_prediction_weight of each P-mesh (0..3), or -1
   // for the encoder's choice.
   std::function<int(uint32_t mesh_index)> residual_weight;

@@ -208,15 +208,21 @@ Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<
     const int forced = overrides->mv_quant_bits(params.mesh_index);
     if (forced != 0) quant_bits = forced;
   }
+  const bool uniform_step =
+      params.uniform_step && !(overrides && overrides->per_component_range && overrides->per_component_range(params.mesh_index));
+  // The octree's depth: RootLog2, less a reduction a test stream forces (version 1.5 headers).
+  const int reduction = params.lean_header && overrides && overrides->depth_reduction
+                            ? std::clamp(overrides->depth_reduction(params.mesh_index), 0, geometry.root_log2)
+                            : 0;
   if (overrides && overrides->plan) {
     if (quant_bits == 0) quant_bits = 8;
-    out.quantizer = Quantizer(motion, quant_bits, 256, params.uniform_step);
-    out.max_depth = geometry.root_log2;
+    out.quantizer = Quantizer(motion, quant_bits, 256, uniform_step);
+    out.max_depth = geometry.root_log2 - reduction;
     out.plan = overrides->plan(PlanInputs{params.mesh_index, reference, motion, out.quantizer, geometry, out.max_depth});
   } else if (params.mode == Mode::fixed) {
     if (quant_bits == 0) quant_bits = 8;
-    out.quantizer = Quantizer(motion, quant_bits, 256, params.uniform_step);
-    out.max_depth = geometry.root_log2;
+    out.quantizer = Quantizer(motion, quant_bits, 256, uniform_step);
+    out.max_depth = geometry.root_log2 - reduction;
     double threshold = params.threshold_lattice;
     if (threshold <= 0) {
       const int64_t widest = std::max({out.quantizer.range[0], out.quantizer.range[1], out.quantizer.range[2]});
@@ -228,7 +234,8 @@ Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<
     rd.modes = rd_modes(params.mode);
     rd.lambda = rd_lambda(params);
     rd.squared_error = params.squared_error;
-    rd.uniform_step = params.uniform_step;
+    rd.uniform_step = uniform_step;
+    rd.depth_reduction = reduction;
     rd.threads = params.threads;
     std::vector<double> rd_grid;
     if (params.lambda_grid) {
@@ -462,8 +469,21 @@ PMeshCoded code_p_mesh(const std::vector<LatticePoint>& previous, const std::vec
       }
   }
   header_element(SyntaxElement::mv_quant_bits, uint64_t(quant_bits));
-  for (int c = 0; c < 3; ++c) header_element(SyntaxElement::mv_range, uint64_t(quantizer.range[c]), "[" + std::to_string(c) + "]");
-  header_element(SyntaxElement::octree_max_depth, uint64_t(max_depth));
+  if (params.lean_header) {
+    // Version 1.5: one mv_range when the three are equal; octree_max_depth below RootLog2.
+    const bool shared = quantizer.range[0] == quantizer.range[1] && quantizer.range[1] == quantizer.range[2];
+    header_element(SyntaxElement::mv_range_shared_flag, shared);
+    if (shared)
+      header_element(SyntaxElement::mv_range_shared, uint64_t(quantizer.range[0]));
+    else
+      for (int c = 0; c < 3; ++c)
+        header_element(SyntaxElement::mv_range, uint64_t(quantizer.range[c]), "[" + std::to_string(c) + "]");
+    header_element(SyntaxElement::octree_depth_reduction, uint64_t(geometry.root_log2 - max_depth));
+  } else {
+    for (int c = 0; c < 3; ++c)
+      header_element(SyntaxElement::mv_range, uint64_t(quantizer.range[c]), "[" + std::to_string(c) + "]");
+    header_element(SyntaxElement::octree_max_depth, uint64_t(max_depth));
+  }
   header_element(SyntaxElement::mv_unary_cutoff, uint64_t(binarization.unary_cutoff));
   header_element(SyntaxElement::mv_eg_order, uint64_t(binarization.eg_order));
   if (params.neighbourhood) {

@@ -37,6 +37,7 @@ struct PMeshParams {
   bool residual_context = false;           // residual_context_enabled_flag (version 1.3)
   bool residual_prediction = false;        // residual_prediction_enabled_flag (version 1.3)
   bool affine_prediction = false;          // affine_prediction_enabled_flag (version 1.4)
+  bool lean_header = false;                // version 1.5 header: mv_range_shared_flag, octree_depth_reduction
   // The mesh's own grid, when its input lies on one (detect_mesh_lattice; current holds the grid
   // points): the P-mesh is coded both with and without mesh_lattice_flag, and the one of least
   // J = D + lambda R is kept.

@@ -32,7 +32,7 @@ class Search {
   Search(const std::vector<LatticePoint>& reference, const std::vector<Motion>& motion, const OctreeGeometry& geometry,
          const ContextTable& contexts, const RdParams& params)
       : reference_(reference), motion_(motion), geometry_(geometry), contexts_(contexts), params_(params) {
-    max_depth_ = params.modes == RdModes::direct_only ? 0 : geometry.root_log2;
+    max_depth_ = params.modes == RdModes::direct_only ? 0 : geometry.root_log2 - params.depth_reduction;
     order_.resize(reference.size());
     for (uint32_t v = 0; v < order_.size(); ++v) order_[v] = v;
     scratch_.resize(order_.size());

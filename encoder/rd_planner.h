@@ -28,6 +28,7 @@ struct RdParams {
   int threads = 1;     // the result does not depend on it
   bool squared_error = false;  // D sums squared errors (lambda in lattice units squared per bit)
   bool uniform_step = false;   // the quantizers tried have one step for the three components
+  int depth_reduction = 0;     // cells split no deeper than RootLog2 less this (a test stream's)
   // Spatial prediction enabled: each vertex's estimated residual (open_loop_residuals), and
   // predicted cells are considered (with RdModes::all).
   const std::vector<Motion>* predicted_residuals = nullptr;

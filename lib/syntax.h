@@ -8,7 +8,7 @@ namespace d3dmc {
 
 inline constexpr uint32_t kStreamMagic = 0x44334D43;  // "D3MC"
 inline constexpr int kVersionMajor = 1;
-inline constexpr int kVersionMinor = 4;  // the highest this code reads and writes
+inline constexpr int kVersionMinor = 5;  // the highest this code reads and writes
 
 enum class Descriptor { U, UV, UE, SE, F64, B8, AE, F1 };
 
@@ -76,6 +76,11 @@ inline constexpr int64_t kAffineTargetClip = 127;
 inline constexpr int64_t kAffineMotionClip = int64_t{1} << 20;
 inline constexpr int kAffineFractionBits = 20;
 inline constexpr int kAffineRidge[4] = {0, 16, 4, 1};
+
+// 7.3.5 (version 1.5): the P-mesh header codes mv_range_shared_flag, then one shared mv_range or
+// the three, and octree_depth_reduction in place of mv_range[ 3 ] and octree_max_depth.
+inline constexpr int kLeanHeaderVersionMinor = 5;
+inline constexpr bool lean_p_mesh_header(int version_minor) { return version_minor >= kLeanHeaderVersionMinor; }
 
 // 7.4.7 cell_mode values.
 enum class CellMode : uint8_t { direct = 0, mean = 1, trilinear = 2, predicted = 3 };

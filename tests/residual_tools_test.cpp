@@ -2,6 +2,9 @@
 // gives them, and residual prediction decoded to the encoder's reconstruction at every weight.
 #include <gtest/gtest.h>
 
+#include <regex>
+#include <sstream>
+
 #include "contexts.h"
 #include "decode_frames.h"
 #include "encoder.h"
@@ -54,8 +57,21 @@ TEST(ResidualTools, WithoutSpatialPredictionTheStreamStaysVersion11) {
   enc::EncoderConfig config = {};
   config.tools = enc::CodingTools::all();
   config.tools.spatial_prediction = false;
+  config.tools.lean_header = false;
   config.measure_quality = false;
   EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 1) << "the residual tools code nothing without it";
+  // With the lean header the stream is version 1.5, and still enables no residual tool.
+  config.tools.lean_header = true;
+  const std::vector<uint8_t> lean = enc::encode_sequence(sample(3), config).stream;
+  EXPECT_EQ(lean[5], 5);
+  std::ostringstream trace;
+  dec::DecoderOptions options;
+  options.trace = &trace;
+  dec::decode_stream(lean.data(), lean.size(), options, [](const dec::DecodedFrame&) {});
+  EXPECT_TRUE(std::regex_search(trace.str(), std::regex(R"(residual_context_enabled_flag +u\(1\) +: 0\n)")));
+  EXPECT_TRUE(std::regex_search(trace.str(), std::regex(R"(residual_prediction_enabled_flag +u\(1\) +: 0\n)")));
+  EXPECT_NE(trace.str().find("mv_range_shared_flag"), std::string::npos);
+  EXPECT_EQ(trace.str().find("residual_unary_cutoff"), std::string::npos);
 }
 
 }  // namespace

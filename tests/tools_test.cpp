@@ -68,8 +68,16 @@ TEST(Tools, ThePaperConfigurationIsAVersion10Stream) {
   config.measure_quality = false;
   config.tools = enc::CodingTools::paper();
   EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 0);
+  config.tools.lean_header = true;
+  EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 0) << "the lean header alone leaves version 1.0";
   config.tools = enc::CodingTools::all();
+  EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 5) << "the lean header is version 1.5";
+  config.tools.lean_header = false;
   EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 4) << "affine prediction is version 1.4";
+  config.tools = enc::CodingTools::up_to_version_1_4();
+  EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 4) << "the tools of version 1.4";
+  config.tools = enc::CodingTools::all();
+  config.tools.lean_header = false;
   config.tools.affine_prediction = false;
   EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 3) << "the residual tools are version 1.3";
   config.tools.residual_context = config.tools.residual_prediction = false;
@@ -85,7 +93,13 @@ TEST(Tools, ToolListsParseAndBadOnesAreNamed) {
   EXPECT_TRUE(t.order_map);
   EXPECT_TRUE(t.intra_shift);
   EXPECT_EQ(enc::tools_text(t),
-            "spatial,order-map,intra-shift,lattice,residual-contexts,affine-prediction,uniform-step");
+            "spatial,order-map,intra-shift,lattice,residual-contexts,affine-prediction,uniform-step,lean-header");
+  // The lean header: in all, not in the tools of version 1.4, and alone no version 1.1 tool.
+  EXPECT_TRUE(tools("all").lean_header);
+  EXPECT_FALSE(enc::CodingTools::up_to_version_1_4().lean_header);
+  EXPECT_FALSE(tools("all,-lean-header").lean_header);
+  EXPECT_FALSE(tools("paper,lean-header").any());
+  EXPECT_EQ(enc::tools_text(tools("paper,spatial,lean-header")), "spatial,lean-header");
   // Residual prediction no longer pays: not in all, and still there by name.
   EXPECT_FALSE(tools("all").residual_prediction);
   EXPECT_TRUE(tools("all,residual-prediction").residual_prediction);
@@ -112,9 +126,10 @@ std::vector<std::vector<int64_t>> traced_mv_ranges(const std::vector<meshio::Mes
   std::vector<std::vector<int64_t>> meshes;
   std::istringstream lines(trace.str());
   for (std::string line; std::getline(lines, line);) {
-    if (line.find(" mv_range[") == std::string::npos) continue;
-    if (line.find("mv_range[0]") != std::string::npos) meshes.emplace_back();
-    meshes.back().push_back(std::stoll(line.substr(line.rfind(':') + 1)));
+    const bool shared = line.find(" mv_range_shared ") != std::string::npos;  // version 1.5: one for the three
+    if (line.find(" mv_range[") == std::string::npos && !shared) continue;
+    if (line.find("mv_range[0]") != std::string::npos || shared) meshes.emplace_back();
+    meshes.back().resize(meshes.back().size() + (shared ? 3 : 1), std::stoll(line.substr(line.rfind(':') + 1)));
   }
   return meshes;
 }
