@@ -1,6 +1,6 @@
 // libFuzzer target: one P-mesh payload after the I-mesh of a conformance stream, the CRC made
 // right by the harness so that every input reaches the P-mesh parser. The first byte chooses
-// the stream (versions 1.0 to 1.4, the coding tools); the rest is the payload, decoded twice in
+// the stream (versions 1.0 to 1.5, the coding tools); the rest is the payload, decoded twice in
 // a row so that the second P-mesh predicts from the first.
 #include <cstddef>
 #include <cstdint>

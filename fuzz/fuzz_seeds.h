@@ -47,7 +47,8 @@ inline Seed load_seed(const std::string& name) {
 inline const std::vector<Seed>& seeds() {
   static const std::vector<Seed> all = {load_seed("BASIC_A_1"), load_seed("TOOLS_A_1"), load_seed("TOOLS_C_1"),
                                         load_seed("TOOLS_D_1"), load_seed("MODES_A_1"), load_seed("MAP_B_1"),
-                                        load_seed("RESID_A_1"), load_seed("AFFINE_A_1")};
+                                        load_seed("RESID_A_1"), load_seed("AFFINE_A_1"),
+                                        load_seed("LEAN_A_1")};
   return all;
 }
 

@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
     }
   // Payloads of the seed streams' units, each after the byte that selects its stream.
   const char* names[] = {"BASIC_A_1", "TOOLS_A_1", "TOOLS_C_1", "TOOLS_D_1",
-                         "MODES_A_1", "MAP_B_1",   "RESID_A_1", "AFFINE_A_1"};
+                         "MODES_A_1", "MAP_B_1",   "RESID_A_1", "AFFINE_A_1", "LEAN_A_1"};
   for (size_t k = 0; k < sizeof names / sizeof names[0]; ++k) {
     std::ifstream in(suite / "streams" / names[k] / "stream.d3dmc", std::ios::binary);
     const std::vector<uint8_t> s((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
