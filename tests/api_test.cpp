@@ -328,7 +328,9 @@ TEST(Api, PushDecodeInSmallChunksGivesTheWholeBufferFrames) {
     EXPECT_EQ(decoder.bytes_buffered(), 0u);
     ASSERT_EQ(frames.size(), expected.size()) << "chunk " << chunk;
     for (size_t i = 0; i < frames.size(); ++i) expect_same(frames[i], expected[i]);
-    if (chunk < bytes.size()) EXPECT_LT(fed_at_first, bytes.size() / 2) << "chunk " << chunk;
+    if (chunk < bytes.size()) {
+      EXPECT_LT(fed_at_first, bytes.size() / 2) << "chunk " << chunk;
+    }
     const std::vector<float> xyz = decoder.positions_float(frames[3]);
     EXPECT_FLOAT_EQ(xyz[5], float(decoder.info()->lattice_origin[2] + decoder.info()->lattice_step * frames[3].lattice[1][2]));
   }
