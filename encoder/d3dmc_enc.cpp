@@ -68,6 +68,8 @@ const char* kUsage =
     "                         2 %, a distortion target at or up to 4 % below it; a target not met\n"
     "                         is an error, exit status 1, saying what was reached and what would help)\n"
     "  --best-effort          with a target: write the closest encode when the target is not met\n"
+    "  --target-memory MIB    with a target: refuse, before reading the frames, a sequence whose\n"
+    "                         frames and kept encodes would take more than this (default 4096)\n"
     "  --stats FILE           per-mesh and sequence statistics as JSON (.json) or CSV (.csv)\n"
     "  --position-bits N      lattice resolution of the positions, 1..24 bits, or auto (default):\n"
     "                         from lambda, coarser at low rates where the I-mesh weighs most\n"
@@ -99,7 +101,8 @@ const char* kUsage =
     "Frame files are read one at a time: once to check them and fit the lattice (a few times more\n"
     "where outliers must be searched for), once to code them, so that memory does not grow with\n"
     "the number of frames; an animation file (.glb, .md2, ...) is read whole. A target\n"
-    "(--target-*) keeps every frame in memory, as it encodes the sequence several times.\n"
+    "(--target-*) keeps every frame in memory, as it encodes the sequence several times, up to\n"
+    "--target-memory.\n"
     "Outputs (stream, --recon, --stats, --trace) are written to temporary files as the frames are\n"
     "coded and put in place together once the encode succeeds (a failed encode leaves none);\n"
     "'-' is standard output (the report then goes to standard error), where the stream goes out\n"
@@ -124,6 +127,10 @@ std::vector<std::string> ineffective_options(const enc::EncoderConfig& config, c
   if (!rdo)
     for (const char* option : {"--lambda", "--rd-error", "--no-intra-switch"})
       if (was_given(option)) warnings.push_back(std::string(option) + " has no effect with " + mode + " (no RD search)");
+  bool targeted = false;
+  for (const char* option : {"--target-bpvf", "--target-kbps", "--target-dm", "--target-da"}) targeted = targeted || was_given(option);
+  if (was_given("--target-memory") && !targeted)
+    warnings.push_back("--target-memory has no effect without a target (the encode streams in bounded memory)");
   return warnings;
 }
 
@@ -219,6 +226,28 @@ class ByteOutput {
 };
 
 // Outliers named with their file before the encode: refused, or warned about.
+// A target re-encodes the sequence, so it holds every frame (positions and faces) and up to four
+// reconstructions (the encode under way and the three the search may end with): refused before
+// the frames are read when that would exceed limit_mib, the first frame giving the sizes.
+void check_target_memory(const std::string& input, const enc_cli::InputOptions& options, double limit_mib) {
+  enc_cli::Input listed = enc_cli::read_input(input, options, true);
+  const size_t frames = listed.streamed ? listed.frame_names.size() : listed.frames.size();
+  if (frames == 0) return;  // the encode names what is wrong
+  enc_cli::InputFrames source(listed, options);
+  const meshio::Mesh first = source.read(0);
+  const double bytes = double(frames) * (double(first.positions.size()) * (24.0 + 4 * 12.0) + double(first.faces.size()) * 12.0);
+  const double mib = bytes / double(1 << 20);
+  if (mib > limit_mib) {
+    char text[320];
+    std::snprintf(text, sizeof text,
+                  "a target holds every frame and its encodes in memory: %zu frames of %zu vertices take about %.4g MiB, "
+                  "more than --target-memory %.4g; encode at a fixed --lambda (which streams in bounded memory), or "
+                  "raise --target-memory",
+                  frames, first.positions.size(), mib, limit_mib);
+    throw std::runtime_error(text);
+  }
+}
+
 void check_outliers(const enc::OutlierReport& report, const std::vector<std::string>& files, enc::OutlierPolicy policy) {
   if (!report.any()) return;
   const std::string where = files[report.first.front().frame] + ": " + enc::describe_outliers(report);
@@ -240,6 +269,7 @@ int main(int argc, char** argv) {
   enc::Target target;
   int targets = 0;
   bool lambda_given = false, best_effort = false;
+  double target_memory_mib = 4096;
   auto set_target = [&](enc::Target::Kind kind, const std::string& text) {
     ++targets;
     target.kind = kind;
@@ -272,6 +302,10 @@ int main(int argc, char** argv) {
         config.lambda = to_double(arg, value());
         lambda_given = true;
       } else if (arg == "--best-effort") best_effort = true;
+      else if (arg == "--target-memory") {
+        target_memory_mib = to_double(arg, value());
+        if (!(target_memory_mib > 0)) throw std::runtime_error("--target-memory must be positive");
+      }
       else if (arg == "--threads") config.threads = to_int(arg, value());
       else if (arg == "--rd-error") {
         const std::string e = value();
@@ -384,6 +418,7 @@ int main(int argc, char** argv) {
     // check them and fit the lattice, then again to code them); a target re-encodes the sequence
     // and keeps it in memory.
     const bool targeted = target.kind != enc::Target::none;
+    if (targeted) check_target_memory(input, input_options, target_memory_mib);
     enc_cli::Input source = enc_cli::read_input(input, input_options, !targeted);
     const std::vector<std::string>& files = source.frame_names;
     FILE* log = output == "-" ? stderr : stdout;

@@ -127,6 +127,31 @@ EncodeResult encode_to_target(const std::vector<meshio::Mesh>& frames, const Enc
 
   std::vector<Trial> trials;
   size_t meshes_done = 0;
+  // The trial the search ends with when no trial meets the target: the closest, preferring one
+  // on the side the target allows (rate at or below it, or distortion at or below it).
+  auto closest = [&]() {
+    auto allowed = [&](double v) { return v <= T; };
+    size_t best = 0;
+    for (size_t i = 1; i < trials.size(); ++i) {
+      const double a = std::abs(std::log(trials[i].value / T)), b = std::abs(std::log(trials[best].value / T));
+      if (allowed(trials[i].value) != allowed(trials[best].value) ? allowed(trials[i].value) : a < b) best = i;
+    }
+    return best;
+  };
+  // The stream and reconstruction of a trial that can no longer be the result are released, so
+  // that the search holds at most three of them (the newest, the closest, the closest with too
+  // small a lambda: the result when a distortion target lies in a step) besides the frames.
+  auto release_unneeded = [&]() {
+    std::optional<size_t> below;
+    for (size_t i = 0; i < trials.size(); ++i)
+      if (lambda_too_small(trials[i].value) && (!below || trials[i].lambda > trials[*below].lambda)) below = i;
+    const size_t keep = closest();
+    for (size_t i = 0; i + 1 < trials.size(); ++i) {
+      if (i == keep || (below && i == *below)) continue;
+      std::vector<uint8_t>().swap(trials[i].result.stream);
+      std::vector<LatticeFrame>().swap(trials[i].result.reconstruction);
+    }
+  };
   auto run = [&](double lambda) -> const Trial& {
     Trial t;
     t.lambda = lambda;
@@ -146,6 +171,7 @@ EncodeResult encode_to_target(const std::vector<meshio::Mesh>& frames, const Enc
     meshes_done = before + frames.size();
     t.value = target_measure(t.result, trial, target.kind);
     trials.push_back(std::move(t));
+    release_unneeded();
     return trials.back();
   };
 
@@ -221,17 +247,7 @@ EncodeResult encode_to_target(const std::vector<meshio::Mesh>& frames, const Enc
   TargetOutcome out;
   out.target = target;
   out.encodes = int(trials.size());
-  if (!chosen) {
-    // The closest trial, preferring one on the side the target allows (rate at or below it, or
-    // distortion at or below it).
-    auto allowed = [&](double v) { return v <= T; };
-    size_t best = 0;
-    for (size_t i = 1; i < trials.size(); ++i) {
-      const double a = std::abs(std::log(trials[i].value / T)), b = std::abs(std::log(trials[best].value / T));
-      if (allowed(trials[i].value) != allowed(trials[best].value) ? allowed(trials[i].value) : a < b) best = i;
-    }
-    chosen = best;
-  }
+  if (!chosen) chosen = closest();
   const Trial& c = trials[*chosen];
   out.lambda = c.lambda;
   out.reached = c.value;

@@ -134,6 +134,23 @@ TEST_F(Cli, TargetsAreMetOrFailAndStatisticsSaySo) {
   EXPECT_NE(json.find("\"met\": true"), std::string::npos) << json;
 }
 
+TEST_F(Cli, ATargetBoundsTheMemoryItHolds) {
+  // The sample's 22 frames of 290 vertices and their encodes take about 0.6 MiB.
+  const std::string base = kEncoder + " " + kSample + " -o " + path("m.d3dmc") + " -q --target-bpvf 8";
+  EXPECT_EQ(run(base + " --target-memory 0").status, 2);
+  const CommandResult refused = run(base + " --target-memory 0.1");
+  EXPECT_EQ(refused.status, 1) << refused.output;
+  EXPECT_NE(refused.output.find("22 frames of 290 vertices take about"), std::string::npos) << refused.output;
+  EXPECT_NE(refused.output.find("fixed --lambda"), std::string::npos) << refused.output;
+  EXPECT_FALSE(fs::exists(path("m.d3dmc")));
+  const CommandResult allowed = run(base + " --target-memory 1");
+  EXPECT_EQ(allowed.status, 0) << allowed.output;
+  EXPECT_TRUE(fs::exists(path("m.d3dmc")));
+  const CommandResult untargeted = run(kEncoder + " " + kSample + " -o " + path("u.d3dmc") + " --target-memory 1");
+  EXPECT_EQ(untargeted.status, 0) << untargeted.output;
+  EXPECT_NE(untargeted.output.find("--target-memory has no effect without a target"), std::string::npos) << untargeted.output;
+}
+
 TEST_F(Cli, BadOptionsAreRejected) {
   // A value out of range is a usage error, as a value that does not parse.
   EXPECT_EQ(run(kEncoder + " " + kSample + " -o " + path("s.d3dmc") + " --qbits 4").status, 2);
