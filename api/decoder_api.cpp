@@ -61,6 +61,9 @@ StreamInfo info_of(const dec::SequenceHeader& header) {
   info.spatial_prediction = header.spatial_prediction_enabled;
   info.temporal_prediction = header.temporal_prediction_enabled;
   info.mesh_lattice = header.mesh_lattice_enabled;
+  info.residual_contexts = header.residual_context_enabled;
+  info.residual_prediction = header.residual_prediction_enabled;
+  info.affine_prediction = header.affine_prediction_enabled;
   return info;
 }
 

@@ -43,6 +43,26 @@ class TrickleSource : public d3dmc::ByteSource {
   size_t* read_;
 };
 
+TEST(Api, TheHeaderSaysWhichCodingToolsTheStreamEnables) {
+  const std::string streams = std::string(D3DMC_SOURCE_DIR) + "/conformance/streams/";
+  const d3dmc::StreamInfo paper = d3dmc::Decoder::open_file(streams + "GOM_B_1/stream.d3dmc").info();
+  EXPECT_FALSE(paper.spatial_prediction || paper.temporal_prediction || paper.residual_contexts ||
+               paper.residual_prediction || paper.affine_prediction);
+  // Every tool of versions 1.1 to 1.4; then the same without affine prediction; then version 1.5
+  // with the tools of all (residual prediction not among them).
+  const d3dmc::StreamInfo every = d3dmc::Decoder::open_file(streams + "AFFINE_A_1/stream.d3dmc").info();
+  EXPECT_EQ(every.version_minor, 4);
+  EXPECT_TRUE(every.spatial_prediction && every.temporal_prediction && every.residual_contexts &&
+              every.residual_prediction && every.affine_prediction);
+  const d3dmc::StreamInfo no_affine = d3dmc::Decoder::open_file(streams + "AFFINE_C_1/stream.d3dmc").info();
+  EXPECT_TRUE(no_affine.residual_contexts && no_affine.residual_prediction);
+  EXPECT_FALSE(no_affine.affine_prediction);
+  const d3dmc::StreamInfo lean = d3dmc::Decoder::open_file(streams + "LEAN_A_1/stream.d3dmc").info();
+  EXPECT_EQ(lean.version_minor, 5);
+  EXPECT_TRUE(lean.residual_contexts && lean.affine_prediction);
+  EXPECT_FALSE(lean.residual_prediction);
+}
+
 TEST(Api, HeaderFirstThenFramesAsTheBytesArrive) {
   const std::vector<uint8_t> bytes = read_file(kStream);
   ASSERT_GT(bytes.size(), 1000u);

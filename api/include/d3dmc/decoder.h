@@ -36,9 +36,12 @@ struct StreamInfo {
   double lattice_origin[3] = {0, 0, 0};   // a position is lattice_origin + lattice_step * lattice
   double lattice_step = 1;
   uint32_t time_scale = 1;                // mesh time ticks per second
-  bool spatial_prediction = false;        // coding tools the stream uses (versions 1.1, 1.2)
+  bool spatial_prediction = false;        // coding tools the stream enables (versions 1.1, 1.2)
   bool temporal_prediction = false;
   bool mesh_lattice = false;
+  bool residual_contexts = false;         // version 1.3
+  bool residual_prediction = false;
+  bool affine_prediction = false;         // version 1.4 (version 1.5 adds no flag: its P-mesh header)
 };
 
 // One decoded frame. Connectivity is shared by the frames of a group of meshes (GOM): a frame
