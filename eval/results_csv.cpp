@@ -20,12 +20,39 @@ std::string number(double v, const char* format = "%.9g") {
 }  // namespace
 
 std::vector<std::string> split_commas(const std::string& line) {
+  // RFC 4180: a field in double quotes may hold commas, and "" is a quote within it.
   std::vector<std::string> fields;
   std::string field;
-  std::istringstream in(line);
-  while (std::getline(in, field, ',')) fields.push_back(field);
-  if (!line.empty() && line.back() == ',') fields.push_back("");
+  bool quoted = false;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char ch = line[i];
+    if (quoted) {
+      if (ch == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        field += '"';
+        ++i;
+      } else if (ch == '"') {
+        quoted = false;
+      } else {
+        field += ch;
+      }
+    } else if (ch == '"') {
+      quoted = true;
+    } else if (ch == ',') {
+      fields.push_back(field);
+      field.clear();
+    } else {
+      field += ch;
+    }
+  }
+  if (!line.empty()) fields.push_back(field);
   return fields;
+}
+
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"\n") == std::string::npos) return text;
+  std::string out = "\"";
+  for (char ch : text) out += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return out + "\"";
 }
 
 const std::vector<std::string>& results_csv_columns() {
@@ -41,7 +68,8 @@ void write_results_csv(std::ostream& out, const std::vector<PointResult>& rows) 
   for (size_t i = 0; i < columns.size(); ++i) out << (i ? "," : "") << columns[i];
   out << "\n";
   for (const PointResult& r : rows)
-    out << r.sequence << ',' << r.config << ',' << r.tools << ',' << r.point << ',' << r.frames << ',' << r.vertices
+    out << csv_field(r.sequence) << ',' << csv_field(r.config) << ',' << csv_field(r.tools) << ',' << csv_field(r.point)
+        << ',' << r.frames << ',' << r.vertices
         << ',' << r.bytes << ',' << number(r.bpvf) << ',' << number(r.kbps) << ',' << number(r.d_m) << ','
         << number(r.d_a) << ',' << number(r.hausdorff) << ',' << number(r.kg) << ',' << number(r.rmse) << ','
         << number(r.encode_s, "%.4f") << ',' << number(r.decode_s, "%.4f") << "\n";

@@ -24,8 +24,10 @@ SequenceSize sequence_size(const std::vector<PointResult>& rows, const std::stri
 
 // Throws std::runtime_error naming the source and line on a malformed file.
 std::vector<PointResult> read_results_csv(std::istream& in, const std::string& source);
-// The fields of one CSV line (no quoting: no field holds a comma), a trailing empty one included.
+// The fields of one CSV line (RFC 4180: a field in double quotes may hold commas; "" is a quote).
 std::vector<std::string> split_commas(const std::string& line);
+// A field as write_results_csv writes it: quoted when it holds a comma, a quote or a newline.
+std::string csv_field(const std::string& text);
 std::vector<PointResult> read_results_csv(const std::string& path);
 
 }  // namespace d3dmc::eval

@@ -466,6 +466,18 @@ TEST(CtcTools, ThePointRunsThemAndTheCsvRecordsThem) {
     EXPECT_EQ(back[i].point, rows[i].point);
     EXPECT_EQ(back[i].bytes, rows[i].bytes);
   }
+  // A tool list with commas (all but one tool, as the proposal runs it) is one quoted field.
+  rows[0].tools = "spatial,temporal,order-map";
+  rows[1].config = "say \"x\", then y";
+  std::stringstream quoted;
+  write_results_csv(quoted, rows);
+  EXPECT_NE(quoted.str().find(",\"spatial,temporal,order-map\","), std::string::npos) << quoted.str();
+  const std::vector<PointResult> unquoted = read_results_csv(quoted, "memory");
+  ASSERT_EQ(unquoted.size(), 3u);
+  EXPECT_EQ(unquoted[0].tools, "spatial,temporal,order-map");
+  EXPECT_EQ(unquoted[1].config, "say \"x\", then y");
+  EXPECT_EQ(unquoted[0].bytes, rows[0].bytes);
+  EXPECT_EQ(split_commas("a,,\"b,c\","), (std::vector<std::string>{"a", "", "b,c", ""}));
   // A CSV from before the tools column still reads.
   std::istringstream old("sequence,config,point,frames,vertices,bytes,bpvf,kbps,d_m,D_A,hausdorff,kg,rmse,encode_s,decode_s\n"
                          "fox,rdo,lambda=1e-4,3,290,500,4.6,1.2,0.1,1e-4,0.2,0.3,0.1,0.01,0.002\n");
