@@ -6,6 +6,7 @@
 
 #include "decode_frames.h"
 #include "encoder.h"
+#include "rd_curve.h"
 #include "test_sequences.h"
 
 using namespace d3dmc;
@@ -97,6 +98,32 @@ TEST(IntraSwitch, ASpliceGetsAnIMeshAndALowerCost) {
     EXPECT_LT(sequence_distortion(frames, on), 0.5 * sequence_distortion(frames, off)) << "lambda " << lambda;
     EXPECT_LT(on.stream.size(), off.stream.size() + chosen.size() * on.meshes[0].bytes) << "lambda " << lambda;
   }
+}
+
+// At equal quality the splice's stream is smaller with the switch: over the lambdas where it
+// chooses the I-mesh, the rate without the switch at the distortion reached with it (interpolated
+// on the curve without it) is higher. The distortion is the RD search's (squared error).
+TEST(IntraSwitch, ASpliceIsSmallerAtEqualQuality) {
+  const std::vector<meshio::Mesh> frames = spliced(11, 180);
+  std::vector<test::RdPoint> with, without;
+  std::vector<double> chosen_at;
+  for (double lambda : {5e-7, 1e-6, 2e-6, 5e-6, 1e-5, 2e-5}) {
+    const enc::EncoderConfig config = paper(lambda);
+    const enc::EncodeResult on = encode(frames, config, true);
+    const enc::EncodeResult off = encode(frames, config, false);
+    with.push_back({8.0 * double(on.stream.size()), sequence_distortion(frames, on)});
+    without.push_back({8.0 * double(off.stream.size()), sequence_distortion(frames, off)});
+    if (!intra_meshes(on, enc::IntraReason::cost).empty()) chosen_at.push_back(double(with.size() - 1));
+  }
+  ASSERT_GE(chosen_at.size(), 2u);
+  int compared = 0;
+  for (double i : chosen_at) {
+    const test::RdPoint& p = with[size_t(i)];
+    if (!test::within(without, p.error)) continue;
+    ++compared;
+    EXPECT_LT(p.bits, test::rate_at(without, p.error)) << "point " << i;
+  }
+  EXPECT_GE(compared, 1);
 }
 
 TEST(IntraSwitch, TheDecoderOutputsTheReconstruction) {
