@@ -3,8 +3,6 @@
 // version and bytes, the header shrinks, and an octree_depth_reduction above RootLog2 is refused.
 #include <gtest/gtest.h>
 
-#include <zlib.h>
-
 #include <algorithm>
 #include <fstream>
 #include <iterator>
@@ -18,6 +16,7 @@
 #include "decoder.h"
 #include "encoder.h"
 #include "syntax.h"
+#include "stream_test_util.h"
 #include "test_sequences.h"
 
 using namespace d3dmc;
@@ -115,8 +114,7 @@ TEST(LeanHeader, TheToolMakesVersion15AndOffLeavesVersion14) {
 
 TEST(LeanHeader, WithoutTheToolAVersion14ConformanceStreamIsWrittenByteForByte) {
   // AFFINE_C_1: up_to_version_1_3 tools, version_minor forced to 4, fox-walk frames 0-3.
-  std::ifstream in(std::string(D3DMC_SOURCE_DIR) + "/conformance/streams/AFFINE_C_1/stream.d3dmc", std::ios::binary);
-  const std::vector<uint8_t> committed((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::vector<uint8_t> committed = test::conformance_stream("AFFINE_C_1");
   ASSERT_GT(committed.size(), 6u);
   enc::StreamOverrides overrides;
   overrides.min_version_minor = 4;
@@ -230,11 +228,11 @@ TEST(LeanHeader, ForcedRangesPerComponentAndDepthReductionsRoundTrip) {
 // The stream with its first P-mesh's octree_depth_reduction set to `reduction`, for a stream
 // whose P-mesh headers carry no temporal, mesh lattice or spatial elements.
 std::vector<uint8_t> with_reduction(const std::vector<uint8_t>& s, uint64_t reduction) {
-  size_t at = 6;
-  while (s[at] != uint8_t(UnitType::p_mesh))
-    at += 9 + (size_t(s[at + 1]) << 24 | size_t(s[at + 2]) << 16 | size_t(s[at + 3]) << 8 | s[at + 4]);
-  const size_t size = size_t(s[at + 1]) << 24 | size_t(s[at + 2]) << 16 | size_t(s[at + 3]) << 8 | s[at + 4];
-  dec::BitReader r(s.data() + at + 5, size);
+  std::vector<test::Unit> units = test::split_units(s);
+  size_t p = 0;
+  while (units[p].type != int(UnitType::p_mesh)) ++p;
+  const std::vector<uint8_t>& old = units[p].payload;
+  dec::BitReader r(old.data(), old.size());
   enc::BitWriter w;
   w.write_ue(r.read_ue());             // mesh_time_delta_minus1
   w.write_bits(r.read_bits(4), 4);     // mv_quant_bits
@@ -246,15 +244,9 @@ std::vector<uint8_t> with_reduction(const std::vector<uint8_t>& s, uint64_t redu
   w.write_bits(r.read_bits(9), 9);     // mv_unary_cutoff, mv_eg_order
   while (!w.byte_aligned()) w.write_bit(0);
   std::vector<uint8_t> payload = w.bytes();
-  payload.insert(payload.end(), s.begin() + std::ptrdiff_t(at + 5 + (r.position() + 7) / 8),
-                 s.begin() + std::ptrdiff_t(at + 5 + size));
-  std::vector<uint8_t> out(s.begin(), s.begin() + std::ptrdiff_t(at + 1));
-  for (int i = 0; i < 4; ++i) out.push_back(uint8_t(uint32_t(payload.size()) >> (24 - 8 * i)));
-  out.insert(out.end(), payload.begin(), payload.end());
-  const uint32_t crc = uint32_t(crc32(crc32(0L, Z_NULL, 0), out.data() + at, uInt(5 + payload.size())));
-  for (int i = 0; i < 4; ++i) out.push_back(uint8_t(crc >> (24 - 8 * i)));
-  out.insert(out.end(), s.begin() + std::ptrdiff_t(at + 9 + size), s.end());
-  return out;
+  payload.insert(payload.end(), old.begin() + std::ptrdiff_t((r.position() + 7) / 8), old.end());
+  units[p].payload = std::move(payload);
+  return test::join_units(s, units);
 }
 
 TEST(LeanHeader, AReductionAboveRootLog2IsOutOfRange) {
