@@ -39,6 +39,12 @@ void set_info(d3dmc_decoder* handle, const d3dmc::StreamInfo& info) {
   for (int c = 0; c < 3; ++c) handle->info.lattice_origin[c] = info.lattice_origin[c];
   handle->info.lattice_step = info.lattice_step;
   handle->info.time_scale = info.time_scale;
+  handle->info.spatial_prediction = info.spatial_prediction;
+  handle->info.temporal_prediction = info.temporal_prediction;
+  handle->info.mesh_lattice = info.mesh_lattice;
+  handle->info.residual_contexts = info.residual_contexts;
+  handle->info.residual_prediction = info.residual_prediction;
+  handle->info.affine_prediction = info.affine_prediction;
   handle->have_info = true;
 }
 

@@ -44,7 +44,10 @@ class _StreamInfo(ctypes.Structure):
     _fields_ = [("version_major", ctypes.c_int), ("version_minor", ctypes.c_int),
                 ("frame_count", ctypes.c_uint32), ("position_bits", ctypes.c_int),
                 ("lattice_origin", ctypes.c_double * 3), ("lattice_step", ctypes.c_double),
-                ("time_scale", ctypes.c_uint32)]
+                ("time_scale", ctypes.c_uint32),
+                ("spatial_prediction", ctypes.c_int), ("temporal_prediction", ctypes.c_int),
+                ("mesh_lattice", ctypes.c_int), ("residual_contexts", ctypes.c_int),
+                ("residual_prediction", ctypes.c_int), ("affine_prediction", ctypes.c_int)]
 
 
 class _Frame(ctypes.Structure):

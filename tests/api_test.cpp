@@ -61,6 +61,17 @@ TEST(Api, TheHeaderSaysWhichCodingToolsTheStreamEnables) {
   EXPECT_EQ(lean.version_minor, 5);
   EXPECT_TRUE(lean.residual_contexts && lean.affine_prediction);
   EXPECT_FALSE(lean.residual_prediction);
+  // The C API's info says the same.
+  d3dmc_decoder* decoder = nullptr;
+  ASSERT_EQ(d3dmc_decoder_open_file((streams + "AFFINE_C_1/stream.d3dmc").c_str(), &decoder), D3DMC_OK) << d3dmc_last_error();
+  const d3dmc_stream_info* c = d3dmc_decoder_info(decoder);
+  EXPECT_EQ(c->version_minor, 4);
+  EXPECT_EQ(c->spatial_prediction, 1);
+  EXPECT_EQ(c->temporal_prediction, 1);
+  EXPECT_EQ(c->residual_contexts, 1);
+  EXPECT_EQ(c->residual_prediction, 1);
+  EXPECT_EQ(c->affine_prediction, 0);
+  d3dmc_decoder_close(decoder);
 }
 
 TEST(Api, HeaderFirstThenFramesAsTheBytesArrive) {

@@ -4,6 +4,7 @@ words), computed from what the module returns, equals the one d3dmc-dec prints; 
 fed in pieces gives the same frames; frames encoded one by one decode to their reconstruction.
     python3 python_test.py DECODER STREAM"""
 import hashlib
+import os
 import re
 import struct
 import subprocess
@@ -30,12 +31,21 @@ got = []
 with d3dmc.Decoder(stream) as decoder:
     info = decoder.info
     assert info["frame_count"] == len(expected), info
+    assert not any(info[t] for t in ("spatial_prediction", "temporal_prediction", "affine_prediction")), info
     step, origin = info["lattice_step"], info["lattice_origin"]
     for frame in decoder:
         got.append((frame.index, frame.time, record_md5(frame)))
         x, first = float(frame.positions[0][0]), int(frame.lattice[0][0])
         assert abs(x - (origin[0] + step * first)) <= 1e-4 * max(1.0, abs(x)), (x, first)
 assert got == expected, (got, expected)
+
+# The tool flags of a stream with every tool of all (version 1.5), beside the paper's above.
+lean = os.path.join(os.path.dirname(os.path.dirname(stream)), "LEAN_A_1", "stream.d3dmc")
+with d3dmc.Decoder(lean) as decoder:
+    flags = decoder.info
+    assert flags["version_minor"] == 5, flags
+    assert flags["spatial_prediction"] == 1 and flags["affine_prediction"] == 1, flags
+    assert flags["residual_contexts"] == 1 and flags["residual_prediction"] == 0, flags
 
 with open(stream, "rb") as f:
     data = f.read()

@@ -60,6 +60,13 @@ typedef struct d3dmc_stream_info {
   double lattice_origin[3];
   double lattice_step;
   uint32_t time_scale;
+  /* The coding tools the sequence header enables, 0 or 1 (versions 1.1 to 1.4; 1.5 adds none). */
+  int spatial_prediction;
+  int temporal_prediction;
+  int mesh_lattice;
+  int residual_contexts;
+  int residual_prediction;
+  int affine_prediction;
 } d3dmc_stream_info;
 
 typedef struct d3dmc_frame {
