@@ -64,24 +64,22 @@ void decode_p_mesh(BitReader& reader, const SequenceHeader& sequence, ContextTab
       }
   }
   header.mv_quant_bits = int(header_reader.read(SyntaxElement::mv_quant_bits, max_quant_bits(sequence.version_minor)));
-  if (lean_p_mesh_header(sequence.version_minor)) {
-    // Version 1.5: one mv_range for the three components, or the three; octree_max_depth as its
-    // distance below RootLog2, which the octree decoding knows (8.4.1).
-    const bool shared = header_reader.read(SyntaxElement::mv_range_shared_flag, 1) != 0;
-    if (shared) {
-      D3DMC_COVER("p_header:mv_range_shared");
-      const int64_t range = header_reader.read(SyntaxElement::mv_range_shared, max_range);
-      for (int64_t& r : header.mv_range) r = range;
-    } else {
-      D3DMC_COVER("p_header:mv_range_per_component");
-      for (int c = 0; c < 3; ++c)
-        header.mv_range[c] = header_reader.read(SyntaxElement::mv_range, max_range, "[" + std::to_string(c) + "]");
-    }
-    header.octree_depth_reduction = int(header_reader.read(SyntaxElement::octree_depth_reduction, kMaxPositionBits));
-    if (header.octree_depth_reduction > 0) D3DMC_COVER("p_header:depth_reduced");
+  // Version 1.5: one mv_range for the three components, or the three; octree_max_depth as its
+  // distance below RootLog2, which the octree decoding knows (8.4.1).
+  const bool lean = lean_p_mesh_header(sequence.version_minor);
+  const bool shared = lean && header_reader.read(SyntaxElement::mv_range_shared_flag, 1) != 0;
+  if (lean) D3DMC_COVER(shared ? "p_header:mv_range_shared" : "p_header:mv_range_per_component");
+  if (shared) {
+    const int64_t range = header_reader.read(SyntaxElement::mv_range_shared, max_range);
+    for (int64_t& r : header.mv_range) r = range;
   } else {
     for (int c = 0; c < 3; ++c)
       header.mv_range[c] = header_reader.read(SyntaxElement::mv_range, max_range, "[" + std::to_string(c) + "]");
+  }
+  if (lean) {
+    header.octree_depth_reduction = int(header_reader.read(SyntaxElement::octree_depth_reduction, kMaxPositionBits));
+    if (header.octree_depth_reduction > 0) D3DMC_COVER("p_header:depth_reduced");
+  } else {
     header.octree_max_depth = int(header_reader.read(SyntaxElement::octree_max_depth, kMaxPositionBits));
   }
   header.mv_unary_cutoff = int(header_reader.read(SyntaxElement::mv_unary_cutoff, kMaxUnaryCutoff));

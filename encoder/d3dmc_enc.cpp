@@ -225,13 +225,11 @@ class ByteOutput {
   std::ofstream file_;
 };
 
-// Outliers named with their file before the encode: refused, or warned about.
 // A target re-encodes the sequence, so it holds every frame (positions and faces) and up to four
 // reconstructions (the encode under way and the three the search may end with): refused before
 // the frames are read when that would exceed limit_mib, the first frame giving the sizes.
-void check_target_memory(const std::string& input, const enc_cli::InputOptions& options, double limit_mib) {
-  enc_cli::Input listed = enc_cli::read_input(input, options, true);
-  const size_t frames = listed.streamed ? listed.frame_names.size() : listed.frames.size();
+void check_target_memory(const enc_cli::Input& listed, const enc_cli::InputOptions& options, double limit_mib) {
+  const size_t frames = listed.frame_names.size();
   if (frames == 0) return;  // the encode names what is wrong
   enc_cli::InputFrames source(listed, options);
   const meshio::Mesh first = source.read(0);
@@ -248,6 +246,7 @@ void check_target_memory(const std::string& input, const enc_cli::InputOptions& 
   }
 }
 
+// Outliers named with their file before the encode: refused, or warned about.
 void check_outliers(const enc::OutlierReport& report, const std::vector<std::string>& files, enc::OutlierPolicy policy) {
   if (!report.any()) return;
   const std::string where = files[report.first.front().frame] + ": " + enc::describe_outliers(report);
@@ -418,8 +417,11 @@ int main(int argc, char** argv) {
     // check them and fit the lattice, then again to code them); a target re-encodes the sequence
     // and keeps it in memory.
     const bool targeted = target.kind != enc::Target::none;
-    if (targeted) check_target_memory(input, input_options, target_memory_mib);
-    enc_cli::Input source = enc_cli::read_input(input, input_options, !targeted);
+    enc_cli::Input source = enc_cli::read_input(input, input_options, true);
+    if (targeted) {
+      check_target_memory(source, input_options, target_memory_mib);
+      enc_cli::read_listed_frames(&source, input_options);
+    }
     const std::vector<std::string>& files = source.frame_names;
     FILE* log = output == "-" ? stderr : stdout;
     if (verbose && !quiet) {

@@ -13,6 +13,12 @@
 
 namespace d3dmc::enc_cli {
 
+void read_listed_frames(Input* input, const InputOptions& options) {
+  if (!input->streamed) return;
+  for (const std::string& file : input->frame_names) input->frames.push_back(meshio::read_mesh(file, options.animation.read));
+  input->streamed = false;
+}
+
 Input read_input(const std::string& input, const InputOptions& options, bool stream) {
   Input out;
   std::error_code ignored;
@@ -32,16 +38,15 @@ Input read_input(const std::string& input, const InputOptions& options, bool str
   if (!options.animation.base_mesh.empty())
     throw std::runtime_error("--base is for a point cache input (.pc2, .mdd), not " + input);
   const meshio::SequenceListing listing = meshio::scan_sequence(input, options.sequence);
-  for (const std::string& file : listing.frames) {
+  for (const std::string& file : listing.frames)
     if (meshio::is_animation_file(file))
       throw std::runtime_error(file + ": an animation file is read on its own, not as a frame of " + input);
-    if (!stream) out.frames.push_back(meshio::read_mesh(file, options.animation.read));
-  }
-  out.streamed = stream;
+  out.streamed = true;
   out.frame_names = listing.frames;
   out.files_read = listing.frames;
   out.skipped = listing.skipped;
   out.ignored = listing.ignored;
+  if (!stream) read_listed_frames(&out, options);
   return out;
 }
 

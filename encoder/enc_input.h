@@ -33,6 +33,9 @@ struct Input {
 
 // stream: frame files are listed, not read (InputFrames reads them).
 Input read_input(const std::string& input, const InputOptions& options, bool stream = false);
+// Reads the frame files a streamed input lists into its frames (what read_input does without
+// stream); an animation file's input is left as it is.
+void read_listed_frames(Input* input, const InputOptions& options);
 
 // The input's frames for the encoder, read from their files each time they are asked for (an
 // animation file's from memory). The first time a frame is read it is checked as check_frames

@@ -469,21 +469,18 @@ PMeshCoded code_p_mesh(const std::vector<LatticePoint>& previous, const std::vec
       }
   }
   header_element(SyntaxElement::mv_quant_bits, uint64_t(quant_bits));
-  if (params.lean_header) {
-    // Version 1.5: one mv_range when the three are equal; octree_max_depth below RootLog2.
-    const bool shared = quantizer.range[0] == quantizer.range[1] && quantizer.range[1] == quantizer.range[2];
-    header_element(SyntaxElement::mv_range_shared_flag, shared);
-    if (shared)
-      header_element(SyntaxElement::mv_range_shared, uint64_t(quantizer.range[0]));
-    else
-      for (int c = 0; c < 3; ++c)
-        header_element(SyntaxElement::mv_range, uint64_t(quantizer.range[c]), "[" + std::to_string(c) + "]");
-    header_element(SyntaxElement::octree_depth_reduction, uint64_t(geometry.root_log2 - max_depth));
-  } else {
+  // Version 1.5: one mv_range when the three are equal, and octree_max_depth below RootLog2.
+  const bool shared = params.lean_header && quantizer.range[0] == quantizer.range[1] && quantizer.range[1] == quantizer.range[2];
+  if (params.lean_header) header_element(SyntaxElement::mv_range_shared_flag, shared);
+  if (shared)
+    header_element(SyntaxElement::mv_range_shared, uint64_t(quantizer.range[0]));
+  else
     for (int c = 0; c < 3; ++c)
       header_element(SyntaxElement::mv_range, uint64_t(quantizer.range[c]), "[" + std::to_string(c) + "]");
+  if (params.lean_header)
+    header_element(SyntaxElement::octree_depth_reduction, uint64_t(geometry.root_log2 - max_depth));
+  else
     header_element(SyntaxElement::octree_max_depth, uint64_t(max_depth));
-  }
   header_element(SyntaxElement::mv_unary_cutoff, uint64_t(binarization.unary_cutoff));
   header_element(SyntaxElement::mv_eg_order, uint64_t(binarization.eg_order));
   if (params.neighbourhood) {

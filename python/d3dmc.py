@@ -130,8 +130,35 @@ class Frame:
         self.lattice, self.faces, self.positions = lattice, faces, positions
 
 
-class Decoder:
+def _error():
+    return Error(_lib.d3dmc_last_error().decode(errors="replace"))
+
+
+class _Handle:
+    """A handle of the C API, closed by close( ), at the end of a with block or when collected;
+    _closer names the C function that closes it."""
+
+    _closer = None
+
+    def close(self):
+        if getattr(self, "_handle", None):
+            getattr(_lib, self._closer)(self._handle)
+            self._handle = ctypes.c_void_p()
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def __del__(self):
+        self.close()
+
+
+class Decoder(_Handle):
     """Opens a stream (a path, "-" for standard input, or bytes) and reads its header."""
+
+    _closer = "d3dmc_decoder_close"
 
     def __init__(self, source):
         self._handle = ctypes.c_void_p()
@@ -141,7 +168,7 @@ class Decoder:
         else:
             status = _lib.d3dmc_decoder_open_file(os.fsencode(source), ctypes.byref(self._handle))
         if status != 0:
-            raise Error(_lib.d3dmc_last_error().decode(errors="replace"))
+            raise _error()
         self.info = _info(self._handle)
 
     def __iter__(self):
@@ -155,26 +182,8 @@ class Decoder:
         if status == 0:
             raise StopIteration
         if status < 0:
-            raise Error(_lib.d3dmc_last_error().decode(errors="replace"))
+            raise _error()
         return _frame(self._handle, frame)
-
-    def close(self):
-        if self._handle:
-            _lib.d3dmc_decoder_close(self._handle)
-            self._handle = ctypes.c_void_p()
-
-    def __enter__(self):
-        return self
-
-    def __exit__(self, *exc):
-        self.close()
-
-    def __del__(self):
-        self.close()
-
-
-def _error():
-    return Error(_lib.d3dmc_last_error().decode(errors="replace"))
 
 
 def _info(handle):
@@ -196,8 +205,10 @@ def _frame(handle, frame):
                  _rows(frame.faces, frame.face_count, numpy.uint32 if numpy is not None else int), positions)
 
 
-class PushDecoder:
+class PushDecoder(_Handle):
     """A decoder fed bytes as they arrive: feed( ) and end( ) give the frames they complete."""
+
+    _closer = "d3dmc_decoder_close"
 
     def __init__(self):
         self._handle = ctypes.c_void_p()
@@ -230,23 +241,17 @@ class PushDecoder:
             raise _error()
         return self._frames()
 
-    def close(self):
-        if self._handle:
-            _lib.d3dmc_decoder_close(self._handle)
-            self._handle = ctypes.c_void_p()
-
-    def __del__(self):
-        self.close()
-
 
 def _taken(data, size):
     return ctypes.string_at(data, size.value) if size.value else b""
 
 
-class Encoder:
+class Encoder(_Handle):
     """Encodes frame by frame. Settings by name as in d3dmc_encoder_settings (lambda_ for lambda):
     mode, tools, lambda_, position_bits, motion_bits, gom_length, intra_switch, preserve_order,
     time_scale, frame_hash, threads."""
+
+    _closer = "d3dmc_encoder_close"
 
     def __init__(self, **settings):
         self._handle = ctypes.c_void_p()
@@ -289,11 +294,3 @@ class Encoder:
         if _lib.d3dmc_encoder_finish(self._handle, ctypes.byref(data), ctypes.byref(size)) != 0:
             raise _error()
         return _taken(data, size)
-
-    def close(self):
-        if self._handle:
-            _lib.d3dmc_encoder_close(self._handle)
-            self._handle = ctypes.c_void_p()
-
-    def __del__(self):
-        self.close()

@@ -96,18 +96,18 @@ TEST(OutlierPasses, AgreeWithTheSearchOverEveryValue) {
     for (size_t v = 0; v < frame.positions.size(); v += 4) frame.positions[v] = {0.25, 0.5, 0.75};
   flat[1].positions[1] = {1e9, 0, 0};
   expect_same(flat, "repeated values with an outlier");
-  // A grid's integer coordinates, each held by more values than the search collects: a bin of
-  // one repeated value is decided in the pass that sees it (not narrowed to the last bit).
+  // A grid's integer coordinates, each held by more values than the search collects (80,000 and
+  // about 107,000 of each in x and y): a bin of one repeated value is decided in the pass that
+  // sees it, not narrowed to the last bit over three more passes.
   std::vector<meshio::Mesh> grid(8);
   for (meshio::Mesh& frame : grid)
-    for (int v = 0; v < 20000; ++v) frame.positions.push_back({double(v % 4), double(v / 4 % 5), 0.001 * double(v % 97)});
+    for (int v = 0; v < 40000; ++v) frame.positions.push_back({double(v % 4), double(v / 4 % 3), 0.001 * double(v % 97)});
   expect_same(grid, "grid");
-  EXPECT_FALSE(passes(grid, lo, hi, &pass_count).any());
-  EXPECT_LE(pass_count, 3);
   grid[5].positions[11] = {1e9, 0, 0};
   expect_same(grid, "grid with an outlier");
+  // With an outlier the quantiles must be exact: the first pass, one that decides them, the count.
   EXPECT_TRUE(passes(grid, lo, hi, &pass_count).any());
-  EXPECT_LE(pass_count, 4);
+  EXPECT_EQ(pass_count, 3);
   // No spread: no outliers.
   std::vector<meshio::Mesh> point(2);
   for (meshio::Mesh& frame : point) frame.positions.assign(10, {1, 2, 3});
