@@ -1,5 +1,7 @@
 #include "affine_prediction.h"
 
+#include <algorithm>
+
 #include "coverage.h"
 #include "rounded_division.h"
 #include "syntax.h"
@@ -18,6 +20,26 @@ int64_t signed_shift(int64_t a, int s) {
 
 int64_t clip3(int64_t lo, int64_t hi, int64_t x) { return x < lo ? lo : x > hi ? hi : x; }
 
+// Floor( a / d ) for 0 <= a < 2^62 and 1 <= d < 2^52, where d's reciprocal is at hand: the
+// floating-point product only guesses the quotient, and the remainder, in integers, corrects the
+// guess until 0 <= a - q d < d, which only Floor( a / d ) satisfies. The quotients of Y are below
+// 2^28 (8.4.7.1), where the guess is off by at most 1; the loops hold for any.
+int64_t divide(int64_t a, int64_t d, double reciprocal) {
+  int64_t q = int64_t(double(a) * reciprocal);
+  if (q < 0) q = 0;
+  if (q > a) q = a;
+  __int128 r = __int128(a) - __int128(q) * d;
+  while (r < 0) {
+    --q;
+    r += d;
+  }
+  while (r >= d) {
+    ++q;
+    r -= d;
+  }
+  return q;
+}
+
 }  // namespace
 
 void affine_correction(int ridge, const AffineNeighbours& k, const int64_t reference_v[3], const int64_t mean[3],
@@ -25,42 +47,55 @@ void affine_correction(int ridge, const AffineNeighbours& k, const int64_t refer
   correction[0] = correction[1] = correction[2] = 0;
   const int n = k.count;
   if (n < 2) return;
-  // The centre of the neighbours' reference positions and their offsets from it.
-  int64_t centre[3];
+  // The centre of the neighbours' reference positions and their offsets from it. From here to
+  // M and C every value fits 32 bits (the bounds below Table 8-2).
+  int32_t centre[3];
   for (int c = 0; c < 3; ++c) {
     int64_t sum = 0;
     for (int i = 0; i < n; ++i) sum += k.reference[i][c];
-    centre[c] = signed_quotient(sum, n >> 1, n);
+    centre[c] = int32_t(signed_quotient(sum, n >> 1, n));
   }
-  int64_t largest = 0;
+  int32_t largest = 0;
   for (int i = 0; i < n; ++i)
     for (int c = 0; c < 3; ++c) {
-      const int64_t r = magnitude(k.reference[i][c] - centre[c]);
-      if (r > largest) largest = r;
+      const int32_t r = k.reference[i][c] - centre[c];
+      largest = std::max(largest, r < 0 ? -r : r);
     }
   int s = 0;
-  while ((largest >> s) >= (int64_t{1} << kAffineOffsetBits)) ++s;
+  while ((largest >> s) >= (1 << kAffineOffsetBits)) ++s;
   if (s > 0) D3DMC_COVER("affine_prediction:offsets_scaled");
-  int64_t a[8][3], target[3];
-  for (int i = 0; i < n; ++i)
-    for (int c = 0; c < 3; ++c) a[i][c] = signed_shift(k.reference[i][c] - centre[c], s);
+  int64_t target[3];
   for (int c = 0; c < 3; ++c) {
     target[c] = clip3(-kAffineTargetClip, kAffineTargetClip, signed_shift(reference_v[c] - centre[c], s));
     if (magnitude(target[c]) == kAffineTargetClip) D3DMC_COVER("affine_prediction:target_clipped");
   }
-  // M = sum of a a^T plus the ridge on its diagonal; C = sum of the motion deviations times a^T.
-  int64_t m[3][3] = {}, cross[3][3] = {};
+  // M = sum of a a^T plus the ridge on its diagonal (symmetric: its upper triangle, mirrored
+  // below); C = sum of the motion deviations times a^T.
+  int32_t m6[6] = {}, c9[9] = {};
   for (int i = 0; i < n; ++i) {
-    int64_t d[3];
-    for (int c = 0; c < 3; ++c) d[c] = clip3(-kAffineMotionClip, kAffineMotionClip, k.motion[i][c] - mean[c]);
+    int32_t a[3], d[3];
+    for (int c = 0; c < 3; ++c) {
+      const int32_t r = k.reference[i][c] - centre[c];
+      const int32_t q = (r < 0 ? -r : r) >> s;
+      a[c] = r < 0 ? -q : q;
+      d[c] = int32_t(clip3(-kAffineMotionClip, kAffineMotionClip, k.motion[i][c] - mean[c]));
+    }
+    m6[0] += a[0] * a[0];
+    m6[1] += a[0] * a[1];
+    m6[2] += a[0] * a[2];
+    m6[3] += a[1] * a[1];
+    m6[4] += a[1] * a[2];
+    m6[5] += a[2] * a[2];
     for (int r = 0; r < 3; ++r)
-      for (int j = 0; j < 3; ++j) {
-        m[r][j] += a[i][r] * a[i][j];
-        cross[r][j] += d[r] * a[i][j];
-      }
+      for (int j = 0; j < 3; ++j) c9[3 * r + j] += d[r] * a[j];
   }
+  int64_t m[3][3] = {{m6[0], m6[1], m6[2]}, {m6[1], m6[3], m6[4]}, {m6[2], m6[4], m6[5]}};
+  int64_t cross[3][3];
+  for (int r = 0; r < 3; ++r)
+    for (int j = 0; j < 3; ++j) cross[r][j] = c9[3 * r + j];
   const int64_t trace = m[0][0] + m[1][1] + m[2][2];
-  int64_t mu = trace * kAffineRidge[ridge] / (16 * int64_t(n));
+  // Floor( x / ( 16 k ) ) = Floor( Floor( x / 16 ) / k ), with x below 2^21 (Abs( A ) <= 63).
+  int64_t mu = quotient((trace * kAffineRidge[ridge]) >> 4, n);
   if (mu < 1) mu = 1;
   for (int j = 0; j < 3; ++j) m[j][j] += mu;
   // Y = 2^20 M^-1 target, by the adjugate; Det > 0 as M is positive definite.
@@ -69,14 +104,18 @@ void affine_correction(int ridge, const AffineNeighbours& k, const int64_t refer
       {m[1][2] * m[2][0] - m[1][0] * m[2][2], m[0][0] * m[2][2] - m[0][2] * m[2][0], m[0][2] * m[1][0] - m[0][0] * m[1][2]},
       {m[1][0] * m[2][1] - m[1][1] * m[2][0], m[0][1] * m[2][0] - m[0][0] * m[2][1], m[0][0] * m[1][1] - m[0][1] * m[1][0]}};
   const int64_t det = m[0][0] * adj[0][0] + m[0][1] * adj[1][0] + m[0][2] * adj[2][0];
+  const double reciprocal = 1.0 / double(det);
   int64_t y[3];
   for (int j = 0; j < 3; ++j) {
     const int64_t t = adj[j][0] * target[0] + adj[j][1] * target[1] + adj[j][2] * target[2];
-    y[j] = signed_quotient(t * (int64_t{1} << kAffineFractionBits), det >> 1, det);
+    const int64_t q = divide(magnitude(t) * (int64_t{1} << kAffineFractionBits) + (det >> 1), det, reciprocal);
+    y[j] = t < 0 ? -q : q;
   }
+  // The division by 2^FractionBits of a non-negative value is a shift.
   for (int c = 0; c < 3; ++c) {
     const int64_t z = cross[c][0] * y[0] + cross[c][1] * y[1] + cross[c][2] * y[2];
-    correction[c] = signed_quotient(z, int64_t{1} << (kAffineFractionBits - 1), int64_t{1} << kAffineFractionBits);
+    const int64_t q = (magnitude(z) + (int64_t{1} << (kAffineFractionBits - 1))) >> kAffineFractionBits;
+    correction[c] = z < 0 ? -q : q;
   }
 }
 

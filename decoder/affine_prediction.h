@@ -7,11 +7,13 @@
 namespace d3dmc::dec {
 
 // The known neighbours of one predicted vertex, as 8.4.7.1 takes them: at most
-// kAffineMaxNeighbours, in increasing vertex index.
+// kAffineMaxNeighbours, in increasing vertex index. Positions are below 2^24, so both fit 32
+// bits. The ninth row is scratch: a neighbour is written there before it is known whether it
+// counts, so that gathering them needs no branch.
 struct AffineNeighbours {
   int count = 0;
-  int64_t reference[8][3];  // RefPos[ u ]
-  int64_t motion[8][3];     // Position[ u ] - RefPos[ u ]
+  int32_t reference[9][3];  // RefPos[ u ]
+  int32_t motion[9][3];     // Position[ u ] - RefPos[ u ]
 };
 
 // AffineCorrection( ) of 8.4.7.1 for ridge = affine_prediction_ridge 1..3: reference_v is

@@ -46,13 +46,15 @@ inline int64_t lerp(int64_t a, int64_t b, int64_t u, int s) {
 // is known, so that the neighbour sums need no test: motion (the decoded position minus the
 // prediction reference) and known are set when the vertex is reconstructed, level (the
 // magnitudes of its mv_residual), residual (dequantized) and has_residual when it is decoded in
-// a predicted cell.
-struct VertexState {
+// a predicted cell. The reference position is kept beside them (set with motion) so that a
+// neighbour is one cache line.
+struct alignas(64) VertexState {
   int32_t motion[3];
   int32_t known;
   int32_t level[3];
   int32_t has_residual;
   int32_t residual[3];
+  int32_t reference[3];
 };
 
 // What the octree decoding of a mesh needs beside its output, kept from mesh to mesh so that
@@ -120,7 +122,10 @@ class OctreeDecoder {
     w_.rank.resize(count);
     output_.resize(count);
     // Every vertex lies in one leaf, which sets its record: nothing to clear from mesh to mesh.
-    if (header_.spatial_prediction) w_.vertices.resize(count);
+    if (header_.spatial_prediction) {
+      w_.vertices.resize(count);
+      rank_ = topology_->rank.data();
+    }
     vertices_ = header_.spatial_prediction ? w_.vertices.data() : nullptr;
     cell(0, root_origin_, 0, count);
     if (header_.spatial_prediction) predicted_vertices();
@@ -234,9 +239,9 @@ class OctreeDecoder {
       out[c] = header_.mesh_lattice_flag ? snap(clipped, c) : int32_t(clipped);
     }
     if (vertices_) {
-      VertexState& s = vertices_[vertex];
+      VertexState& s = vertices_[rank_[vertex]];
       // Its mv_residual, if any, is recorded after this (predicted_vertices()).
-      s = VertexState{{out[0] - r[0], out[1] - r[1], out[2] - r[2]}, 1, {0, 0, 0}, 0, {0, 0, 0}};
+      s = VertexState{{out[0] - r[0], out[1] - r[1], out[2] - r[2]}, 1, {0, 0, 0}, 0, {0, 0, 0}, {r[0], r[1], r[2]}};
     }
   }
 
@@ -285,7 +290,10 @@ class OctreeDecoder {
     switch (mode) {
       case CellMode::predicted:
         // 8.4.7: decoded after the octree, in PredictionOrder; nothing is known of them yet.
-        for (uint32_t i = begin; i < end; ++i) vertices_[order[i]] = VertexState{};
+        for (uint32_t i = begin; i < end; ++i) {
+          const LatticePoint& r = reference_[order[i]];
+          vertices_[rank_[order[i]]] = VertexState{{0, 0, 0}, 0, {0, 0, 0}, 0, {0, 0, 0}, {r[0], r[1], r[2]}};
+        }
         break;
       case CellMode::direct:
         for (uint32_t i = begin; i < end; ++i)
@@ -332,33 +340,37 @@ class OctreeDecoder {
   // plus the dequantized mv_residual.
   void predicted_vertices() {
     const PredictionTopology& t = *topology_;
-    const uint32_t* first = t.first.data();
-    const uint32_t* neighbours = t.neighbours.data();
+    const uint32_t* first = t.ranked_first.data();
+    const uint32_t* neighbours = t.ranked_neighbours.data();
+    const uint32_t* order = t.order.data();
+    // Records and neighbours by rank in PredictionOrder (prediction_topology.h).
     VertexState* const state = vertices_;
+    const uint32_t count_vertices = uint32_t(t.order.size());
     // Read once: the contexts' updates are byte stores, which could otherwise alias them.
     const bool residual_context = header_.residual_context;
     const int64_t weight = header_.residual_prediction_weight;
     const int ridge = header_.affine_prediction_ridge;
     const int unary_cutoff = header_.residual_unary_cutoff, eg_order = header_.residual_eg_order;
     const bool coded[3] = {header_.mv_range[0] > 0, header_.mv_range[1] > 0, header_.mv_range[2] > 0};
-    for (const uint32_t v : t.order) {
-      if (state[v].known) continue;
+    for (uint32_t i = 0; i < count_vertices; ++i) {
+      if (state[i].known) continue;
+      const uint32_t v = order[i];
       // The neighbours decoded before v (n), and among them those of predicted cells (count),
       // their mv_residual magnitudes (context classes, 9.3.2) and dequantized residuals
       // (residual prediction): unknown ones add zeros.
       int64_t n = 0, count = 0;
       int64_t sum[3] = {0, 0, 0}, magnitude_sum[3] = {0, 0, 0}, residual_sum[3] = {0, 0, 0};
       AffineNeighbours fit;
-      for (uint32_t k = first[v]; k < first[v + 1]; ++k) {
+      for (uint32_t k = first[i]; k < first[i + 1]; ++k) {
         const VertexState& u = state[neighbours[k]];
-        if (ridge > 0 && u.known && fit.count < kAffineMaxNeighbours) {
-          // 8.4.7.1: the first known neighbours, in increasing index.
-          const LatticePoint& r = reference_[neighbours[k]];
+        if (ridge > 0) {
+          // 8.4.7.1: the first known neighbours, in increasing index. Each is written to the
+          // next row and counted if known, without a branch on it (the ninth row takes the rest).
           for (int c = 0; c < 3; ++c) {
-            fit.reference[fit.count][c] = r[c];
+            fit.reference[fit.count][c] = u.reference[c];
             fit.motion[fit.count][c] = u.motion[c];
           }
-          ++fit.count;
+          fit.count += u.known & int(fit.count < kAffineMaxNeighbours);
         }
         n += u.known;
         count += u.has_residual;
@@ -377,7 +389,7 @@ class OctreeDecoder {
       if (ridge > 0) {
         if (fit.count < 2) D3DMC_COVER("affine_prediction:too_few_neighbours");
         if (fit.count == kAffineMaxNeighbours) D3DMC_COVER("affine_prediction:neighbours_capped");
-        const LatticePoint& r = reference_[v];
+        const int32_t* r = state[i].reference;
         const int64_t reference_v[3] = {r[0], r[1], r[2]}, mean[3] = {d[0], d[1], d[2]};
         int64_t correction[3];
         affine_correction(ridge, fit, reference_v, mean, correction);
@@ -399,7 +411,7 @@ class OctreeDecoder {
         }
       }
       reconstruct(v, d);
-      VertexState& s = state[v];
+      VertexState& s = state[i];
       s.has_residual = 1;
       for (int c = 0; c < 3; ++c) {
         s.level[c] = level[c];
@@ -464,7 +476,8 @@ class OctreeDecoder {
   const int64_t levels_;
   const int64_t max_coded_;
   const int32_t lattice_max_;
-  VertexState* vertices_ = nullptr;  // with spatial prediction
+  VertexState* vertices_ = nullptr;  // with spatial prediction, by rank in PredictionOrder
+  const uint32_t* rank_ = nullptr;
   CabacDecoder cabac_;
   LatticePoint root_origin_{};
   int root_log2_ = 0;

@@ -51,6 +51,17 @@ PredictionTopology build_prediction_topology(uint32_t vertex_count, const std::v
       }
     }
   }
+  t.rank.resize(vertex_count);
+  for (uint32_t i = 0; i < vertex_count; ++i) t.rank[t.order[i]] = i;
+  t.ranked_first.resize(size_t(vertex_count) + 1);
+  t.ranked_neighbours.resize(t.neighbours.size());
+  uint32_t filled = 0;
+  for (uint32_t i = 0; i < vertex_count; ++i) {
+    const uint32_t v = t.order[i];
+    t.ranked_first[i] = filled;
+    for (uint32_t k = t.first[v]; k < t.first[v + 1]; ++k) t.ranked_neighbours[filled++] = t.rank[t.neighbours[k]];
+  }
+  t.ranked_first[vertex_count] = filled;
   return t;
 }
 

@@ -56,6 +56,16 @@ TEST_P(ToolsOnEverySequence, EncoderAndDecoderDeriveTheSamePredictionOrder) {
   ASSERT_EQ(e.order, d.order);
   ASSERT_EQ(e.order.size(), count);
   for (uint32_t i = 0; i < count; ++i) ASSERT_EQ(e.rank[e.order[i]], i);
+  // The decoder's records by rank: the same neighbours, in the same (vertex index) order.
+  ASSERT_EQ(d.rank, e.rank);
+  ASSERT_EQ(d.ranked_first.size(), size_t(count) + 1);
+  for (uint32_t i = 0; i < count; ++i) {
+    const uint32_t v = d.order[i];
+    std::vector<uint32_t> by_rank;
+    for (uint32_t k = d.ranked_first[i]; k < d.ranked_first[i + 1]; ++k) by_rank.push_back(d.order[d.ranked_neighbours[k]]);
+    ASSERT_EQ(by_rank, std::vector<uint32_t>(d.neighbours.begin() + d.first[v], d.neighbours.begin() + d.first[v + 1]))
+        << "vertex " << v;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Tools, ToolsOnEverySequence, testing::ValuesIn(test::test_sequences()),
