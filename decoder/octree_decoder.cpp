@@ -383,7 +383,22 @@ class OctreeDecoder {
       if (n == 0) D3DMC_COVER("predicted:no_neighbour");
       if (n >= 6) D3DMC_COVER("predicted:six_neighbours");
       std::array<int64_t, 3> d{0, 0, 0};
+      // The mv_residual first: its parsing does not depend on the prediction, so that the
+      // arithmetic decoder's chain of bins and the prediction's arithmetic below can overlap.
       int32_t level[3] = {0, 0, 0}, residual[3] = {0, 0, 0};
+      for (int c = 0; c < 3; ++c) {
+        int context_class = 0;
+        if (residual_context) {
+          context_class = residual_context_class(count, magnitude_sum[c]);
+          D3DMC_COVER("residual_context:class_" + std::to_string(context_class));
+        }
+        if (coded[c]) {
+          ContextState* prefix = &contexts_[size_t(residual_prefix_context(context_class, c))];
+          const int64_t q = decode_level(SyntaxElement::mv_residual, c, v, prefix, unary_cutoff, eg_order);
+          residual[c] = int32_t(dequantize(c, q));
+          level[c] = int32_t(q < 0 ? -q : q);
+        }
+      }
       for (int c = 0; c < 3; ++c)
         if (n > 0) d[c] = signed_quotient(sum[c], n >> 1, n);
       if (ridge > 0) {
@@ -397,18 +412,7 @@ class OctreeDecoder {
       }
       for (int c = 0; c < 3; ++c) {
         if (weight > 0 && count > 0) d[c] += signed_quotient(weight * residual_sum[c], 2 * count, 4 * count);
-        int context_class = 0;
-        if (residual_context) {
-          context_class = residual_context_class(count, magnitude_sum[c]);
-          D3DMC_COVER("residual_context:class_" + std::to_string(context_class));
-        }
-        if (coded[c]) {
-          ContextState* prefix = &contexts_[size_t(residual_prefix_context(context_class, c))];
-          const int64_t q = decode_level(SyntaxElement::mv_residual, c, v, prefix, unary_cutoff, eg_order);
-          residual[c] = int32_t(dequantize(c, q));
-          level[c] = int32_t(q < 0 ? -q : q);
-          d[c] += residual[c];
-        }
+        d[c] += residual[c];
       }
       reconstruct(v, d);
       VertexState& s = state[i];
