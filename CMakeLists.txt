@@ -63,6 +63,7 @@ add_subdirectory(encoder)
 add_subdirectory(eval)
 add_subdirectory(conformance/generator)
 add_subdirectory(api)
+add_subdirectory(python)
 
 if(BUILD_TESTING)
   add_subdirectory(tests)

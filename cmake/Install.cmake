@@ -11,8 +11,7 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/api/include/d3dmc DESTINATION ${CMAKE_IN
   FILES_MATCHING PATTERN "*.h")
 install(FILES ${PROJECT_BINARY_DIR}/api/include/d3dmc/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/d3dmc)
 
-# The Python module (ctypes over the C API), where Debian's Python looks for modules.
-install(FILES ${PROJECT_SOURCE_DIR}/python/d3dmc.py DESTINATION lib/python3/dist-packages)
+# The Python module installs itself (python/CMakeLists.txt), where Debian's Python looks for modules.
 
 set(D3DMC_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/d3dmc)
 install(EXPORT d3dmcTargets NAMESPACE d3dmc:: DESTINATION ${D3DMC_CMAKE_DIR})

@@ -91,17 +91,17 @@ target_link_libraries(api_test PRIVATE d3dmc)
 # The installed package (cmake --install to a prefix in the build tree) builds and runs examples/.
 # Not in sanitizer builds: programs built without the sanitizers cannot load an instrumented
 # library (api_test runs the library under them).
-# The Python module (python/d3dmc.py, ctypes over the C API) is tested where Python is.
+# The Python module (python/, pybind11 over the C++ API) is tested where it is built.
 find_package(Python3 COMPONENTS Interpreter)
 if(NOT D3DMC_SANITIZE)
   add_test(NAME installed_package_examples
     COMMAND ${CMAKE_COMMAND} -DBINARY_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
             -DDECODER=$<TARGET_FILE:d3dmc-dec> -DSTREAM=${PROJECT_SOURCE_DIR}/conformance/streams/GOM_B_1/stream.d3dmc
-            -DPYTHON=${Python3_EXECUTABLE}
+            -DPYTHON=$<$<TARGET_EXISTS:d3dmc_python>:${Python3_EXECUTABLE}>
             -P ${CMAKE_CURRENT_SOURCE_DIR}/package_test.cmake)
-  if(Python3_Interpreter_FOUND)
+  if(TARGET d3dmc_python)
     add_test(NAME python_module
-      COMMAND ${CMAKE_COMMAND} -E env D3DMC_LIBRARY=$<TARGET_FILE:d3dmc> PYTHONPATH=${PROJECT_SOURCE_DIR}/python
+      COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=$<TARGET_FILE_DIR:d3dmc_python>
               ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python_test.py $<TARGET_FILE:d3dmc-dec>
               ${PROJECT_SOURCE_DIR}/conformance/streams/GOM_B_1/stream.d3dmc)
   endif()

@@ -10,6 +10,8 @@ import struct
 import subprocess
 import sys
 
+import numpy
+
 import d3dmc
 
 def record_md5(frame):
@@ -35,6 +37,9 @@ with d3dmc.Decoder(stream) as decoder:
     step, origin = info["lattice_step"], info["lattice_origin"]
     for frame in decoder:
         got.append((frame.index, frame.time, record_md5(frame)))
+        assert isinstance(frame.positions, numpy.ndarray) and frame.positions.dtype == numpy.float32, frame.positions
+        assert frame.positions.shape == frame.lattice.shape == (len(frame.lattice), 3), frame.positions.shape
+        assert frame.lattice.dtype == numpy.int32 and frame.faces.dtype == numpy.uint32 and frame.faces.shape[1] == 3
         x, first = float(frame.positions[0][0]), int(frame.lattice[0][0])
         assert abs(x - (origin[0] + step * first)) <= 1e-4 * max(1.0, abs(x)), (x, first)
 assert got == expected, (got, expected)
@@ -53,7 +58,12 @@ try:
     list(d3dmc.Decoder(data[: len(data) // 2]))
     raise AssertionError("a truncated stream decoded")
 except d3dmc.Error as error:
-    assert "truncated" in str(error), error
+    assert "truncated" in str(error) and error.kind == "truncated", (error, getattr(error, "kind", None))
+try:
+    d3dmc.Decoder(stream + ".missing")
+    raise AssertionError("a missing file opened")
+except d3dmc.Error as error:
+    assert error.kind == "io" and "missing" in str(error), (error, error.kind)
 
 
 # Push decoding, the stream fed 97 bytes at a time: the same frames, each as soon as it is complete.
@@ -89,8 +99,9 @@ encoder = d3dmc.Encoder(lambda_=1e-6, threads=1)
 encoder.begin(count, (0.0, 0.0, -1.0), (n - 1.0, n - 1.0, 1.0))
 stream_bytes = b""
 sizes = []
-for positions in frames:
-    stream_bytes += encoder.add_frame(positions, triangles)
+for f, positions in enumerate(frames):
+    # lists and numpy arrays alike
+    stream_bytes += encoder.add_frame(numpy.array(positions) if f % 2 else positions, triangles)
     sizes.append(len(stream_bytes))
 stream_bytes += encoder.finish()
 assert sizes[0] > 0 and sizes[-1] > sizes[0], sizes  # units came out before the end
@@ -106,4 +117,4 @@ try:
 except TypeError:
     pass
 
-print("python module: %d frames match d3dmc-dec, pulled and pushed; %d frames encoded one by one (numpy %s)" % (len(got), count, "used" if d3dmc.numpy is not None else "absent"))
+print("python module %s: %d frames match d3dmc-dec, pulled and pushed; %d frames encoded one by one" % (d3dmc.library_version(), len(got), count))
