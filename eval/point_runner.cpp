@@ -1,7 +1,7 @@
 #include "point_runner.h"
 
-#include <chrono>
 #include <cmath>
+#include <ctime>
 #include <stdexcept>
 
 #include "baselines.h"
@@ -13,11 +13,19 @@ namespace d3dmc::eval {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+// Encode and decode times are CPU time of the thread that runs the point (each point's encoder and
+// decoder run single-threaded): what the other points, or other programs, take of the machine
+// while it runs is not counted, as wall time would count it on a loaded machine.
+struct Clock {
+  using time_point = double;
+  static double now() {
+    timespec t{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+  }
+};
 
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+double seconds_since(Clock::time_point start) { return Clock::now() - start; }
 
 // A stream that decodes faster than this is decoded again until the decodes add up to it, and
 // its decode time is their mean: a single decode of a few milliseconds is mostly timer and

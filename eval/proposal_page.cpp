@@ -359,7 +359,8 @@ std::string render_proposal_page(const Ctc& proposal, const std::vector<PointRes
        << "`, the sweep of every configuration above, then these tables.\n";
   if (!info.machine.empty())
     page << "- Machine: " << info.machine << ". One RD point per core at a time; every encoder and decoder runs "
-            "single-threaded, so the times are those of one core, with another point running on the other.\n";
+            "single-threaded, and its times are the CPU time of the thread that runs it (another point's on the other core "
+            "is not counted).\n";
   page << "- Wall time: " << duration_text(info.wall_seconds) << " for the whole command";
   if (info.build_seconds >= 0.05 && info.sweep_seconds > 0)
     page << " (build " << duration_text(info.build_seconds) << ", sweep " << duration_text(info.sweep_seconds) << ")";

@@ -181,7 +181,7 @@ std::string render_results_page(const Ctc& ctc, const std::vector<PointResult>& 
              << ")\n";
   }
 
-  page << "\n## Speed\n\nVertex-frames per second (vertices × frames / wall time of one point on one core), "
+  page << "\n## Speed\n\nVertex-frames per second (vertices × frames / CPU time of one point, single-threaded), "
           "over all points of a configuration. Decoding includes the whole stream (for the baselines, inflate and "
           "Draco or meshopt decoding) but not the metrics.\n\n| configuration |";
   for (const CtcSequence& s : ctc.sequences) page << " encode " << s.name << " |";
