@@ -110,7 +110,8 @@ const char* kUsage =
     "reports as truncated. Every option is checked\n"
     "before the input is read; an option that has no effect with the others is warned about.\n"
     "Exit status: 0 encoded, 1 the input cannot be coded or a target is not met, 2 usage error\n"
-    "(an unknown option, a bad or out-of-range value, options that exclude each other).\n";
+    "(an unknown option, a bad or out-of-range value, options that exclude each other) or an output\n"
+    "refused (an input, an existing file without -y, a folder, a file that cannot be created).\n";
 
 // Options given that have no effect with the others, one warning each.
 std::vector<std::string> ineffective_options(const enc::EncoderConfig& config, const std::vector<std::string>& given) {
@@ -578,6 +579,10 @@ int main(int argc, char** argv) {
     enc::print_report(report, result, config, !quiet);
     if (std::fflush(stdout) != 0 || std::ferror(stdout)) throw std::runtime_error("cannot write standard output");
     return 0;
+  } catch (const cli::OutputError& error) {
+    // An output refused (an input, an existing file without -y, a folder): as d3dmc-dec does.
+    std::fprintf(stderr, "d3dmc-enc: %s\n", meshio::printable(error.what()).c_str());
+    return 2;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "d3dmc-enc: %s\n", meshio::printable(error.what()).c_str());
     return 1;

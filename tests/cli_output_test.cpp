@@ -145,13 +145,13 @@ TEST_F(CliOutput, NoCommandWritesOverItsInput) {
   const fs::path first = *fs::directory_iterator(dir_ / "frames");
   const std::string frame = slurp(first);
   r = run(kEncoder + " " + path("frames") + " -q -y --mode direct -o " + first.string());
-  EXPECT_NE(r.status, 0);
+  EXPECT_EQ(r.status, 2) << "an output refused exits as the decoder's does: " << r.output;
   EXPECT_EQ(slurp(first), frame);
   // Every other output of the encoder too, the last one registered included.
   for (const std::string option : {"--recon", "--stats", "--trace"}) {
     r = run(kEncoder + " " + path("frames") + " -q -y --mode direct -o " + path("s.d3dmc") + " " + option + " " +
             first.string());
-    EXPECT_NE(r.status, 0) << option << ": " << r.output;
+    EXPECT_EQ(r.status, 2) << option << ": " << r.output;
     EXPECT_NE(r.output.find("is the input"), std::string::npos) << option << ": " << r.output;
     EXPECT_EQ(slurp(first), frame) << option;
   }
