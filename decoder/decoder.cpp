@@ -283,6 +283,7 @@ class StreamDecoder {
         if (in_gom_ && decoding_) D3DMC_COVER("gom:restart");
         meshes_in_gom_ = 0;
         contexts_ = initial_contexts();  // 9.3.1.2
+        header_history_ = PHeaderHistory{};  // 8.4.1: nothing to inherit from before the I-mesh
         hasher_.set_connectivity(uint32_t(frame.positions.size()), frame.faces.get());
         if (sequence_.spatial_prediction_enabled)  // 8.4.7, once per GOM
           topology_ = build_prediction_topology(uint32_t(frame.positions.size()), *frame.faces);
@@ -311,6 +312,7 @@ class StreamDecoder {
         if (sequence_.spatial_prediction_enabled) references.topology = &topology_;
         references.bin_count = options_.bin_count;
         references.octree_leaves = options_.octree_leaves;
+        references.header_history = &header_history_;
         try {
           decode_p_mesh(reader, sequence_, contexts_, trace_, references, &frame);
         } catch (const SyntaxFailure&) {
@@ -487,6 +489,7 @@ class StreamDecoder {
   bool decoding_ = false;
   bool last_was_mesh_ = false;
   ContextTable contexts_ = initial_contexts();
+  PHeaderHistory header_history_;  // 8.4.1, version 1.6
   LatticeFrame reference_;
   std::vector<LatticePoint> before_reference_;  // the frame decoded before reference_
   std::vector<LatticePoint> spare_positions_;  // a released frame's storage

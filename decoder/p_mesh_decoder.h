@@ -18,6 +18,9 @@ struct PMeshReferences {
   const PredictionTopology* topology = nullptr;  // the GOM's, when spatial prediction is enabled
   uint64_t* bin_count = nullptr;  // when set, the bins decoded are added to it
   const OctreeLeafSink* octree_leaves = nullptr;  // when set, told of every leaf of the octree
+  // Version 1.6: what the previous P-mesh of the GOM left (8.4.1), updated with this one's header;
+  // null: no P-mesh header inherits (a P-mesh decoded alone).
+  PHeaderHistory* header_history = nullptr;
 };
 
 // Parses one P-mesh payload and reconstructs frame. contexts carry from the previous P-mesh

@@ -40,6 +40,12 @@ const std::vector<ToolInfo>& coding_tool_table() {
        "cells may split down to unit size (the RD search and the fixed coder): a stream with any tool of version 1.1 "
        "or later is then version 1.5",
        &CodingTools::lean_header},
+      {"compact-header", "(version 1.6) after the first P-mesh of a GOM, the P-mesh header takes mv_quant_bits, "
+       "octree_depth_reduction and the four binarization parameters from the previous P-mesh with one "
+       "p_header_inherit_flag (the encoder keeps the previous binarization where its estimated cost is within the "
+       "bits saved), and codes mv_range as a signed difference from the previous P-mesh's: a stream with any tool of "
+       "version 1.1 or later is then version 1.6 (with lean-header only, whose header it extends)",
+       &CodingTools::compact_header},
   };
   return table;
 }
@@ -63,10 +69,16 @@ CodingTools CodingTools::up_to_version_1_3() {
 }
 
 CodingTools CodingTools::up_to_version_1_4() {
-  CodingTools tools;
-  for (const ToolInfo& t : coding_tool_table()) tools.*t.flag = true;
+  CodingTools tools = up_to_version_1_5();
   tools.uniform_step = false;
   tools.lean_header = false;
+  return tools;
+}
+
+CodingTools CodingTools::up_to_version_1_5() {
+  CodingTools tools;
+  for (const ToolInfo& t : coding_tool_table()) tools.*t.flag = true;
+  tools.compact_header = false;
   return tools;
 }
 
@@ -74,6 +86,7 @@ bool CodingTools::any() const {
   CodingTools with_syntax = *this;
   with_syntax.uniform_step = false;
   with_syntax.lean_header = false;
+  with_syntax.compact_header = false;
   return !(with_syntax == paper());
 }
 

@@ -196,6 +196,7 @@ struct SequenceEncoder::State {
   bool intra_switch = false;
   double least_intra_cost = 0;  // of the I-meshes of the current connectivity
   ContextTable contexts = initial_contexts();
+  PHeaderHistory header_history;  // 8.4.1 (version 1.6): the previous P-mesh header of the GOM
   FrameHasher hasher;
   metrics::SequenceComparer comparer;
   bool measuring = false;
@@ -263,6 +264,9 @@ void SequenceEncoder::State::start(const meshio::Mesh& first) {
                            config.overrides ? config.overrides->min_version_minor : 0);
   // The lean P-mesh header (version 1.5) goes with any stream of version 1.1 or later.
   if (config.tools.lean_header && version_minor >= 1) version_minor = std::max(version_minor, kLeanHeaderVersionMinor);
+  // The compact P-mesh header (version 1.6) builds on the lean one, whose elements it keeps.
+  if (config.tools.compact_header && config.tools.lean_header && version_minor >= 1)
+    version_minor = std::max(version_minor, kCompactHeaderVersionMinor);
   stream = std::make_unique<StreamWriter>(trace, version_minor);
   {
     std::ostringstream text;
@@ -344,6 +348,7 @@ void SequenceEncoder::State::start(const meshio::Mesh& first) {
     params.squared_error = config.squared_error;
     params.uniform_step = config.tools.uniform_step;
     params.lean_header = lean_p_mesh_header(version_minor);
+    params.compact_header = compact_p_mesh_header(version_minor);
   }
   // The intra switch serves the RDO modes, which have a J to compare (and not test streams).
   intra_switch = config.intra_switch && rdo && !config.overrides;
@@ -381,6 +386,7 @@ void SequenceEncoder::State::code(const meshio::Mesh& input, const meshio::Mesh*
     const std::vector<LatticePoint>* before = meshes_in_gom >= 2 ? &before_reference.positions : nullptr;
     job.params.before_reference = before;
     if (!grid_lattice.empty()) job.params.lambda_grid = &grid_lattice;
+    job.params.header_history = &header_history;
     p_contexts = contexts;
     p_coded = encode_p_mesh(reference.positions, job.current, job.params, p_contexts, stream->next_payload_bit(), trace.on());
     if (intra_switch && p_coded.cost > config.intra_screen * least_intra_cost) {
@@ -428,6 +434,7 @@ void SequenceEncoder::State::code(const meshio::Mesh& input, const meshio::Mesh*
     stats.intra_shift = shift;
     recon.faces = std::make_shared<const std::vector<Triangle>>(intra.faces);
     contexts = initial_contexts();  // 9.3.1.2
+    header_history = PHeaderHistory{};
     hasher.set_connectivity(uint32_t(recon.positions.size()), recon.faces.get());
     if (config.tools.spatial_prediction)  // 8.4.7, once per GOM
       neighbourhood = build_neighbourhood(uint32_t(recon.positions.size()), *recon.faces);
@@ -440,6 +447,7 @@ void SequenceEncoder::State::code(const meshio::Mesh& input, const meshio::Mesh*
     stats.bits_intra = 8.0 * double(intra.draco.size() + stats.order_bytes);
   } else {
     contexts = p_contexts;
+    header_history = p_coded.header_history;
     stream->add_unit(UnitType::p_mesh, p_coded.payload, p_coded.trace);
     recon.positions = std::move(p_coded.reconstruction);
     recon.faces = reference.faces;

@@ -50,6 +50,11 @@ struct CodingTools {
   // The P-mesh header of version 1.5: one mv_range where the three are equal, octree_max_depth as
   // its distance below RootLog2. With a tool of version 1.1 or later on, the stream is version 1.5.
   bool lean_header = false;
+  // The P-mesh header of version 1.6: the quantization and entropy-coder parameters inherited from
+  // the previous P-mesh of the GOM, the motion ranges as differences from its. With a tool of
+  // version 1.1 or later and the lean header on, the stream is version 1.6 (which keeps the 1.5
+  // header's elements); without the lean header it does nothing.
+  bool compact_header = false;
 
   static CodingTools paper() { return CodingTools{}; }
   static CodingTools all();  // every tool of the table that is in_all
@@ -58,16 +63,18 @@ struct CodingTools {
   static CodingTools up_to_version_1_2();  // every tool of versions 1.1 and 1.2 (all but the residual tools)
   static CodingTools up_to_version_1_3();  // every tool of versions 1.1 to 1.3 (all but affine prediction)
   static CodingTools up_to_version_1_4();  // every tool of versions 1.1 to 1.4 (all but the uniform step
-                                           // and the lean header)
+                                           // and the lean and compact headers)
+  static CodingTools up_to_version_1_5();  // every tool of versions 1.1 to 1.5 (all but the compact header)
   // Some tool with syntax is on (version 1.1 or later; the lattice alone may go unused); the
-  // encoder-only uniform step does not count, nor the lean header, which alone leaves version 1.0.
+  // encoder-only uniform step does not count, nor the lean or compact header, which alone leave
+  // version 1.0.
   bool any() const;
   bool operator==(const CodingTools& o) const {
     return spatial_prediction == o.spatial_prediction && temporal_prediction == o.temporal_prediction &&
            order_map == o.order_map && intra_shift == o.intra_shift && mesh_lattice == o.mesh_lattice &&
            residual_context == o.residual_context && residual_prediction == o.residual_prediction &&
            affine_prediction == o.affine_prediction && uniform_step == o.uniform_step &&
-           lean_header == o.lean_header;
+           lean_header == o.lean_header && compact_header == o.compact_header;
   }
 };
 

@@ -163,6 +163,7 @@ IntraWeighing weigh_intra(const PMeshSetup& setup, const IMeshSettings& settings
                    &after_inter);
     after_inter.params.neighbourhood = state.neighbourhood;
     after_inter.params.before_reference = state.reference;
+    after_inter.params.header_history = &coded.header_history;
     ContextTable inter_contexts = contexts_after;
     out.cost_inter +=
         encode_p_mesh(coded.reconstruction, after_inter.current, after_inter.params, inter_contexts, 0, false).cost;

@@ -124,6 +124,10 @@ struct StreamOverrides {
   // With the affine-prediction tool: affine_prediction_ridge of each P-mesh (0..3), or -1 for the
   // encoder's choice.
   std::function<int(uint32_t mesh_index)> affine_ridge;
+  // Version 1.6 P-mesh headers: p_header_inherit_flag of each P-mesh after the first of its GOM: 0
+  // never, 1 wherever mv_quant_bits and the depth allow it (the previous binarization then kept
+  // whatever it costs), or -1 for the encoder's choice.
+  std::function<int(uint32_t mesh_index)> header_inherit;
 };
 
 }  // namespace d3dmc::enc

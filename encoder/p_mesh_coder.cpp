@@ -385,10 +385,10 @@ PMeshCoded code_p_mesh(const std::vector<LatticePoint>& previous, const std::vec
   // estimated under the binarization their open-loop residuals suggest.
   PredictedVertices predicted;
   Binarization residual_binarization;
+  std::vector<int64_t> residual_histogram[3];
   if (params.neighbourhood) {
     std::vector<uint8_t> marks(count, 0);
     mark_predicted(plan, &marks);
-    std::vector<int64_t> residual_histogram[3];
     for (int c = 0; c < 3; ++c) residual_histogram[c].assign(1, 0);
     for (size_t v = 0; v < count; ++v)
       if (marks[v]) {
@@ -447,6 +447,45 @@ PMeshCoded code_p_mesh(const std::vector<LatticePoint>& previous, const std::vec
     Binarization forced = binarization;
     if (overrides->binarization(params.mesh_index, &forced.unary_cutoff, &forced.eg_order)) binarization = forced;
   }
+  // Version 1.6: the previous P-mesh's quantization and binarizations taken with one flag, where
+  // they are the same, or where coding the magnitudes with the previous binarizations costs (by the
+  // estimate that chose this mesh's) no more than the header bits the flag saves.
+  const PHeaderHistory* history = params.compact_header && params.header_history && params.header_history->available
+                                      ? params.header_history
+                                      : nullptr;
+  const int depth_reduction = geometry.root_log2 - max_depth;
+  bool inherit = false;
+  if (history && history->mv_quant_bits == quant_bits && history->octree_depth_reduction == depth_reduction) {
+    const Binarization previous{history->mv_unary_cutoff, history->mv_eg_order};
+    const Binarization previous_residual{history->residual_unary_cutoff, history->residual_eg_order};
+    const int forced = overrides && overrides->header_inherit ? overrides->header_inherit(params.mesh_index) : -1;
+    if (forced >= 0) {
+      inherit = forced == 1;
+    } else {
+      double extra = binarization_bits(histogram, coded, previous) - binarization_bits(histogram, coded, binarization);
+      double saved = double(info(SyntaxElement::mv_quant_bits).bits + ue_bits(uint64_t(depth_reduction)) +
+                            info(SyntaxElement::mv_unary_cutoff).bits + info(SyntaxElement::mv_eg_order).bits);
+      if (params.neighbourhood) {
+        extra += binarization_bits(residual_histogram, coded, previous_residual) -
+                 binarization_bits(residual_histogram, coded, residual_binarization);
+        saved += info(SyntaxElement::residual_unary_cutoff).bits + info(SyntaxElement::residual_eg_order).bits;
+      }
+      inherit = extra <= saved;
+    }
+    if (inherit) {
+      binarization = previous;
+      if (params.neighbourhood) residual_binarization = previous_residual;
+    }
+  }
+  out.header_inherited = inherit;
+  out.header_history.available = params.compact_header;
+  out.header_history.mv_quant_bits = quant_bits;
+  for (int c = 0; c < 3; ++c) out.header_history.mv_range[c] = quantizer.range[c];
+  out.header_history.octree_depth_reduction = depth_reduction;
+  out.header_history.mv_unary_cutoff = binarization.unary_cutoff;
+  out.header_history.mv_eg_order = binarization.eg_order;
+  out.header_history.residual_unary_cutoff = params.neighbourhood ? residual_binarization.unary_cutoff : 0;
+  out.header_history.residual_eg_order = params.neighbourhood ? residual_binarization.eg_order : 0;
 
   std::ostringstream trace_text;
   Tracer tracer(trace ? &trace_text : nullptr);
@@ -468,24 +507,44 @@ PMeshCoded code_p_mesh(const std::vector<LatticePoint>& previous, const std::vec
         header_element(SyntaxElement::mesh_lattice_period, uint64_t(snap->period[c]), index);
       }
   }
-  header_element(SyntaxElement::mv_quant_bits, uint64_t(quant_bits));
-  // Version 1.5: one mv_range when the three are equal, and octree_max_depth below RootLog2.
+  auto signed_element = [&](SyntaxElement se, int64_t value, const std::string& indices = "") {
+    const uint64_t position = writer.stream_position();
+    writer.write_se(value);
+    tracer.element(position, se, value, indices);
+  };
+  if (history) header_element(SyntaxElement::p_header_inherit_flag, inherit);
+  if (!inherit) header_element(SyntaxElement::mv_quant_bits, uint64_t(quant_bits));
+  // Version 1.5: one mv_range when the three are equal, and octree_max_depth below RootLog2;
+  // version 1.6: after the GOM's first P-mesh, the ranges as differences from the previous ones.
   const bool shared = params.lean_header && quantizer.range[0] == quantizer.range[1] && quantizer.range[1] == quantizer.range[2];
   if (params.lean_header) header_element(SyntaxElement::mv_range_shared_flag, shared);
-  if (shared)
+  if (shared && history)
+    signed_element(SyntaxElement::mv_range_shared_delta, quantizer.range[0] - history->mv_range[0]);
+  else if (shared)
     header_element(SyntaxElement::mv_range_shared, uint64_t(quantizer.range[0]));
   else
-    for (int c = 0; c < 3; ++c)
-      header_element(SyntaxElement::mv_range, uint64_t(quantizer.range[c]), "[" + std::to_string(c) + "]");
-  if (params.lean_header)
-    header_element(SyntaxElement::octree_depth_reduction, uint64_t(geometry.root_log2 - max_depth));
-  else
+    for (int c = 0; c < 3; ++c) {
+      const std::string index = "[" + std::to_string(c) + "]";
+      if (history)
+        signed_element(SyntaxElement::mv_range_delta, quantizer.range[c] - history->mv_range[c], index);
+      else
+        header_element(SyntaxElement::mv_range, uint64_t(quantizer.range[c]), index);
+    }
+  if (inherit) {
+  } else if (params.lean_header) {
+    header_element(SyntaxElement::octree_depth_reduction, uint64_t(depth_reduction));
+  } else {
     header_element(SyntaxElement::octree_max_depth, uint64_t(max_depth));
-  header_element(SyntaxElement::mv_unary_cutoff, uint64_t(binarization.unary_cutoff));
-  header_element(SyntaxElement::mv_eg_order, uint64_t(binarization.eg_order));
+  }
+  if (!inherit) {
+    header_element(SyntaxElement::mv_unary_cutoff, uint64_t(binarization.unary_cutoff));
+    header_element(SyntaxElement::mv_eg_order, uint64_t(binarization.eg_order));
+  }
   if (params.neighbourhood) {
-    header_element(SyntaxElement::residual_unary_cutoff, uint64_t(residual_binarization.unary_cutoff));
-    header_element(SyntaxElement::residual_eg_order, uint64_t(residual_binarization.eg_order));
+    if (!inherit) {
+      header_element(SyntaxElement::residual_unary_cutoff, uint64_t(residual_binarization.unary_cutoff));
+      header_element(SyntaxElement::residual_eg_order, uint64_t(residual_binarization.eg_order));
+    }
     if (params.residual_prediction) header_element(SyntaxElement::residual_prediction_weight, uint64_t(out.residual_weight));
     if (params.affine_prediction) header_element(SyntaxElement::affine_prediction_ridge, uint64_t(out.affine_ridge));
   }

@@ -38,6 +38,10 @@ struct PMeshParams {
   bool residual_prediction = false;        // residual_prediction_enabled_flag (version 1.3)
   bool affine_prediction = false;          // affine_prediction_enabled_flag (version 1.4)
   bool lean_header = false;                // version 1.5 header: mv_range_shared_flag, octree_depth_reduction
+  bool compact_header = false;             // version 1.6 header: p_header_inherit_flag, mv_range deltas
+  // Version 1.6: what the previous P-mesh of the GOM left (8.4.1); null or not available at the
+  // GOM's first P-mesh.
+  const PHeaderHistory* header_history = nullptr;
   // The mesh's own grid, when its input lies on one (detect_mesh_lattice; current holds the grid
   // points): the P-mesh is coded both with and without mesh_lattice_flag, and the one of least
   // J = D + lambda R is kept.
@@ -60,6 +64,8 @@ struct PMeshCoded {
   bool mesh_lattice = false;               // mesh_lattice_flag
   int residual_weight = 0;                 // residual_prediction_weight
   int affine_ridge = 0;                    // affine_prediction_ridge
+  bool header_inherited = false;           // p_header_inherit_flag 1 (version 1.6)
+  PHeaderHistory header_history;           // what this P-mesh leaves to the next of its GOM (version 1.6)
   double cost = 0;                         // J = D + lambda R of the reconstruction and the payload
   // The payload's bits by what they code: the CABAC part split in proportion to each bin's
   // cost at its context state when coded.

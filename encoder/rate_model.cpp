@@ -113,4 +113,33 @@ Binarization choose_binarization(const std::vector<int64_t> histogram_in[3], con
   return best_binarization;
 }
 
+double binarization_bits(const std::vector<int64_t> histogram[3], const bool coded[3], const Binarization& b) {
+  double bits = 0;
+  for (int c = 0; c < 3; ++c) {
+    if (!coded[c]) continue;
+    const std::vector<int64_t>& h = histogram[c];
+    double at_least = 0;
+    for (int64_t n : h) at_least += double(n);
+    for (int i = 0; i < b.unary_cutoff && at_least > 0; ++i) {
+      const double equal = i < int(h.size()) ? double(h[size_t(i)]) : 0;
+      bits += binary_entropy_bits(at_least - equal, at_least);
+      at_least -= equal;
+    }
+    for (size_t m = size_t(std::max(b.unary_cutoff, 0)); m < h.size(); ++m) {
+      if (h[m] == 0) continue;
+      const uint64_t x = ((uint64_t(m) - uint64_t(b.unary_cutoff)) >> b.eg_order) + 1;
+      int j = 0;
+      while ((x >> (j + 1)) != 0) ++j;
+      bits += double(h[m]) * double(2 * j + 1 + b.eg_order);
+    }
+  }
+  return bits;
+}
+
+int ue_bits(uint64_t value) {
+  int j = 0;
+  while (((value + 1) >> (j + 1)) != 0) ++j;
+  return 2 * j + 1;
+}
+
 }  // namespace d3dmc::enc

@@ -53,5 +53,9 @@ class ValueRates {
 // an estimate of the code length of the magnitudes in histogram (context-coded bins at their
 // empirical entropy, bypass bins at one bit each).
 Binarization choose_binarization(const std::vector<int64_t> histogram[3], const bool coded[3]);
+// The same estimate for one binarization (version 1.6: whether the previous P-mesh's will do).
+double binarization_bits(const std::vector<int64_t> histogram[3], const bool coded[3], const Binarization& b);
+// Bits of an ue(v) code of value.
+int ue_bits(uint64_t value);
 
 }  // namespace d3dmc::enc

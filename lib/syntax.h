@@ -8,7 +8,7 @@ namespace d3dmc {
 
 inline constexpr uint32_t kStreamMagic = 0x44334D43;  // "D3MC"
 inline constexpr int kVersionMajor = 1;
-inline constexpr int kVersionMinor = 5;  // the highest this code reads and writes
+inline constexpr int kVersionMinor = 6;  // the highest this code reads and writes
 
 enum class Descriptor { U, UV, UE, SE, F64, B8, AE, F1 };
 
@@ -81,6 +81,27 @@ inline constexpr int kAffineRidge[4] = {0, 16, 4, 1};
 // the three, and octree_depth_reduction in place of mv_range[ 3 ] and octree_max_depth.
 inline constexpr int kLeanHeaderVersionMinor = 5;
 inline constexpr bool lean_p_mesh_header(int version_minor) { return version_minor >= kLeanHeaderVersionMinor; }
+
+// 7.3.5 (version 1.6): after the first P-mesh of a GOM, the P-mesh header codes
+// p_header_inherit_flag, by which it takes its quantization and entropy-coder parameters from the
+// previous P-mesh of the GOM, and its motion ranges as differences from that P-mesh's.
+inline constexpr int kCompactHeaderVersionMinor = 6;
+inline constexpr bool compact_p_mesh_header(int version_minor) { return version_minor >= kCompactHeaderVersionMinor; }
+
+// 8.4.1 (version 1.6): what a P-mesh header leaves to the next P-mesh of its GOM. Emptied at
+// every I-mesh (and so where random access starts decoding); set by every P-mesh.
+struct PHeaderHistory {
+  bool available = false;  // a P-mesh of the GOM precedes
+  int mv_quant_bits = 0;
+  int64_t mv_range[3] = {0, 0, 0};
+  int octree_depth_reduction = 0;
+  int mv_unary_cutoff = 0;
+  int mv_eg_order = 0;
+  int residual_unary_cutoff = 0;
+  int residual_eg_order = 0;
+  int residual_prediction_weight = 0;
+  int affine_prediction_ridge = 0;
+};
 
 // 7.4.7 cell_mode values.
 enum class CellMode : uint8_t { direct = 0, mean = 1, trilinear = 2, predicted = 3 };

@@ -98,8 +98,8 @@ TEST(LeanHeader, TheSpecsWorkedExampleHasTheBitsItPrints) {
 
 TEST(LeanHeader, TheToolMakesVersion15AndOffLeavesVersion14) {
   const std::vector<meshio::Mesh> frames = sample(6);
-  const enc::EncodeResult lean = encode(frames, tools("all"));
-  const enc::EncodeResult full = encode(frames, tools("all,-lean-header"));
+  const enc::EncodeResult lean = encode(frames, tools("all,-compact-header"));
+  const enc::EncodeResult full = encode(frames, tools("all,-lean-header,-compact-header"));
   EXPECT_EQ(lean.stream[5], 5) << "version_minor with the lean header";
   EXPECT_EQ(full.stream[5], 4) << "version_minor without it";
   expect_reconstruction(lean);
@@ -137,8 +137,8 @@ TEST(LeanHeader, TheHeaderCodesOneRangeWhereTheThreeAreEqualAndIsSmaller) {
   const std::vector<meshio::Mesh> frames = sample(8);
   for (double lambda : {5e-5, 3e-4}) {
     SCOPED_TRACE("lambda " + std::to_string(lambda));
-    const enc::EncodeResult lean = encode(frames, tools("all"), lambda);
-    const enc::EncodeResult full = encode(frames, tools("all,-lean-header"), lambda);
+    const enc::EncodeResult lean = encode(frames, tools("all,-compact-header"), lambda);
+    const enc::EncodeResult full = encode(frames, tools("all,-lean-header,-compact-header"), lambda);
     const auto lean_headers = p_headers(lean.stream), full_headers = p_headers(full.stream);
     ASSERT_EQ(lean_headers.size(), frames.size() - 1);
     ASSERT_EQ(full_headers.size(), frames.size() - 1);
@@ -168,7 +168,7 @@ TEST(LeanHeader, TheHeaderCodesOneRangeWhereTheThreeAreEqualAndIsSmaller) {
 
 TEST(LeanHeader, UnequalRangesAreCodedPerComponent) {
   const std::vector<meshio::Mesh> frames = sample(6);
-  const enc::EncodeResult result = encode(frames, tools("all,-uniform-step"));
+  const enc::EncodeResult result = encode(frames, tools("all,-uniform-step,-compact-header"));
   EXPECT_EQ(result.stream[5], 5);
   expect_reconstruction(result);
   int per_component = 0;
@@ -191,7 +191,7 @@ TEST(LeanHeader, ForcedRangesPerComponentAndDepthReductionsRoundTrip) {
   overrides.depth_reduction = [](uint32_t mesh) { return mesh % 3 == 1 ? 13 : mesh % 3 == 2 ? 24 : 0; };
   // Without spatial prediction, whose predicted root cell can stand for a whole octree, the RD
   // search splits this walk to depth 6: a limit of RootLog2 - 13 = 4 binds.
-  const enc::EncodeResult result = encode(frames, tools("all,-spatial"), 1e-5, &overrides);
+  const enc::EncodeResult result = encode(frames, tools("all,-spatial,-compact-header"), 1e-5, &overrides);
   EXPECT_EQ(result.stream[5], 5);
   expect_reconstruction(result);
   // Per P-mesh: the deepest leaf and RootLog2 (a leaf's depth plus its log2 size), from the

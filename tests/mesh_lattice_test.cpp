@@ -72,9 +72,9 @@ enc::EncodeResult encode(const std::vector<meshio::Mesh>& frames, const char* to
 TEST(MeshLattice, ReproducesPerFrameQuantizedFramesExactlyAndForFewerBits) {
   const std::vector<meshio::Mesh> faerie = sample("faerie-md2", 8);
   const enc::EncodeResult with =
-      encode(faerie, "all,-residual-contexts,-residual-prediction,-affine-prediction,-lean-header", 1e-5);
+      encode(faerie, "all,-residual-contexts,-residual-prediction,-affine-prediction,-lean-header,-compact-header", 1e-5);
   const enc::EncodeResult without =
-      encode(faerie, "all,-lattice,-residual-contexts,-residual-prediction,-affine-prediction,-lean-header", 1e-5);
+      encode(faerie, "all,-lattice,-residual-contexts,-residual-prediction,-affine-prediction,-lean-header,-compact-header", 1e-5);
   EXPECT_EQ(with.stream[5], 2) << "version_minor of a stream with the mesh lattice";
   EXPECT_EQ(without.stream[5], 1);
   // The decoder agrees with the encoder, every frame hash checked.
@@ -104,7 +104,7 @@ TEST(MeshLattice, ChangesNothingWhereNoFrameLiesOnAGrid) {
   const enc::EncodeResult with = encode(fox, "all", 2e-5);
   const enc::EncodeResult without = encode(fox, "all,-lattice", 2e-5);
   EXPECT_EQ(with.stream, without.stream);
-  EXPECT_EQ(with.stream[5], 5) << "all tools: the lean header of version 1.5";
+  EXPECT_EQ(with.stream[5], 6) << "all tools: the compact header of version 1.6";
   // With no other tool, an unused mesh lattice leaves the paper's version 1.0 stream.
   EXPECT_EQ(encode(fox, "paper,lattice", 2e-5).stream, encode(fox, "paper", 2e-5).stream);
 }

@@ -58,10 +58,12 @@ TEST(ResidualTools, WithoutSpatialPredictionTheStreamStaysVersion11) {
   config.tools = enc::CodingTools::all();
   config.tools.spatial_prediction = false;
   config.tools.lean_header = false;
+  config.tools.compact_header = false;
   config.measure_quality = false;
   EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 1) << "the residual tools code nothing without it";
   // With the lean header the stream is version 1.5, and still enables no residual tool.
   config.tools.lean_header = true;
+  ASSERT_FALSE(config.tools.compact_header);
   const std::vector<uint8_t> lean = enc::encode_sequence(sample(3), config).stream;
   EXPECT_EQ(lean[5], 5);
   std::ostringstream trace;

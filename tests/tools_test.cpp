@@ -70,14 +70,22 @@ TEST(Tools, ThePaperConfigurationIsAVersion10Stream) {
   EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 0);
   config.tools.lean_header = true;
   EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 0) << "the lean header alone leaves version 1.0";
-  config.tools = enc::CodingTools::all();
-  EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 5) << "the lean header is version 1.5";
   config.tools.lean_header = false;
+  config.tools.compact_header = true;
+  EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 0) << "the compact header alone leaves version 1.0";
+  config.tools = enc::CodingTools::all();
+  EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 6) << "the compact header is version 1.6";
+  config.tools.compact_header = false;
+  EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 5) << "the lean header is version 1.5";
+  config.tools = enc::CodingTools::up_to_version_1_5();
+  EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 5) << "the tools of version 1.5";
+  config.tools = enc::CodingTools::all();
+  config.tools.compact_header = config.tools.lean_header = false;
   EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 4) << "affine prediction is version 1.4";
   config.tools = enc::CodingTools::up_to_version_1_4();
   EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 4) << "the tools of version 1.4";
   config.tools = enc::CodingTools::all();
-  config.tools.lean_header = false;
+  config.tools.lean_header = config.tools.compact_header = false;
   config.tools.affine_prediction = false;
   EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 3) << "the residual tools are version 1.3";
   config.tools.residual_context = config.tools.residual_prediction = false;
@@ -92,14 +100,21 @@ TEST(Tools, ToolListsParseAndBadOnesAreNamed) {
   EXPECT_FALSE(t.temporal_prediction);
   EXPECT_TRUE(t.order_map);
   EXPECT_TRUE(t.intra_shift);
-  EXPECT_EQ(enc::tools_text(t),
-            "spatial,order-map,intra-shift,lattice,residual-contexts,affine-prediction,uniform-step,lean-header");
+  EXPECT_EQ(enc::tools_text(t), "spatial,order-map,intra-shift,lattice,residual-contexts,affine-prediction,uniform-step,"
+                                "lean-header,compact-header");
   // The lean header: in all, not in the tools of version 1.4, and alone no version 1.1 tool.
   EXPECT_TRUE(tools("all").lean_header);
   EXPECT_FALSE(enc::CodingTools::up_to_version_1_4().lean_header);
   EXPECT_FALSE(tools("all,-lean-header").lean_header);
   EXPECT_FALSE(tools("paper,lean-header").any());
   EXPECT_EQ(enc::tools_text(tools("paper,spatial,lean-header")), "spatial,lean-header");
+  // The compact header likewise: in all, not in the tools of version 1.5.
+  EXPECT_TRUE(tools("all").compact_header);
+  EXPECT_FALSE(enc::CodingTools::up_to_version_1_5().compact_header);
+  EXPECT_TRUE(enc::CodingTools::up_to_version_1_5().lean_header);
+  EXPECT_FALSE(enc::CodingTools::up_to_version_1_4().compact_header);
+  EXPECT_FALSE(tools("all,-compact-header").compact_header);
+  EXPECT_FALSE(tools("paper,compact-header").any());
   // Residual prediction no longer pays: not in all, and still there by name.
   EXPECT_FALSE(tools("all").residual_prediction);
   EXPECT_TRUE(tools("all,residual-prediction").residual_prediction);
@@ -136,8 +151,9 @@ std::vector<std::vector<int64_t>> traced_mv_ranges(const std::vector<meshio::Mes
 
 TEST(Tools, TheUniformStepGivesTheThreeComponentsOneRange) {
   const std::vector<meshio::Mesh> frames = sample(6);
-  const auto uniform = traced_mv_ranges(frames, tools("all"));
-  const auto own = traced_mv_ranges(frames, tools("all,-uniform-step"));
+  // Without the compact header, whose ranges after the first P-mesh are differences.
+  const auto uniform = traced_mv_ranges(frames, tools("all,-compact-header"));
+  const auto own = traced_mv_ranges(frames, tools("all,-uniform-step,-compact-header"));
   ASSERT_EQ(uniform.size(), frames.size() - 1);
   ASSERT_EQ(own.size(), frames.size() - 1);
   int unequal = 0;
