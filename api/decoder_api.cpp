@@ -235,6 +235,7 @@ struct PushDecoder::State {
   StreamInfo info;
   bool have_info = false;
   bool started = false;  // the stream header (magic, version) is read
+  int version_minor = 0;  // the stream's, once started
   bool ended = false;    // the decoder has passed the end-of-stream checks
   const void* last_faces = nullptr;
   size_t delivered = 0;
@@ -250,18 +251,23 @@ struct PushDecoder::State {
         return true;  // not a stream: said at once
       return n >= 6;
     }
-    if (n < size_t(kUnitHeaderBytes)) return false;
+    if (n < 2) return false;
     const uint8_t* h = buffer.peek();
-    const uint64_t unit_size = uint64_t(h[1]) << 24 | uint64_t(h[2]) << 16 | uint64_t(h[3]) << 8 | uint64_t(h[4]);
+    uint64_t unit_size = 0;
+    int size_bytes = 0;
+    const UnitSizeCode code = parse_unit_size(h + 1, n - 1, version_minor, &unit_size, &size_bytes);
+    if (code == UnitSizeCode::incomplete) return false;
+    if (code != UnitSizeCode::ok) return true;  // refused as soon as it is read
     if (unit_size > uint64_t(::d3dmc::info(SyntaxElement::unit_size).max) || unit_size > options.limits.max_unit_bytes)
       return true;  // refused before its payload is read
-    return n >= size_t(kUnitHeaderBytes) + size_t(unit_size) + size_t(kUnitTrailerBytes);
+    return n >= size_t(1 + size_bytes) + size_t(unit_size) + size_t(kUnitTrailerBytes);
   }
 
   // One step of the decoder, when it can take one; false when it cannot.
   bool step() {
     if (failure) throw *failure;
     if (ended || !can_step()) return false;
+    if (!started && buffer.available() >= 6) version_minor = buffer.peek()[5];
     try {
       if (!decoder->step()) ended = true;
       started = true;

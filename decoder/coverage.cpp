@@ -76,6 +76,7 @@ std::vector<std::string> required_points() {
            "version:1.5", "p_header:mv_range_shared", "p_header:mv_range_per_component", "p_header:depth_reduced",
            // version 1.6: the compact P-mesh header
            "version:1.6", "p_header:inherited", "p_header:not_inherited", "p_header:mv_range_changed",
+           "unit:size_bytes_1", "unit:size_bytes_2", "unit:size_leading_zero", "unit:size_too_long", "unit:size_truncated",
            // rules of clauses 7 to 10 that only a non-conforming stream (or a level) reaches
            "intra_order_mode:1_single_vertex", "rule:i_mesh_alignment_bit", "rule:cabac_alignment_bit",
            "rule:cabac_init_p_mesh", "rule:cabac_init_vertex_map", "rule:end_of_mesh_flag_0",

@@ -129,28 +129,37 @@ int main(int argc, char** argv) {
     std::vector<uint8_t> buffer;
     if (list_units) std::printf("units:\n  %6s %12s  %-16s %10s  %s\n", "unit", "offset", "type", "bytes", "mesh");
     for (;; ++unit) {
-      uint8_t header[kUnitHeaderBytes];
-      const size_t n = source->read(header, kUnitHeaderBytes);
+      // unit_type, then unit_size: u(32), or 1 to 5 bytes in version 1.6 (read one at a time).
+      uint8_t header[kMaxUnitHeaderBytes];
+      const size_t shortest = variable_unit_size(stream_minor) ? 2 : size_t(kUnitHeaderBytes);
+      size_t n = source->read(header, shortest);
       if (n == 0) break;
       if (ended) broken(unit, offset, "data after end_of_stream");
-      if (n < size_t(kUnitHeaderBytes)) broken(unit, offset, "the stream ends inside a unit header");
-      BitReader unit_header(header, kUnitHeaderBytes);
-      const int type = int(unit_header.read_bits(8));
-      const uint64_t size = unit_header.read_bits(32);
+      if (n < shortest) broken(unit, offset, "the stream ends inside a unit header");
+      const int type = header[0];
+      uint64_t size = 0;
+      int size_bytes = 0;
+      UnitSizeCode code;
+      while ((code = parse_unit_size(header + 1, n - 1, stream_minor, &size, &size_bytes)) == UnitSizeCode::incomplete) {
+        if (source->read(header + n, 1) != 1) broken(unit, offset, "the stream ends inside a unit header");
+        ++n;
+      }
+      if (code != UnitSizeCode::ok) broken(unit, offset, "unit_size is not a conforming code");
+      const size_t header_bytes = n;
       if (size > uint64_t(info(SyntaxElement::unit_size).max)) broken(unit, offset, "unit_size out of range");
       const int64_t left = source->bytes_left();
       if (left >= 0 && uint64_t(left) < size + kUnitTrailerBytes)
         broken(unit, offset, "unit_size " + std::to_string(size) + " runs past the end of the stream");
-      buffer.resize(kUnitHeaderBytes + size_t(size) + kUnitTrailerBytes);
-      std::copy(header, header + kUnitHeaderBytes, buffer.begin());
-      if (source->read(buffer.data() + kUnitHeaderBytes, size_t(size) + kUnitTrailerBytes) != size + kUnitTrailerBytes)
+      buffer.resize(header_bytes + size_t(size) + kUnitTrailerBytes);
+      std::copy(header, header + header_bytes, buffer.begin());
+      if (source->read(buffer.data() + header_bytes, size_t(size) + kUnitTrailerBytes) != size + kUnitTrailerBytes)
         broken(unit, offset, "unit_size " + std::to_string(size) + " runs past the end of the stream");
-      const uint8_t* crc = buffer.data() + kUnitHeaderBytes + size;
+      const uint8_t* crc = buffer.data() + header_bytes + size;
       const uint32_t stored = uint32_t(crc[0]) << 24 | uint32_t(crc[1]) << 16 | uint32_t(crc[2]) << 8 | crc[3];
-      const uint32_t computed = uint32_t(crc32(crc32(0L, Z_NULL, 0), buffer.data(), uInt(kUnitHeaderBytes + size)));
+      const uint32_t computed = uint32_t(crc32(crc32(0L, Z_NULL, 0), buffer.data(), uInt(header_bytes + size)));
       if (stored != computed) broken(unit, offset, "unit_crc32 does not match: the unit is corrupt");
-      const uint64_t unit_bytes = kUnitHeaderBytes + size + kUnitTrailerBytes;
-      BitReader payload(buffer.data() + kUnitHeaderBytes, size_t(size));
+      const uint64_t unit_bytes = header_bytes + size + kUnitTrailerBytes;
+      BitReader payload(buffer.data() + header_bytes, size_t(size));
       if (type < 1 || type > 5) broken(unit, offset, "unit_type " + std::to_string(type) + " is reserved");
       if (!have_sequence && type != int(UnitType::sequence_header))
         broken(unit, offset, "the first unit must be a sequence_header");

@@ -125,37 +125,61 @@ class StreamDecoder {
   // Reads unit_size payload bytes and the CRC after the header in unit_; the buffer grows with
   // what actually arrives, so a unit_size beyond the data never allocates for what is not there.
   // Returns the number of bytes after the header that were available.
-  size_t read_unit_body(uint64_t unit_size) {
+  size_t read_unit_body(uint64_t unit_size, size_t header) {
     const size_t need = size_t(unit_size) + kUnitTrailerBytes;
     size_t got = 0;
     while (got < need) {
       const size_t step = std::min(need - got, std::max<size_t>(got, size_t(1) << 16));
-      unit_.resize(kUnitHeaderBytes + got + step);
-      const size_t n = source_.read(unit_.data() + kUnitHeaderBytes + got, step);
+      unit_.resize(header + got + step);
+      const size_t n = source_.read(unit_.data() + header + got, step);
       got += n;
       if (n < step) break;
     }
-    unit_.resize(kUnitHeaderBytes + got);
+    unit_.resize(header + got);
     return got;
   }
 
   // 7.3.2 unit( ). Returns false at the end of the data; else sets *next_offset past the unit.
   bool read_unit(int64_t unit_index, uint64_t offset, bool already_ended, uint64_t* next_offset, bool* ended) {
-    unit_.resize(kUnitHeaderBytes);
-    const size_t header_bytes = source_.read(unit_.data(), kUnitHeaderBytes);
+    // Version 1.6: unit_size takes 1 to 5 bytes, read one at a time after the first.
+    const int minor = sequence_.version_minor;
+    const size_t shortest = variable_unit_size(minor) ? 2 : size_t(kUnitHeaderBytes);
+    unit_.resize(kMaxUnitHeaderBytes);
+    size_t header_bytes = source_.read(unit_.data(), shortest);
     if (header_bytes == 0) return false;
     if (already_ended) {
       // 10.3: bytes after end_of_stream, before they are read as a unit (or the stream's end checks).
-      if (header_bytes < size_t(kUnitHeaderBytes)) D3DMC_COVER("order:trailing_before_unit_header");
+      if (header_bytes < shortest) D3DMC_COVER("order:trailing_before_unit_header");
       if (options_.start_mesh_index > 0 && frames_output_ == 0 && !pending_) D3DMC_COVER("order:trailing_before_start_check");
       throw DecodeError(ErrorClass::trailing_data, unit_index, 0, offset,
                         std::to_string(count_rest(header_bytes)) + " bytes after end_of_stream");
     }
-    if (header_bytes < size_t(kUnitHeaderBytes))
+    if (header_bytes < shortest)
       throw DecodeError(ErrorClass::truncated, unit_index, 0, offset, "the stream ends inside a unit header");
-    BitReader header(unit_.data(), kUnitHeaderBytes, offset * 8);
-    const int unit_type = int(header.read_bits(8));
-    const uint64_t unit_size = header.read_bits(32);
+    const int unit_type = unit_[0];
+    uint64_t unit_size = 0;
+    int size_bytes = 0;
+    UnitSizeCode code;
+    while ((code = parse_unit_size(unit_.data() + 1, header_bytes - 1, minor, &unit_size, &size_bytes)) ==
+           UnitSizeCode::incomplete) {
+      if (source_.read(unit_.data() + header_bytes, 1) != 1) {
+        D3DMC_COVER("unit:size_truncated");
+        throw DecodeError(ErrorClass::truncated, unit_index, unit_type, offset, "the stream ends inside a unit header");
+      }
+      ++header_bytes;
+    }
+    if (code == UnitSizeCode::leading_zero) {
+      D3DMC_COVER("unit:size_leading_zero");
+      throw DecodeError(ErrorClass::out_of_range, unit_index, unit_type, offset,
+                        "unit_size starts with a zero group (unit_size_more_flag 1, unit_size_bits 0)");
+    }
+    if (code == UnitSizeCode::too_long) {
+      D3DMC_COVER("unit:size_too_long");
+      throw DecodeError(ErrorClass::out_of_range, unit_index, unit_type, offset,
+                        "unit_size takes more than " + std::to_string(kMaxUnitSizeBytes) + " bytes");
+    }
+    if (variable_unit_size(minor)) D3DMC_COVER("unit:size_bytes_" + std::to_string(size_bytes));
+    const size_t header = header_bytes;
     auto runs_past = [&](uint64_t left) {
       return DecodeError(ErrorClass::truncated, unit_index, unit_type, offset,
                          "unit_size " + std::to_string(unit_size) + " runs past the end of the stream (" +
@@ -172,21 +196,28 @@ class StreamDecoder {
                             std::to_string(options_.limits.max_unit_bytes) + " bytes per unit (level " +
                             std::to_string(options_.limits.level) + ")");
     try {
-      const size_t body_bytes = read_unit_body(unit_size);
+      const size_t body_bytes = read_unit_body(unit_size, header);
       if (body_bytes < unit_size + kUnitTrailerBytes) throw runs_past(body_bytes);
     } catch (const std::bad_alloc&) {
       throw DecodeError(ErrorClass::limit_exceeded, unit_index, unit_type, offset,
                         "out of memory reading a unit of " + std::to_string(unit_size) + " bytes");
     }
-    const uint8_t* payload = unit_.data() + kUnitHeaderBytes;
+    const uint8_t* payload = unit_.data() + header;
     const uint8_t* crc_bytes = payload + unit_size;
     const uint32_t stored_crc = uint32_t(crc_bytes[0]) << 24 | uint32_t(crc_bytes[1]) << 16 |
                                 uint32_t(crc_bytes[2]) << 8 | uint32_t(crc_bytes[3]);
     const uint32_t computed_crc =
-        uint32_t(crc32(crc32(0L, Z_NULL, 0), unit_.data(), uInt(kUnitHeaderBytes + unit_size)));
+        uint32_t(crc32(crc32(0L, Z_NULL, 0), unit_.data(), uInt(header + unit_size)));
     if (trace_.on()) trace_.comment("unit " + std::to_string(unit_index) + " at byte " + std::to_string(offset));
     trace_.element(offset * 8, SyntaxElement::unit_type, unit_type);
-    trace_.element(offset * 8 + 8, SyntaxElement::unit_size, int64_t(unit_size));
+    if (variable_unit_size(minor)) {
+      for (int i = 0; i < size_bytes; ++i) {
+        trace_.element((offset + 1 + i) * 8, SyntaxElement::unit_size_more_flag, unit_[1 + i] >> 7);
+        trace_.element((offset + 1 + i) * 8 + 1, SyntaxElement::unit_size_bits, unit_[1 + i] & 0x7F);
+      }
+    } else {
+      trace_.element(offset * 8 + 8, SyntaxElement::unit_size, int64_t(unit_size));
+    }
     if (stored_crc != computed_crc) {
       // 10.3: the CRC is checked before the unit type is looked at.
       if (unit_type < info(SyntaxElement::unit_type).min || unit_type > info(SyntaxElement::unit_type).max ||
@@ -204,7 +235,7 @@ class StreamDecoder {
       throw DecodeError(ErrorClass::out_of_range, unit_index, unit_type, offset,
                         "unit_type " + std::to_string(unit_type) + " is reserved");
     }
-    BitReader reader(payload, size_t(unit_size), (offset + kUnitHeaderBytes) * 8);
+    BitReader reader(payload, size_t(unit_size), (offset + header) * 8);
     try {
       dispatch(UnitType(unit_type), reader, context, ended);
     } catch (const SyntaxFailure& failure) {
@@ -218,8 +249,8 @@ class StreamDecoder {
       throw DecodeError(ErrorClass::limit_exceeded, unit_index, unit_type, offset,
                         "the unit needs an allocation larger than the decoder supports");
     }
-    trace_.element((offset + kUnitHeaderBytes + unit_size) * 8, SyntaxElement::unit_crc32, stored_crc);
-    *next_offset = offset + kUnitHeaderBytes + unit_size + kUnitTrailerBytes;
+    trace_.element((offset + header + unit_size) * 8, SyntaxElement::unit_crc32, stored_crc);
+    *next_offset = offset + header + unit_size + kUnitTrailerBytes;
     return true;
   }
 

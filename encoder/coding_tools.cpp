@@ -43,8 +43,9 @@ const std::vector<ToolInfo>& coding_tool_table() {
       {"compact-header", "(version 1.6) after the first P-mesh of a GOM, the P-mesh header takes mv_quant_bits, "
        "octree_depth_reduction and the four binarization parameters from the previous P-mesh with one "
        "p_header_inherit_flag (the encoder keeps the previous binarization where its estimated cost is within the "
-       "bits saved), and codes mv_range as a signed difference from the previous P-mesh's: a stream with any tool of "
-       "version 1.1 or later is then version 1.6 (with lean-header only, whose header it extends)",
+       "bits saved), and codes mv_range as a signed difference from the previous P-mesh's; every unit codes its "
+       "unit_size in 1 to 5 bytes of 7 bits rather than 4: a stream with any tool of version 1.1 or later is then "
+       "version 1.6 (with lean-header only, whose header it extends)",
        &CodingTools::compact_header},
   };
   return table;

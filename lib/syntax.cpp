@@ -33,6 +33,38 @@ std::string descriptor_text(const SyntaxElementInfo& info) {
   return "?";
 }
 
+std::string unit_size_code(int version_minor, uint64_t payload_size) {
+  std::string out;
+  if (!variable_unit_size(version_minor)) {
+    for (int i = 3; i >= 0; --i) out.push_back(char(uint8_t(payload_size >> (8 * i))));
+    return out;
+  }
+  const int n = unit_header_bytes(version_minor, payload_size) - 1;
+  for (int i = n - 1; i >= 0; --i) out.push_back(char(uint8_t(((payload_size >> (7 * i)) & 0x7F) | (i > 0 ? 0x80 : 0))));
+  return out;
+}
+
+UnitSizeCode parse_unit_size(const uint8_t* p, size_t n, int version_minor, uint64_t* size, int* bytes) {
+  if (!variable_unit_size(version_minor)) {
+    if (n < 4) return UnitSizeCode::incomplete;
+    *size = uint64_t(p[0]) << 24 | uint64_t(p[1]) << 16 | uint64_t(p[2]) << 8 | uint64_t(p[3]);
+    *bytes = 4;
+    return UnitSizeCode::ok;
+  }
+  uint64_t value = 0;
+  for (int i = 0; i < kMaxUnitSizeBytes; ++i) {
+    if (size_t(i) >= n) return UnitSizeCode::incomplete;
+    if (i == 0 && p[0] == 0x80) return UnitSizeCode::leading_zero;
+    value = value << 7 | (p[i] & 0x7F);
+    if ((p[i] & 0x80) == 0) {
+      *size = value;
+      *bytes = i + 1;
+      return UnitSizeCode::ok;
+    }
+  }
+  return UnitSizeCode::too_long;
+}
+
 const char* unit_type_name(int unit_type) {
   switch (unit_type) {
     case 1: return "sequence_header";

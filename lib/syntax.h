@@ -45,9 +45,30 @@ enum class UnitType : uint8_t {
 };
 const char* unit_type_name(int unit_type);
 
-// Bytes of a unit that are not payload: unit_type, unit_size, unit_crc32.
+// Bytes of a unit that are not payload: unit_type, unit_size, unit_crc32 (unit_size u(32), as in
+// streams of a version before 1.6).
 inline constexpr int kUnitHeaderBytes = 5;
 inline constexpr int kUnitTrailerBytes = 4;
+
+// 7.3.2 (version 1.6): unit_size in 1 to 5 bytes of unit_size_more_flag u(1) and unit_size_bits
+// u(7), the most significant 7 bits first; the first byte is not 0x80 (no leading zero group).
+inline constexpr int kVariableUnitSizeVersionMinor = 6;
+inline constexpr bool variable_unit_size(int version_minor) { return version_minor >= kVariableUnitSizeVersionMinor; }
+inline constexpr int kMaxUnitSizeBytes = 5;
+inline constexpr int kMaxUnitHeaderBytes = 1 + kMaxUnitSizeBytes;
+// Bytes of unit_type and unit_size of a unit with a payload of payload_size bytes.
+inline constexpr int unit_header_bytes(int version_minor, uint64_t payload_size) {
+  if (!variable_unit_size(version_minor)) return kUnitHeaderBytes;
+  int n = 1;
+  while (n < kMaxUnitSizeBytes && (payload_size >> (7 * n)) != 0) ++n;
+  return 1 + n;
+}
+// The unit_size bytes of a payload of payload_size bytes.
+std::string unit_size_code(int version_minor, uint64_t payload_size);
+enum class UnitSizeCode { ok, incomplete, leading_zero, too_long };
+// Parses unit_size from the n bytes at p (those after unit_type): on ok, *size and its byte count
+// *bytes; incomplete: more bytes are needed; leading_zero and too_long: not a conforming code.
+UnitSizeCode parse_unit_size(const uint8_t* p, size_t n, int version_minor, uint64_t* size, int* bytes);
 
 // 7.4.4 intra_order_mode values.
 enum class IntraOrderMode : uint8_t {

@@ -327,6 +327,31 @@ void expect_same(const d3dmc::Frame& a, const d3dmc::Frame& b) {
   EXPECT_EQ(a.md5, b.md5);
 }
 
+TEST(Api, PushDecodeOfAVersion16StreamByteByByte) {
+  // Version 1.6 units have a unit_size of 1 to 5 bytes: the push decoder waits for the whole code.
+  const std::vector<uint8_t> bytes =
+      read_file(std::string(D3DMC_SOURCE_DIR) + "/conformance/streams/COMPACT_A_1/stream.d3dmc");
+  ASSERT_EQ(bytes[5], 6);
+  const std::vector<d3dmc::Frame> expected = pull_all(bytes);
+  ASSERT_EQ(expected.size(), 22u);
+  d3dmc::PushDecoder decoder;
+  std::vector<d3dmc::Frame> frames;
+  d3dmc::Frame frame;
+  for (size_t fed = 0; fed < bytes.size(); ++fed) {
+    decoder.feed(bytes.data() + fed, 1);
+    while (decoder.next(&frame) == d3dmc::PushDecoder::Status::frame) frames.push_back(frame);
+    // Every unit is decoded once its last byte is fed: with the end_of_stream unit still to come,
+    // every frame but the last is out (the last waits for the end of the input).
+    if (fed + 3 == bytes.size()) EXPECT_EQ(frames.size(), expected.size() - 1);
+  }
+  EXPECT_EQ(decoder.bytes_buffered(), 0u) << "every unit decoded as it completes";
+  decoder.end_of_input();
+  while (decoder.next(&frame) == d3dmc::PushDecoder::Status::frame) frames.push_back(frame);
+  EXPECT_EQ(decoder.next(&frame), d3dmc::PushDecoder::Status::end);
+  ASSERT_EQ(frames.size(), expected.size());
+  for (size_t i = 0; i < frames.size(); ++i) EXPECT_EQ(frames[i].md5, expected[i].md5) << "frame " << i;
+}
+
 TEST(Api, PushDecodeInSmallChunksGivesTheWholeBufferFrames) {
   const std::vector<uint8_t> bytes = read_file(kStream);
   const std::vector<d3dmc::Frame> expected = pull_all(bytes);

@@ -64,7 +64,8 @@ std::vector<std::map<std::string, int64_t>> p_headers(const std::vector<uint8_t>
     if (!(fields >> position >> name >> descriptor >> colon >> value) || colon != ":") continue;
     if (name == "mesh_time_delta_minus1") out.emplace_back();
     if (!out.empty() && name != "cabac_alignment_zero_bit" && descriptor != "ae(v)" && name != "unit_crc32" &&
-        name != "unit_type" && name != "unit_size" && name.rfind("frame_md5", 0) != 0 && name.rfind("mesh_", 0) != 0)
+        name != "unit_type" && name != "unit_size" && name.rfind("frame_md5", 0) != 0 && name.rfind("mesh_", 0) != 0 &&
+        name.rfind("unit_", 0) != 0)
       out.back()[name] = value;
   }
   return out;

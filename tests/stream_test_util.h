@@ -31,21 +31,45 @@ inline void put_be32(std::vector<uint8_t>& out, uint32_t v) {
   for (int i = 0; i < 4; ++i) out.push_back(uint8_t(v >> (24 - 8 * i)));
 }
 
+// unit_size at p (clause 7.3.2): u(32) before version 1.6, then 1 to 5 bytes of 7 bits each, most
+// significant first, bit 7 set in all but the last. Sets *bytes to the bytes it takes.
+inline uint64_t unit_size_at(const uint8_t* p, int version_minor, size_t* bytes) {
+  if (version_minor < 6) {
+    *bytes = 4;
+    return be32(p);
+  }
+  uint64_t size = 0;
+  size_t n = 0;
+  do size = size << 7 | (p[n] & 0x7F);
+  while ((p[n++] & 0x80) != 0);
+  *bytes = n;
+  return size;
+}
+inline void put_unit_size(std::vector<uint8_t>& out, int version_minor, uint64_t size) {
+  if (version_minor < 6) return put_be32(out, uint32_t(size));
+  int n = 1;
+  while (n < 5 && (size >> (7 * n)) != 0) ++n;
+  for (int i = n - 1; i >= 0; --i) out.push_back(uint8_t(((size >> (7 * i)) & 0x7F) | (i > 0 ? 0x80 : 0)));
+}
+
 // The units of a well-formed stream, after its 6-byte header.
 inline std::vector<Unit> split_units(const std::vector<uint8_t>& s) {
   std::vector<Unit> units;
-  for (size_t at = 6; at + 9 <= s.size();) {
-    const uint32_t size = be32(&s[at + 1]);
-    units.push_back({s[at], std::vector<uint8_t>(s.begin() + long(at + 5), s.begin() + long(at + 5 + size))});
-    at += 9 + size;
+  for (size_t at = 6; at + 6 <= s.size();) {
+    size_t bytes = 0;
+    const uint64_t size = unit_size_at(&s[at + 1], s[5], &bytes);
+    const size_t payload = at + 1 + bytes;
+    units.push_back({s[at], std::vector<uint8_t>(s.begin() + long(payload), s.begin() + long(payload + size))});
+    at = payload + size + 4;
   }
   return units;
 }
 
+// Appends a unit to `out`, a stream whose 6-byte header is already there.
 inline void append_unit(std::vector<uint8_t>& out, int type, const std::vector<uint8_t>& payload) {
   const size_t start = out.size();
   out.push_back(uint8_t(type));
-  put_be32(out, uint32_t(payload.size()));
+  put_unit_size(out, out[5], payload.size());
   out.insert(out.end(), payload.begin(), payload.end());
   put_be32(out, uint32_t(crc32(crc32(0L, Z_NULL, 0), out.data() + start, uInt(out.size() - start))));
 }

@@ -13,6 +13,7 @@
 #include "bit_writer.h"
 #include "cabac_encoder.h"
 #include "decode_frames.h"
+#include "stream_test_util.h"
 #include "decoder.h"
 #include "encoder.h"
 #include "intra_coder.h"
@@ -180,27 +181,17 @@ TEST(VertexMap, TheMapNeedsTheTool) {
 
 // ---- streams a decoder must reject ------------------------------------------------------------
 
-struct Unit {
-  size_t offset;
-  size_t size;
-};
-
-Unit i_mesh_unit(const std::vector<uint8_t>& s) {
-  for (size_t at = 6; at + 9 <= s.size();) {
-    const size_t size = size_t(s[at + 1]) << 24 | size_t(s[at + 2]) << 16 | size_t(s[at + 3]) << 8 | s[at + 4];
-    if (s[at] == uint8_t(UnitType::i_mesh)) return {at, size};
-    at += 9 + size;
-  }
-  ADD_FAILURE() << "no i_mesh unit";
-  return {0, 0};
-}
-
 // The stream with its I-mesh payload replaced: vertex_count, intra_order_mode, and the bytes after
 // draco_data.
 std::vector<uint8_t> with_i_mesh(const std::vector<uint8_t>& s, uint32_t vertex_count, IntraOrderMode mode,
                                  const std::vector<uint8_t>& order_bytes) {
-  const Unit u = i_mesh_unit(s);
-  const uint8_t* payload = s.data() + u.offset + 5;
+  std::vector<test::Unit> units = test::split_units(s);
+  auto u = std::find_if(units.begin(), units.end(), [](const test::Unit& x) { return x.type == int(UnitType::i_mesh); });
+  if (u == units.end()) {
+    ADD_FAILURE() << "no i_mesh unit";
+    return s;
+  }
+  const uint8_t* payload = u->payload.data();
   const size_t o = s[5] >= 1 ? 1 : 0;  // version 1.1: intra_lattice_shift precedes intra_order_mode
   const size_t draco_size = size_t(payload[17 + o]) << 24 | size_t(payload[18 + o]) << 16 |
                             size_t(payload[19 + o]) << 8 | payload[20 + o];
@@ -208,14 +199,8 @@ std::vector<uint8_t> with_i_mesh(const std::vector<uint8_t>& s, uint32_t vertex_
   for (int b = 0; b < 4; ++b) p[8 + size_t(b)] = uint8_t(vertex_count >> (24 - 8 * b));
   p[16 + o] = uint8_t(mode);
   p.insert(p.end(), order_bytes.begin(), order_bytes.end());
-  std::vector<uint8_t> out(s.begin(), s.begin() + std::ptrdiff_t(u.offset));
-  out.push_back(uint8_t(UnitType::i_mesh));
-  for (int b = 0; b < 4; ++b) out.push_back(uint8_t(p.size() >> (24 - 8 * b)));
-  out.insert(out.end(), p.begin(), p.end());
-  const uint32_t crc = uint32_t(crc32(crc32(0L, Z_NULL, 0), out.data() + u.offset, uInt(5 + p.size())));
-  for (int b = 0; b < 4; ++b) out.push_back(uint8_t(crc >> (24 - 8 * b)));
-  out.insert(out.end(), s.begin() + std::ptrdiff_t(u.offset + 9 + u.size), s.end());
-  return out;
+  u->payload = std::move(p);
+  return test::join_units(s, units);
 }
 
 // One I-mesh coded with the vertex map, and its parts.

@@ -1,5 +1,7 @@
 #include "compact_header_cases.h"
 
+#include <zlib.h>
+
 #include <stdexcept>
 #include <string>
 
@@ -65,6 +67,20 @@ std::vector<uint8_t> rewrite_header(const std::vector<uint8_t>& payload, const C
   while (!w.byte_aligned()) w.write_bit(0);
   std::vector<uint8_t> out = w.bytes();
   out.insert(out.end(), payload.begin() + std::ptrdiff_t(h.data_byte), payload.end());
+  return out;
+}
+
+// The stream with the unit at `at` written with `size_code` as its unit_size bytes (its payload and
+// a CRC-32 over the new header kept right).
+std::vector<uint8_t> with_size_code(const std::vector<uint8_t>& s, size_t at, const std::vector<uint8_t>& size_code) {
+  const std::vector<uint8_t> payload = payload_at(s, at);
+  const size_t old_header = unit_header_bytes(s[5], payload.size());
+  std::vector<uint8_t> out(s.begin(), s.begin() + std::ptrdiff_t(at + 1));
+  out.insert(out.end(), size_code.begin(), size_code.end());
+  out.insert(out.end(), payload.begin(), payload.end());
+  const uint32_t crc = uint32_t(crc32(crc32(0L, Z_NULL, 0), out.data() + at, uInt(out.size() - at)));
+  for (int i = 0; i < 4; ++i) out.push_back(uint8_t(crc >> (24 - 8 * i)));
+  out.insert(out.end(), s.begin() + std::ptrdiff_t(at + old_header + payload.size() + 4), s.end());
   return out;
 }
 
@@ -135,6 +151,38 @@ std::vector<Case> compact_header_cases(const CaseBuilders& build) {
             " below zero: the mv_range it gives, -1, is outside [0, LatticeMax] (clause 7.4.5).",
         s, how, "mv_range_shared_delta of the second p_mesh set to -(previous mv_range) - 1 = " + delta +
                     ", CRC recomputed"));
+    // The unit_size of version 1.6 (clause 7.3.2) of the first p_mesh unit, mis-coded.
+    const size_t first_at = unit_at(base, UnitType::p_mesh, 0);
+    const uint64_t size = payload_at(base, first_at).size();
+    if (size < 128) throw std::runtime_error("compact reject base: the first P-mesh has fewer than 128 bytes");
+    const std::string code = unit_size_code(base[5], size);
+    std::vector<uint8_t> zero_first{0x80};
+    zero_first.insert(zero_first.end(), code.begin(), code.end());
+    const std::vector<uint8_t> leading = with_size_code(base, first_at, zero_first);
+    expect_rejected("UNITSIZE_A_1", leading, dec::ErrorClass::out_of_range, "unit_size starts with a zero group");
+    out.push_back(edited_reject(
+        "UNITSIZE_A_1", dec::ErrorClass::out_of_range,
+        "The unit_size of the first p_mesh unit (" + std::to_string(size) + " bytes) coded in " +
+            std::to_string(zero_first.size()) + " bytes with a leading zero group (a first byte of 0x80: "
+            "unit_size_more_flag 1, unit_size_bits 0), which clause 7.4.2 forbids, the CRC-32 made right: "
+            "rejected as the header is read.",
+        leading, how, "unit_size of the first p_mesh prefixed with the byte 0x80, CRC recomputed"));
+    const std::vector<uint8_t> six{0x81, 0x80, 0x80, 0x80, 0x80, 0x00};
+    const std::vector<uint8_t> long_code = with_size_code(base, first_at, six);
+    expect_rejected("UNITSIZE_B_1", long_code, dec::ErrorClass::out_of_range, "unit_size takes more than 5 bytes");
+    out.push_back(edited_reject(
+        "UNITSIZE_B_1", dec::ErrorClass::out_of_range,
+        "A unit_size of the first p_mesh unit whose fifth byte still has unit_size_more_flag 1 (81 80 80 80 80 "
+        "00): more than the 5 bytes clause 7.4.2 allows, rejected at the fifth byte.",
+        long_code, how, "unit_size of the first p_mesh replaced by the bytes 81 80 80 80 80 00, CRC recomputed"));
+    const std::vector<uint8_t> cut(base.begin(), base.begin() + std::ptrdiff_t(first_at + 2));
+    expect_rejected("UNITSIZE_C_1", cut, dec::ErrorClass::truncated, "the stream ends inside a unit header");
+    out.push_back(edited_reject(
+        "UNITSIZE_C_1", dec::ErrorClass::truncated,
+        "The stream cut after the unit_type and the first unit_size byte of the first p_mesh unit, a byte with "
+        "unit_size_more_flag 1: it ends inside the unit header.",
+        cut, how, "the stream cut " + std::to_string(first_at + 2) + " bytes in, after the first byte of the first "
+                  "p_mesh unit's unit_size"));
   }
   return out;
 }

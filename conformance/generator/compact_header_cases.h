@@ -9,7 +9,8 @@
 
 namespace d3dmc::conformance {
 
-// COMPACT_A_1, COMPACT_B_1 and the reject case COMPACTRANGE_A_1.
+// COMPACT_A_1, COMPACT_B_1 and the reject cases COMPACTRANGE_A_1 and UNITSIZE_A_1 to UNITSIZE_C_1
+// (the unit_size of version 1.6).
 std::vector<Case> compact_header_cases(const CaseBuilders& build);
 
 }  // namespace d3dmc::conformance

@@ -10,35 +10,46 @@ namespace d3dmc::conformance {
 
 namespace {
 
-size_t unit_size_at(const std::vector<uint8_t>& s, size_t at) {
-  return size_t(s[at + 1]) << 24 | size_t(s[at + 2]) << 16 | size_t(s[at + 3]) << 8 | s[at + 4];
+// unit_size of the unit at `at` (the stream's version decides its code) and the header's bytes.
+size_t unit_size_at(const std::vector<uint8_t>& s, size_t at, size_t* header) {
+  uint64_t size = 0;
+  int bytes = 0;
+  if (parse_unit_size(s.data() + at + 1, s.size() - at - 1, s[5], &size, &bytes) != UnitSizeCode::ok)
+    throw std::runtime_error("a unit header of the base stream does not parse");
+  *header = 1 + size_t(bytes);
+  return size_t(size);
 }
 
 }  // namespace
 
 size_t unit_at(const std::vector<uint8_t>& s, UnitType type, int nth) {
-  for (size_t at = 6; at + 9 <= s.size();) {
-    const size_t size = unit_size_at(s, at);
+  for (size_t at = 6; at + 6 <= s.size();) {
+    size_t header = 0;
+    const size_t size = unit_size_at(s, at, &header);
     if (s[at] == uint8_t(type) && nth-- == 0) return at;
-    at += 9 + size;
+    at += header + size + 4;
   }
   throw std::runtime_error("the base stream lacks a unit wanted");
 }
 
 std::vector<uint8_t> payload_at(const std::vector<uint8_t>& s, size_t at) {
-  const size_t size = unit_size_at(s, at);
-  return std::vector<uint8_t>(s.begin() + std::ptrdiff_t(at + 5), s.begin() + std::ptrdiff_t(at + 5 + size));
+  size_t header = 0;
+  const size_t size = unit_size_at(s, at, &header);
+  return std::vector<uint8_t>(s.begin() + std::ptrdiff_t(at + header), s.begin() + std::ptrdiff_t(at + header + size));
 }
 
 std::vector<uint8_t> with_payload(const std::vector<uint8_t>& s, size_t at, const std::vector<uint8_t>& payload) {
-  const size_t size = unit_size_at(s, at);
+  size_t header = 0;
+  const size_t size = unit_size_at(s, at, &header);
   std::vector<uint8_t> out(s.begin(), s.begin() + std::ptrdiff_t(at));
   out.push_back(s[at]);
-  for (int i = 0; i < 4; ++i) out.push_back(uint8_t(uint32_t(payload.size()) >> (24 - 8 * i)));
+  const std::string size_code = unit_size_code(s[5], payload.size());
+  out.insert(out.end(), size_code.begin(), size_code.end());
   out.insert(out.end(), payload.begin(), payload.end());
-  const uint32_t crc = uint32_t(crc32(crc32(0L, Z_NULL, 0), out.data() + at, uInt(5 + payload.size())));
+  const uint32_t crc =
+      uint32_t(crc32(crc32(0L, Z_NULL, 0), out.data() + at, uInt(1 + size_code.size() + payload.size())));
   for (int i = 0; i < 4; ++i) out.push_back(uint8_t(crc >> (24 - 8 * i)));
-  out.insert(out.end(), s.begin() + std::ptrdiff_t(at + 9 + size), s.end());
+  out.insert(out.end(), s.begin() + std::ptrdiff_t(at + header + size + 4), s.end());
   return out;
 }
 

@@ -198,16 +198,19 @@ EMSCRIPTEN_KEEPALIVE uint32_t d3dmc_wasm_frame_leaves(Stream* s, const int32_t**
 }
 
 // The size in bytes of every i_mesh and p_mesh unit (header and CRC included), in stream order,
-// from the unit headers (7.3.2: unit_type u(8), unit_size u(32), payload, unit_crc32 u(32)), as
-// far as they are whole. Returns the number of mesh units.
+// from the unit headers (7.3.2: unit_type u(8), unit_size (u(32), or 1 to 5 bytes in version 1.6),
+// payload, unit_crc32 u(32)), as far as they are whole. Returns the number of mesh units.
 EMSCRIPTEN_KEEPALIVE uint32_t d3dmc_wasm_mesh_unit_bytes(Stream* s, const uint32_t** sizes) {
   s->unit_bytes.clear();
   const std::vector<uint8_t>& b = s->bytes;
   uint64_t at = 6;  // stream_magic, version_major, version_minor
-  while (at + kUnitHeaderBytes <= b.size()) {
+  const int version_minor = b.size() >= 6 ? b[5] : 0;
+  while (at + 2 <= b.size()) {
     const uint8_t type = b[at];
-    const uint64_t size = (uint64_t(b[at + 1]) << 24) | (uint64_t(b[at + 2]) << 16) | (uint64_t(b[at + 3]) << 8) | b[at + 4];
-    const uint64_t whole = kUnitHeaderBytes + size + kUnitTrailerBytes;
+    uint64_t size = 0;
+    int size_bytes = 0;
+    if (parse_unit_size(b.data() + at + 1, b.size() - at - 1, version_minor, &size, &size_bytes) != UnitSizeCode::ok) break;
+    const uint64_t whole = 1 + uint64_t(size_bytes) + size + kUnitTrailerBytes;
     if (at + whole > b.size()) break;
     if (type == uint8_t(UnitType::i_mesh) || type == uint8_t(UnitType::p_mesh)) s->unit_bytes.push_back(uint32_t(whole));
     at += whole;
