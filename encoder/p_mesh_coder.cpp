@@ -454,29 +454,11 @@ PMeshCoded code_p_mesh(const std::vector<LatticePoint>& previous, const std::vec
                                       ? params.header_history
                                       : nullptr;
   const int depth_reduction = geometry.root_log2 - max_depth;
-  bool inherit = false;
-  if (history && history->mv_quant_bits == quant_bits && history->octree_depth_reduction == depth_reduction) {
-    const Binarization previous{history->mv_unary_cutoff, history->mv_eg_order};
-    const Binarization previous_residual{history->residual_unary_cutoff, history->residual_eg_order};
-    const int forced = overrides && overrides->header_inherit ? overrides->header_inherit(params.mesh_index) : -1;
-    if (forced >= 0) {
-      inherit = forced == 1;
-    } else {
-      double extra = binarization_bits(histogram, coded, previous) - binarization_bits(histogram, coded, binarization);
-      double saved = double(info(SyntaxElement::mv_quant_bits).bits + ue_bits(uint64_t(depth_reduction)) +
-                            info(SyntaxElement::mv_unary_cutoff).bits + info(SyntaxElement::mv_eg_order).bits);
-      if (params.neighbourhood) {
-        extra += binarization_bits(residual_histogram, coded, previous_residual) -
-                 binarization_bits(residual_histogram, coded, residual_binarization);
-        saved += info(SyntaxElement::residual_unary_cutoff).bits + info(SyntaxElement::residual_eg_order).bits;
-      }
-      inherit = extra <= saved;
-    }
-    if (inherit) {
-      binarization = previous;
-      if (params.neighbourhood) residual_binarization = previous_residual;
-    }
-  }
+  const bool inherit =
+      history && inherit_header(*history, quant_bits, depth_reduction, histogram,
+                                params.neighbourhood ? residual_histogram : nullptr, coded,
+                                overrides && overrides->header_inherit ? overrides->header_inherit(params.mesh_index) : -1,
+                                &binarization, &residual_binarization);
   out.header_inherited = inherit;
   out.header_history.available = params.compact_header;
   out.header_history.mv_quant_bits = quant_bits;

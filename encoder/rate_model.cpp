@@ -136,6 +136,31 @@ double binarization_bits(const std::vector<int64_t> histogram[3], const bool cod
   return bits;
 }
 
+bool inherit_header(const PHeaderHistory& previous, int quant_bits, int depth_reduction,
+                    const std::vector<int64_t> histogram[3], const std::vector<int64_t>* residual_histogram,
+                    const bool coded[3], int forced, Binarization* binarization, Binarization* residual) {
+  if (previous.mv_quant_bits != quant_bits || previous.octree_depth_reduction != depth_reduction) return false;
+  const Binarization motion{previous.mv_unary_cutoff, previous.mv_eg_order};
+  const Binarization residuals{previous.residual_unary_cutoff, previous.residual_eg_order};
+  bool inherit = forced == 1;
+  if (forced < 0) {
+    double extra = binarization_bits(histogram, coded, motion) - binarization_bits(histogram, coded, *binarization);
+    double saved = double(info(SyntaxElement::mv_quant_bits).bits + ue_bits(uint64_t(depth_reduction)) +
+                          info(SyntaxElement::mv_unary_cutoff).bits + info(SyntaxElement::mv_eg_order).bits);
+    if (residual_histogram) {
+      extra += binarization_bits(residual_histogram, coded, residuals) -
+               binarization_bits(residual_histogram, coded, *residual);
+      saved += info(SyntaxElement::residual_unary_cutoff).bits + info(SyntaxElement::residual_eg_order).bits;
+    }
+    inherit = extra <= saved;
+  }
+  if (inherit) {
+    *binarization = motion;
+    if (residual_histogram) *residual = residuals;
+  }
+  return inherit;
+}
+
 int ue_bits(uint64_t value) {
   int j = 0;
   while (((value + 1) >> (j + 1)) != 0) ++j;

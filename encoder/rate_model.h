@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "contexts.h"
+#include "syntax.h"
 
 namespace d3dmc::enc {
 
@@ -57,5 +58,13 @@ Binarization choose_binarization(const std::vector<int64_t> histogram[3], const 
 double binarization_bits(const std::vector<int64_t> histogram[3], const bool coded[3], const Binarization& b);
 // Bits of an ue(v) code of value.
 int ue_bits(uint64_t value);
+// Version 1.6 (Annex A.5.1e): whether a P-mesh header inherits from the previous P-mesh's, whose
+// quantization and depth must be this one's: where forced (0 or 1; -1: the encoder's choice), or
+// where coding the magnitudes (and, with residual_histogram, the residuals) with the previous
+// binarizations costs, by the estimate that chose this mesh's, no more than the header bits the
+// flag leaves out. When it does, *binarization and *residual become the previous ones.
+bool inherit_header(const PHeaderHistory& previous, int quant_bits, int depth_reduction,
+                    const std::vector<int64_t> histogram[3], const std::vector<int64_t>* residual_histogram,
+                    const bool coded[3], int forced, Binarization* binarization, Binarization* residual);
 
 }  // namespace d3dmc::enc
