@@ -8,7 +8,7 @@ namespace d3dmc {
 
 inline constexpr uint32_t kStreamMagic = 0x44334D43;  // "D3MC"
 inline constexpr int kVersionMajor = 1;
-inline constexpr int kVersionMinor = 5;  // the highest this code reads and writes
+inline constexpr int kVersionMinor = 6;  // the highest this code reads and writes
 
 enum class Descriptor { U, UV, UE, SE, F64, B8, AE, F1 };
 
@@ -45,9 +45,30 @@ enum class UnitType : uint8_t {
 };
 const char* unit_type_name(int unit_type);
 
-// Bytes of a unit that are not payload: unit_type, unit_size, unit_crc32.
+// Bytes of a unit that are not payload: unit_type, unit_size, unit_crc32 (unit_size u(32), as in
+// streams of a version before 1.6).
 inline constexpr int kUnitHeaderBytes = 5;
 inline constexpr int kUnitTrailerBytes = 4;
+
+// 7.3.2 (version 1.6): unit_size in 1 to 5 bytes of unit_size_more_flag u(1) and unit_size_bits
+// u(7), the most significant 7 bits first; the first byte is not 0x80 (no leading zero group).
+inline constexpr int kVariableUnitSizeVersionMinor = 6;
+inline constexpr bool variable_unit_size(int version_minor) { return version_minor >= kVariableUnitSizeVersionMinor; }
+inline constexpr int kMaxUnitSizeBytes = 5;
+inline constexpr int kMaxUnitHeaderBytes = 1 + kMaxUnitSizeBytes;
+// Bytes of unit_type and unit_size of a unit with a payload of payload_size bytes.
+inline constexpr int unit_header_bytes(int version_minor, uint64_t payload_size) {
+  if (!variable_unit_size(version_minor)) return kUnitHeaderBytes;
+  int n = 1;
+  while (n < kMaxUnitSizeBytes && (payload_size >> (7 * n)) != 0) ++n;
+  return 1 + n;
+}
+// The unit_size bytes of a payload of payload_size bytes.
+std::string unit_size_code(int version_minor, uint64_t payload_size);
+enum class UnitSizeCode { ok, incomplete, leading_zero, too_long };
+// Parses unit_size from the n bytes at p (those after unit_type): on ok, *size and its byte count
+// *bytes; incomplete: more bytes are needed; leading_zero and too_long: not a conforming code.
+UnitSizeCode parse_unit_size(const uint8_t* p, size_t n, int version_minor, uint64_t* size, int* bytes);
 
 // 7.4.4 intra_order_mode values.
 enum class IntraOrderMode : uint8_t {
@@ -81,6 +102,27 @@ inline constexpr int kAffineRidge[4] = {0, 16, 4, 1};
 // the three, and octree_depth_reduction in place of mv_range[ 3 ] and octree_max_depth.
 inline constexpr int kLeanHeaderVersionMinor = 5;
 inline constexpr bool lean_p_mesh_header(int version_minor) { return version_minor >= kLeanHeaderVersionMinor; }
+
+// 7.3.5 (version 1.6): after the first P-mesh of a GOM, the P-mesh header codes
+// p_header_inherit_flag, by which it takes its quantization and entropy-coder parameters from the
+// previous P-mesh of the GOM, and its motion ranges as differences from that P-mesh's.
+inline constexpr int kCompactHeaderVersionMinor = 6;
+inline constexpr bool compact_p_mesh_header(int version_minor) { return version_minor >= kCompactHeaderVersionMinor; }
+
+// 8.4.1 (version 1.6): what a P-mesh header leaves to the next P-mesh of its GOM. Emptied at
+// every I-mesh (and so where random access starts decoding); set by every P-mesh.
+struct PHeaderHistory {
+  bool available = false;  // a P-mesh of the GOM precedes
+  int mv_quant_bits = 0;
+  int64_t mv_range[3] = {0, 0, 0};
+  int octree_depth_reduction = 0;
+  int mv_unary_cutoff = 0;
+  int mv_eg_order = 0;
+  int residual_unary_cutoff = 0;
+  int residual_eg_order = 0;
+  int residual_prediction_weight = 0;
+  int affine_prediction_ridge = 0;
+};
 
 // 7.4.7 cell_mode values.
 enum class CellMode : uint8_t { direct = 0, mean = 1, trilinear = 2, predicted = 3 };
