@@ -342,7 +342,9 @@ TEST(Api, PushDecodeOfAVersion16StreamByteByByte) {
     while (decoder.next(&frame) == d3dmc::PushDecoder::Status::frame) frames.push_back(frame);
     // Every unit is decoded once its last byte is fed: with the end_of_stream unit still to come,
     // every frame but the last is out (the last waits for the end of the input).
-    if (fed + 3 == bytes.size()) EXPECT_EQ(frames.size(), expected.size() - 1);
+    if (fed + 3 == bytes.size()) {
+      EXPECT_EQ(frames.size(), expected.size() - 1);
+    }
   }
   EXPECT_EQ(decoder.bytes_buffered(), 0u) << "every unit decoded as it completes";
   decoder.end_of_input();
