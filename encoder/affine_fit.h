@@ -23,8 +23,22 @@ struct FitNeighbours {
   }
 };
 
-// ridge: affine_prediction_ridge 1..3; reference_v: the vertex's reference position; mean: the
-// rounded mean motion of 8.4.7. Writes the three components of the correction.
+// The normal equations of one vertex's fit, which do not depend on the ridge: set up once,
+// they give the correction at every ridge (the encoder weighs all of them).
+class AffineSystem {
+ public:
+  // reference_v: the vertex's reference position; mean: the rounded mean motion of 8.4.7.
+  AffineSystem(const FitNeighbours& neighbours, const int32_t* reference_v, const int64_t mean[3]);
+  // ridge: affine_prediction_ridge 1..3. Writes the three components of the correction.
+  void correction(int ridge, int64_t out[3]) const;
+
+ private:
+  int n_;  // neighbours fitted; below 2 no correction
+  int64_t target_[3] = {0, 0, 0};
+  int64_t gram_[3][3] = {}, cross_[3][3] = {};
+};
+
+// The same for one ridge.
 void affine_fit_correction(int ridge, const FitNeighbours& neighbours, const int32_t* reference_v,
                            const int64_t mean[3], int64_t correction[3]);
 

@@ -21,12 +21,6 @@ Quantizer::Quantizer(const std::vector<Motion>& motion, int mv_quant_bits, int r
     for (int c = 0; c < 3; ++c) range[c] = (range[c] * range_scale + 255) / 256;
 }
 
-int32_t Quantizer::quantize(double d, int c) const {
-  if (range[c] == 0) return 0;
-  const int64_t q = std::llround(d * double(levels) / double(range[c]));
-  return int32_t(std::clamp(q, -max_coded, max_coded));
-}
-
 OctreeGeometry::OctreeGeometry(const std::vector<LatticePoint>& reference) {
   LatticePoint lo = reference[0], hi = reference[0];
   for (const LatticePoint& p : reference)

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <vector>
@@ -30,7 +31,19 @@ struct Quantizer {
   // quantization step serves x, y and z (the squared error weighs the components alike).
   Quantizer(const std::vector<Motion>& motion, int mv_quant_bits, int range_scale = 256, bool uniform_step = false);
 
-  int32_t quantize(double d, int c) const;
+  int32_t quantize(double d, int c) const {
+    if (range[c] == 0) return 0;
+    const int64_t q = round_half_away(d * double(levels) / double(range[c]));
+    return int32_t(q < -max_coded ? -max_coded : q > max_coded ? max_coded : q);
+  }
+  // std::llround, inline: the RD search quantizes every cell's mean and corners at every
+  // quantization tried, and the library call is a large part of that.
+  static int64_t round_half_away(double x) {
+    if (!(std::fabs(x) < 0x1p62)) return std::llround(x);
+    const int64_t t = int64_t(x);       // toward zero
+    const double fraction = x - double(t);  // exact
+    return t + int64_t(fraction >= 0.5) - int64_t(fraction <= -0.5);  // no branch: the data decide
+  }
   int64_t dequantize(int64_t q, int c) const {
     const int64_t magnitude = ((q < 0 ? -q : q) * range[c] + (levels >> 1)) / levels;
     return q < 0 ? -magnitude : magnitude;

@@ -136,6 +136,17 @@ class TreeWriter {
   PMeshCoded& stats_;
 };
 
+// log2( 1 + m ), the bits estimate of a magnitude m: tabulated for the small magnitudes most
+// motions and residuals have (the estimates sum it over every vertex for each candidate).
+double log2_one_plus(int64_t m) {
+  static const std::vector<double> table = [] {
+    std::vector<double> t(4096);
+    for (size_t k = 0; k < t.size(); ++k) t[k] = std::log2(1.0 + double(k));
+    return t;
+  }();
+  return size_t(m) < table.size() ? table[size_t(m)] : std::log2(1.0 + double(m));
+}
+
 RdModes rd_modes(Mode mode) {
   switch (mode) {
     case Mode::direct: return RdModes::direct_only;
@@ -251,13 +262,15 @@ Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<
       // promise the fewest bits.
       const int ridges = params.affine_prediction ? 4 : 1, weights = params.residual_prediction ? 4 : 1;
       double least = 0;
+      const std::vector<std::vector<Motion>> by_ridge =
+          open_loop_residuals_by_ridge(*params.neighbourhood, reference, motion, ridges);
       for (int ridge = 0; ridge < ridges; ++ridge) {
-        const std::vector<Motion> fitted = open_loop_residuals(*params.neighbourhood, reference, motion, ridge);
+        const std::vector<Motion>& fitted = by_ridge[size_t(ridge)];
         for (int w = 0; w < weights; ++w) {
           std::vector<Motion> weighted = weighted_residuals(*params.neighbourhood, fitted, w);
           double bits = 0;
           for (const Motion& m : weighted)
-            for (int c = 0; c < 3; ++c) bits += std::log2(1.0 + double(std::abs(m[c])));
+            for (int c = 0; c < 3; ++c) bits += log2_one_plus(std::abs(m[c]));
           if ((ridge == 0 && w == 0) || bits < least) {
             least = bits;
             out.residuals = std::move(weighted);
@@ -315,7 +328,7 @@ double estimated_bits(const std::vector<LatticePoint>& reference, const std::vec
   if (neighbourhood) motion = open_loop_residuals(*neighbourhood, reference, motion, affine_ridge);
   double sum = 0;
   for (const Motion& m : motion)
-    for (int c = 0; c < 3; ++c) sum += std::log2(1.0 + double(std::abs(m[c])));
+    for (int c = 0; c < 3; ++c) sum += log2_one_plus(std::abs(m[c]));
   return sum;
 }
 

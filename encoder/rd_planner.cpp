@@ -41,6 +41,19 @@ class Search {
     for (size_t i = 0; i < order_.size(); ++i) {
       zero_prefix_[i + 1] = zero_prefix_[i] + vertex_error(order_[i], Motion{0, 0, 0});
     }
+    if (params.residual_classes) {
+      // The neighbours earlier in the prediction order, by their place in the search's order:
+      // the same for every quantization tried.
+      const Neighbourhood& nb = *params.residual_classes;
+      std::vector<uint32_t> position(order_.size());
+      for (size_t i = 0; i < order_.size(); ++i) position[order_[i]] = uint32_t(i);
+      earlier_first_.assign(1, 0);
+      for (const uint32_t v : order_) {
+        for (uint32_t k = nb.first[v]; k < nb.first[v + 1]; ++k)
+          if (nb.rank[nb.neighbours[k]] <= nb.rank[v]) earlier_.push_back(position[nb.neighbours[k]]);
+        earlier_first_.push_back(uint32_t(earlier_.size()));
+      }
+    }
   }
 
   RdPlan run() {
@@ -258,7 +271,8 @@ class Search {
   PerVertex per_vertex(const std::vector<Motion>& values, const Quantizer& quantizer, const bool coded[3],
                        int prefix_offset) const {
     const size_t count = order_.size();
-    std::vector<Values> quantized(count);
+    thread_local std::vector<Values> quantized;
+    quantized.resize(count);
     std::vector<int64_t> histogram[3];
     for (int c = 0; c < 3; ++c) histogram[c].assign(size_t(quantizer.max_coded) + 1, 0);
     const MeshLattice* snap = params_.snap;
@@ -278,15 +292,11 @@ class Search {
     PerVertex out{binarization, ValueRates(contexts_, binarization, quantizer.max_coded, coded, prefix_offset), {}, {}, {}};
     // Residual contexts: each vertex's classes from the quantized values of its neighbours
     // earlier in the prediction order.
-    const Neighbourhood* nb = prefix_offset == kCtxResidualPrefix ? params_.residual_classes : nullptr;
+    const bool nb = prefix_offset == kCtxResidualPrefix && params_.residual_classes;
     std::vector<ValueRates> class_rates;
-    std::vector<uint32_t> position;
-    if (nb) {
+    if (nb)
       for (int k = 0; k < kResidualContextClasses; ++k)
         class_rates.emplace_back(contexts_, binarization, quantizer.max_coded, coded, residual_prefix_context(k, 0));
-      position.assign(values.size(), 0);
-      for (size_t i = 0; i < count; ++i) position[order_[i]] = uint32_t(i);
-    }
     out.cost.assign(count + 1, 0);
     out.distortion.assign(count + 1, 0);
     if (params_.lambda_grid) out.bits.assign(count + 1, 0);
@@ -306,13 +316,10 @@ class Search {
       const double dist = error_measure(e[0], e[1], e[2]);
       double bits = 0;
       if (nb) {
-        int64_t n = 0, sum[3] = {0, 0, 0};
-        for (uint32_t k = nb->first[v]; k < nb->first[v + 1]; ++k) {
-          const uint32_t u = nb->neighbours[k];
-          if (nb->rank[u] > nb->rank[v]) continue;
-          ++n;
-          for (int c = 0; c < 3; ++c) sum[c] += std::abs(quantized[position[u]][c]);
-        }
+        const int64_t n = earlier_first_[i + 1] - earlier_first_[i];
+        int64_t sum[3] = {0, 0, 0};
+        for (uint32_t k = earlier_first_[i]; k < earlier_first_[i + 1]; ++k)
+          for (int c = 0; c < 3; ++c) sum[c] += std::abs(quantized[earlier_[k]][c]);
         for (int c = 0; c < 3; ++c) bits += class_rates[size_t(residual_context_class(n, sum[c]))].bits(c, quantized[i][c]);
       } else {
         bits = out.rates.bits(0, quantized[i][0]) + out.rates.bits(1, quantized[i][1]) + out.rates.bits(2, quantized[i][2]);
@@ -344,11 +351,18 @@ class Search {
     }
 
     // Bottom-up: children follow their parent in nodes_, so a reverse sweep sees them first.
-    std::vector<double> best(nodes_.size()), best_distortion(nodes_.size()), mean_distortion(nodes_.size());
+    // The tree-sized buffers are kept per thread from evaluation to evaluation: fresh ones per
+    // quantization cost more in page faults (the freed heap given back each time) than the
+    // search's sweeps. Every node's entry is written before it is read.
+    thread_local std::vector<double> best, best_distortion;
+    // A mean replacement's distortion summed along the order up to mean_reached (its end when
+    // the sum was not cut short): a cell whose one child holds all its vertices goes on from it.
+    thread_local std::vector<double> mean_distortion;
+    thread_local std::vector<uint32_t> mean_reached;
+    for (auto* v : {&best, &best_distortion, &mean_distortion}) v->resize(nodes_.size());
+    mean_reached.resize(nodes_.size());
     e.choice.assign(nodes_.size(), kZero);
     const bool grid = params_.lambda_grid != nullptr;
-    // Kept per thread from evaluation to evaluation: a fresh tree-sized buffer per quantization
-    // costs more in page faults than the grid's sweeps.
     thread_local std::vector<NodeOptions> options;
     if (grid) options.assign(nodes_.size(), NodeOptions{});
     for (size_t n = nodes_.size(); n-- > 0;) {
@@ -370,6 +384,22 @@ class Search {
           distortion = c_distortion;
         }
       };
+      // The split's J, known before the leaf options are (the children come first in the sweep).
+      double split_cost = INFINITY, split_distortion = 0;
+      if (node.splittable) {
+        split_cost = lambda * (bin_bits(nonzero_ctx, 1) + bin_bits(split_ctx, 1));
+        for (int32_t child : node.child)
+          if (child >= 0) {
+            split_cost += best[size_t(child)];
+            split_distortion += best_distortion[size_t(child)];
+          }
+      }
+      // The distortion sums only grow: a leaf option whose J, part summed, reaches the best J
+      // so far (consider takes a strictly smaller J) or exceeds the split's (considered last)
+      // cannot be chosen: its sum stops there and it is not considered (the others' J stay
+      // exact), unless the lambda grid needs the whole sum.
+      const bool whole = opts != nullptr;
+      auto hopeless = [&](double partial_cost) { return !whole && (partial_cost >= cost || partial_cost > split_cost); };
       if (params_.modes != RdModes::trilinear_only) {
         const double d = direct_distortion[node.end] - direct_distortion[node.begin];
         consider(kDirect, direct_cost[node.end] - direct_cost[node.begin] + lambda * (leaf_bits + mode_bits(kDirect)), d);
@@ -384,18 +414,22 @@ class Search {
       if (params_.modes == RdModes::all) {
         // Mean replacement codes the same vectors whatever the cell's size: a cell whose one
         // child holds all its vertices has that child's distortion.
-        double d;
+        // The vertices' order within the cell is the child's, so the sums agree to the bit.
         const Values q = quantizer.quantize(node.mean);
+        const double bits = leaf_bits + mode_bits(kMean) + vector_bits(q);
+        double d = 0;
+        uint32_t i = node.begin;
         if (node.single_child) {
-          d = mean_distortion[size_t(*std::max_element(node.child, node.child + 8))];
-        } else {
-          const Motion r = quantizer.dequantize(q);
-          d = 0;
-          for (uint32_t i = node.begin; i < node.end; ++i) d += vertex_error(order_[i], r);
+          const size_t child = size_t(*std::max_element(node.child, node.child + 8));
+          d = mean_distortion[child];
+          i = mean_reached[child];
         }
+        const Motion r = quantizer.dequantize(q);
+        for (; i < node.end && !hopeless(d + lambda * bits); ++i) d += vertex_error(order_[i], r);
         mean_distortion[n] = d;
-        consider(kMean, d + lambda * (leaf_bits + mode_bits(kMean) + vector_bits(q)), d);
-        if (opts) opts->add(d, leaf_bits + mode_bits(kMean) + vector_bits(q));
+        mean_reached[n] = i;
+        if (i == node.end) consider(kMean, d + lambda * bits, d);
+        if (opts) opts->add(d, bits);
       }
       if (node.fit >= 0) {
         Motion corner[8];
@@ -407,27 +441,18 @@ class Search {
         }
         const int s = geometry_.root_log2 - node.depth;
         double d = 0;
-        // The distortion only grows: once J reaches the best so far, trilinear cannot be chosen
-        // (consider takes a strictly smaller J), unless the lambda grid needs the whole sum.
-        const bool whole = opts != nullptr;
-        for (uint32_t i = node.begin; i < node.end && (whole || d + lambda * bits < cost); ++i) {
+        uint32_t i = node.begin;
+        for (; i < node.end && !hopeless(d + lambda * bits); ++i) {
           const uint32_t v = order_[i];
           const int64_t u[3] = {reference_[v][0] - node.origin[0], reference_[v][1] - node.origin[1],
                                 reference_[v][2] - node.origin[2]};
           d += vertex_error(v, trilinear_motion(corner, u, s));
         }
-        consider(kTrilinear, d + lambda * bits, d);
+        if (i == node.end) consider(kTrilinear, d + lambda * bits, d);
         if (opts) opts->add(d, bits);
       }
       if (node.splittable) {
-        double split_cost = lambda * (bin_bits(nonzero_ctx, 1) + bin_bits(split_ctx, 1));
         if (opts) opts->split_bits = bin_bits(nonzero_ctx, 1) + bin_bits(split_ctx, 1);
-        double split_distortion = 0;
-        for (int32_t child : node.child)
-          if (child >= 0) {
-            split_cost += best[size_t(child)];
-            split_distortion += best_distortion[size_t(child)];
-          }
         consider(kSplit, split_cost, split_distortion);
       }
       best[n] = cost;
@@ -537,6 +562,9 @@ class Search {
   std::vector<Node> nodes_;
   std::vector<Fit> fits_;
   std::vector<double> zero_prefix_;
+  // With residual contexts: the places in order_ of each vertex's neighbours earlier in the
+  // prediction order, earlier_[ earlier_first_[ i ] .. earlier_first_[ i + 1 ] ) for order_[ i ].
+  std::vector<uint32_t> earlier_first_, earlier_;
 };
 
 }  // namespace

@@ -46,6 +46,33 @@ std::vector<Motion> open_loop_residuals(const Neighbourhood& n, const std::vecto
   return residual;
 }
 
+std::vector<std::vector<Motion>> open_loop_residuals_by_ridge(const Neighbourhood& n, const std::vector<LatticePoint>& reference,
+                                                              const std::vector<Motion>& motion, int ridges) {
+  std::vector<std::vector<Motion>> residual(size_t(ridges), std::vector<Motion>(motion.size()));
+  for (uint32_t v = 0; v < motion.size(); ++v) {
+    int64_t sum[3] = {0, 0, 0}, count = 0;
+    FitNeighbours fit;
+    for (uint32_t k = n.first[v]; k < n.first[v + 1]; ++k) {
+      const uint32_t u = n.neighbours[k];
+      if (n.rank[u] > n.rank[v]) continue;
+      ++count;
+      for (int c = 0; c < 3; ++c) sum[c] += motion[u][c];
+      if (ridges > 1) fit.add(reference[u].data(), motion[u].data());
+    }
+    int64_t mean[3];
+    for (int c = 0; c < 3; ++c) mean[c] = rounded_mean(sum[c], count);
+    for (int c = 0; c < 3; ++c) residual[0][v][c] = motion[v][c] - mean[c];
+    if (ridges == 1) continue;
+    const AffineSystem system(fit, reference[v].data(), mean);
+    for (int ridge = 1; ridge < ridges; ++ridge) {
+      int64_t correction[3];
+      system.correction(ridge, correction);
+      for (int c = 0; c < 3; ++c) residual[size_t(ridge)][v][c] = motion[v][c] - mean[c] - correction[c];
+    }
+  }
+  return residual;
+}
+
 std::vector<Motion> weighted_residuals(const Neighbourhood& n, const std::vector<Motion>& residuals, int weight) {
   if (weight == 0) return residuals;
   std::vector<Motion> out(residuals.size());

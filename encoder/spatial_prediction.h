@@ -29,6 +29,12 @@ std::vector<Motion> open_loop_residuals(const Neighbourhood& neighbourhood, cons
 std::vector<Motion> open_loop_residuals(const Neighbourhood& neighbourhood, const std::vector<LatticePoint>& reference,
                                         const std::vector<Motion>& motion, int ridge);
 
+// The same at every ridge 0 .. ridges - 1 at once, the neighbour sums and the fit's normal
+// equations shared: element r is open_loop_residuals( neighbourhood, reference, motion, r ).
+std::vector<std::vector<Motion>> open_loop_residuals_by_ridge(const Neighbourhood& neighbourhood,
+                                                              const std::vector<LatticePoint>& reference,
+                                                              const std::vector<Motion>& motion, int ridges);
+
 // The open-loop residuals with residual prediction (8.4.7, version 1.3): each minus weight / 4 of
 // the rounded mean of the residuals of its neighbours earlier in the prediction order.
 std::vector<Motion> weighted_residuals(const Neighbourhood& neighbourhood, const std::vector<Motion>& residuals, int weight);

@@ -1,0 +1,138 @@
+// The encoder's shortcuts give what the long way gives, to the bit: the RD search that stops a
+// cell's distortion sum once that cell cannot win against the search that sums every vertex
+// (which the lambda grid needs), the inline rounding of the quantizer against std::llround, and
+// the open-loop residuals of every affine ridge at once against those of each ridge alone.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <random>
+
+#include "contexts.h"
+#include "neighbourhood.h"
+#include "octree_plan.h"
+#include "rd_planner.h"
+#include "spatial_prediction.h"
+
+using namespace d3dmc;
+
+namespace {
+
+// A mesh-like cloud: points in a box of the lattice, each moved by a smooth field plus noise, a
+// few by far more (as a limb moves), and triangles between neighbours in index order.
+struct Cloud {
+  std::vector<LatticePoint> reference;
+  std::vector<enc::Motion> motion;
+  std::vector<Triangle> faces;
+};
+
+Cloud cloud(uint32_t count, uint64_t seed) {
+  std::mt19937_64 random(seed);
+  Cloud out;
+  for (uint32_t v = 0; v < count; ++v) {
+    LatticePoint p;
+    for (int c = 0; c < 3; ++c) p[size_t(c)] = int32_t(random() % 4096);
+    out.reference.push_back(p);
+    enc::Motion m;
+    for (int c = 0; c < 3; ++c) {
+      const double smooth = 40 * std::sin(0.002 * p[size_t((c + 1) % 3)]) + 15 * std::cos(0.003 * p[size_t(c)]);
+      m[size_t(c)] = int64_t(std::lround(smooth)) + int64_t(random() % 7) - 3;
+      if (random() % 50 == 0) m[size_t(c)] += int64_t(random() % 400) - 200;
+    }
+    out.motion.push_back(m);
+    if (v >= 2) out.faces.push_back({v - 2, v - 1, v});
+  }
+  return out;
+}
+
+void expect_same_plan(const enc::CellPlan& a, const enc::CellPlan& b, const std::string& where) {
+  ASSERT_EQ(a.vertices, b.vertices) << where;
+  ASSERT_EQ(a.nonzero, b.nonzero) << where;
+  ASSERT_EQ(a.split, b.split) << where;
+  ASSERT_EQ(a.mode, b.mode) << where;
+  ASSERT_EQ(a.values, b.values) << where;
+  ASSERT_EQ(a.children.size(), b.children.size()) << where;
+  for (size_t k = 0; k < a.children.size(); ++k) expect_same_plan(a.children[k], b.children[k], where + "/" + std::to_string(k));
+}
+
+TEST(RdSearch, StoppingHopelessSumsChangesNoDecision) {
+  const Cloud c = cloud(3000, 7);
+  const enc::OctreeGeometry geometry(c.reference);
+  const ContextTable contexts = initial_contexts();
+  const enc::Neighbourhood neighbourhood = enc::build_neighbourhood(uint32_t(c.reference.size()), c.faces);
+  const std::vector<enc::Motion> residuals = enc::open_loop_residuals(neighbourhood, c.motion);
+  int splits = 0, leaves = 0;
+  for (enc::RdModes modes : {enc::RdModes::all, enc::RdModes::trilinear_direct, enc::RdModes::trilinear_only})
+    for (bool squared : {false, true})
+      for (bool spatial : {false, true})
+        for (double lambda : {0.05, 1.0, 20.0}) {
+          enc::RdParams params;
+          params.modes = modes;
+          params.squared_error = squared;
+          params.lambda = squared ? 9.5 * lambda * lambda : lambda;
+          params.max_quant_bits = 11;
+          if (spatial) {
+            params.predicted_residuals = &residuals;
+            params.residual_classes = &neighbourhood;
+          }
+          const enc::RdPlan pruned = enc::rd_plan(c.reference, c.motion, geometry, contexts, params);
+          // With a lambda grid every option's distortion is summed over all its vertices.
+          const std::vector<double> grid = {params.lambda};
+          params.lambda_grid = &grid;
+          const enc::RdPlan whole = enc::rd_plan(c.reference, c.motion, geometry, contexts, params);
+          const std::string where = "modes " + std::to_string(int(modes)) + (squared ? " squared" : " euclidean") +
+                                    (spatial ? " spatial" : "") + " lambda " + std::to_string(lambda);
+          EXPECT_EQ(pruned.cost, whole.cost) << where;
+          EXPECT_EQ(pruned.distortion, whole.distortion) << where;
+          EXPECT_EQ(pruned.mv_quant_bits, whole.mv_quant_bits) << where;
+          expect_same_plan(pruned.plan, whole.plan, where);
+          (pruned.plan.split ? splits : leaves)++;
+        }
+  EXPECT_GT(splits, 0) << "the cases reach split cells";
+}
+
+TEST(RdSearch, TheSearchDoesNotDependOnTheThreadCount) {
+  const Cloud c = cloud(2000, 11);
+  const enc::OctreeGeometry geometry(c.reference);
+  const ContextTable contexts = initial_contexts();
+  enc::RdParams params;
+  params.lambda = 0.5;
+  params.max_quant_bits = 15;  // the search over every other quantization, then its neighbours
+  const enc::RdPlan one = enc::rd_plan(c.reference, c.motion, geometry, contexts, params);
+  params.threads = 2;
+  const enc::RdPlan two = enc::rd_plan(c.reference, c.motion, geometry, contexts, params);
+  EXPECT_EQ(one.cost, two.cost);
+  EXPECT_EQ(one.mv_quant_bits, two.mv_quant_bits);
+  expect_same_plan(one.plan, two.plan, "two threads");
+}
+
+TEST(RdSearch, TheQuantizerRoundsAsLlround) {
+  const double halves[] = {0.5, 1.5, 2.5, -0.5, -1.5, -2.5, 0.49999999999999994, -0.49999999999999994,
+                           std::nextafter(0.5, 1.0), std::nextafter(-0.5, -1.0), 4503599627370495.5,
+                           4503599627370497.0, 9007199254740993.0, -9007199254740993.0, 0.0, -0.0,
+                           1e-300, -1e-300, 0x1p62, -0x1p62, std::nextafter(0x1p62, 0.0)};
+  for (const double x : halves) EXPECT_EQ(enc::Quantizer::round_half_away(x), std::llround(x)) << x;
+  std::mt19937_64 random(5);
+  std::uniform_real_distribution<double> spread(-1e6, 1e6);
+  for (int i = 0; i < 100000; ++i) {
+    const double x = spread(random) / double(1 + random() % 1000);
+    ASSERT_EQ(enc::Quantizer::round_half_away(x), std::llround(x)) << x;
+  }
+}
+
+TEST(RdSearch, EveryRidgeAtOnceGivesEachRidgesResiduals) {
+  const Cloud c = cloud(4000, 3);
+  const enc::Neighbourhood neighbourhood = enc::build_neighbourhood(uint32_t(c.reference.size()), c.faces);
+  const std::vector<std::vector<enc::Motion>> by_ridge =
+      enc::open_loop_residuals_by_ridge(neighbourhood, c.reference, c.motion, 4);
+  ASSERT_EQ(by_ridge.size(), 4u);
+  for (int ridge = 0; ridge < 4; ++ridge)
+    EXPECT_EQ(by_ridge[size_t(ridge)], enc::open_loop_residuals(neighbourhood, c.reference, c.motion, ridge)) << ridge;
+  EXPECT_NE(by_ridge[1], by_ridge[0]) << "the fit corrects the mean";
+  const std::vector<std::vector<enc::Motion>> mean_only = enc::open_loop_residuals_by_ridge(neighbourhood, c.reference, c.motion, 1);
+  ASSERT_EQ(mean_only.size(), 1u);
+  EXPECT_EQ(mean_only[0], by_ridge[0]);
+}
+
+}  // namespace
