@@ -3,8 +3,9 @@ add_executable(d3dmc-bench codec_bench.cpp)
 target_link_libraries(d3dmc-bench PRIVATE d3dmc_encoder d3dmc_decoder d3dmc_meshio d3dmc_cli)
 target_compile_definitions(d3dmc-bench PRIVATE D3DMC_SHARED_DATA="${D3DMC_SHARED_DATA}"
                                                D3DMC_SAMPLE_DIR="${PROJECT_SOURCE_DIR}/samples"
-                                               D3DMC_DECODER="$<TARGET_FILE:d3dmc-dec>")
-add_dependencies(d3dmc-bench d3dmc-dec)
+                                               D3DMC_DECODER="$<TARGET_FILE:d3dmc-dec>"
+                                               D3DMC_ENCODER="$<TARGET_FILE:d3dmc-enc>")
+add_dependencies(d3dmc-bench d3dmc-dec d3dmc-enc)
 add_executable(d3dmc-imesh-bench imesh_order_bench.cpp)
 target_link_libraries(d3dmc-imesh-bench PRIVATE d3dmc_encoder d3dmc_meshio)
 target_compile_definitions(d3dmc-imesh-bench PRIVATE D3DMC_SHARED_DATA="${D3DMC_SHARED_DATA}")

@@ -4,8 +4,11 @@
 // hash, the whole decoder process beside its core, and a rate target's search against one
 // encode at the lambda it ends with.
 //   d3dmc-bench [SEQUENCE_FOLDER] [repeats] [--decode-only] [--baseline-decoder DEC]
+//               [--baseline-encoder ENC]
 // Without a folder it takes horse-gallop from the shared sequences, or, where they are absent
 // (a fresh clone), the bundled sample, and says so.
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -15,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "child_process.h"
 #include "decoder.h"
 #include "encoder.h"
 #include "mesh_io.h"
@@ -42,6 +46,35 @@ double best_of(int repeats, F&& run) {
   return times[times.size() / 2];
 }
 
+// User and system time of this process so far (every thread's).
+double cpu_seconds() {
+  struct rusage usage {};
+  getrusage(RUSAGE_SELF, &usage);
+  return double(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) + 1e-6 * double(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return values[values.size() / 2];
+}
+
+// The medians of the wall and the CPU time of repeats runs.
+struct Timing {
+  double wall, cpu;
+};
+template <typename F>
+Timing timed(int repeats, F&& run) {
+  std::vector<double> wall, cpu;
+  for (int i = 0; i < repeats; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = cpu_seconds();
+    run();
+    cpu.push_back(cpu_seconds() - cpu_start);
+    wall.push_back(seconds_since(start));
+  }
+  return {median(wall), median(cpu)};
+}
+
 const char* kUsage =
     "usage: d3dmc-bench [SEQUENCE_FOLDER] [REPEATS]\n"
     "  SEQUENCE_FOLDER  frames to encode and decode in every mode (default: horse-gallop of the\n"
@@ -50,6 +83,9 @@ const char* kUsage =
     "  --decode-only    encode each stream once, untimed, and time only the decoding\n"
     "  --baseline-decoder DEC  also time another d3dmc-dec (e.g. an earlier build) on the same\n"
     "                   streams, interleaved with this one, and print this one's time as a ratio\n"
+    "  --baseline-encoder ENC  also run another d3dmc-enc (e.g. an earlier build) and this build's\n"
+    "                   on the folder, in turns, paper and all tools on 1 and 2 threads, and print\n"
+    "                   this one's encode CPU time as a ratio to the baseline's\n"
     "  --dry-run        say which sequence and repeats would be benchmarked, and stop\n"
     "  --version        print the version and the stream versions it writes and reads\n"
     "The shared sequences are looked for in D3DMC_SHARED_DATA when that is set, else in the\n"
@@ -61,7 +97,7 @@ const char* kUsage =
 int main(int argc, char** argv) {
   std::vector<std::string> positional;
   bool dry_run = false, decode_only = false;
-  std::string baseline_decoder;
+  std::string baseline_decoder, baseline_encoder;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     if (arg == "--decode-only") {
@@ -74,6 +110,14 @@ int main(int argc, char** argv) {
         return 2;
       }
       baseline_decoder = argv[++i];
+      continue;
+    }
+    if (arg == "--baseline-encoder") {
+      if (i + 1 == argc || !std::filesystem::is_regular_file(argv[i + 1])) {
+        std::fprintf(stderr, "d3dmc-bench: --baseline-encoder needs an encoder program\n%s", kUsage);
+        return 2;
+      }
+      baseline_encoder = argv[++i];
       continue;
     }
     if (arg == "--dry-run") {
@@ -146,6 +190,7 @@ int main(int argc, char** argv) {
       {"rdo-ti-direct, 5..11, 2 thr", enc::Mode::rdo_trilinear_direct, 0, 2, false},
       {"rdo-ti, 5..11, 2 threads", enc::Mode::rdo_trilinear, 0, 2, false},
       {"rdo + all tools, 2 threads", enc::Mode::rdo, 0, 2, true},
+      {"rdo + all tools, 1 thread", enc::Mode::rdo, 0, 1, true},
   };
   auto make_config = [](const Config& c) {
     enc::EncoderConfig config;
@@ -159,7 +204,8 @@ int main(int argc, char** argv) {
     }
     return config;
   };
-  std::printf("%-30s %10s %14s %10s %10s %10s\n", "encode", "seconds", "vertex-frames/s", "x direct", "x rdo", "bpvf");
+  std::printf("%-30s %10s %10s %14s %10s %10s %10s\n", "encode", "seconds", "cpu s", "vertex-frames/s", "x direct", "x rdo",
+              "bpvf");
   double direct_seconds = 0, rdo_seconds = 0;
   std::vector<uint8_t> direct_stream, rdo_stream, tools_stream;
   for (const Config& c : configs) {
@@ -167,7 +213,8 @@ int main(int argc, char** argv) {
     enc::EncodeResult result;
     const bool needed = c.mode == enc::Mode::direct || (c.mode == enc::Mode::rdo && c.qbits == 0 && c.threads == 2);
     if (decode_only && !needed) continue;
-    const double s = best_of(decode_only ? 1 : repeats, [&] { result = enc::encode_sequence(frames, config); });
+    const Timing timing = timed(decode_only ? 1 : repeats, [&] { result = enc::encode_sequence(frames, config); });
+    const double s = timing.wall;
     if (c.mode == enc::Mode::direct) {
       direct_seconds = s;
       direct_stream = result.stream;
@@ -180,9 +227,36 @@ int main(int argc, char** argv) {
         rdo_seconds = s;
       }
     }
-    std::printf("%-30s %10.3f %14.3e %10.2f %10s %10.3f\n", c.name, s, vertex_frames / s, s / direct_seconds,
+    std::printf("%-30s %10.3f %10.3f %14.3e %10.2f %10s %10.3f\n", c.name, s, timing.cpu, vertex_frames / s, s / direct_seconds,
                 rdo_seconds > 0 ? (std::to_string(s / rdo_seconds).substr(0, 4)).c_str() : "-",
                 8.0 * double(result.stream.size()) / vertex_frames);
+  }
+
+  // This build's d3dmc-enc and the baseline's in turns, so that both see the same load; CPU
+  // time of the child processes (reading the frames included), which the load changes least.
+  if (!baseline_encoder.empty() && !decode_only) {
+    const std::string out = (std::filesystem::temp_directory_path() / "d3dmc-bench-encode.d3dmc").string();
+    std::printf("\n%-30s %10s %10s %10s\n", "d3dmc-enc, CPU seconds", "this", "baseline", "ratio");
+    for (const char* tools : {"paper", "all"})
+      for (const char* threads : {"1", "2"}) {
+        auto command = [&](const std::string& program) {
+          return std::vector<std::string>{program, folder, "-o", out, "-y", "-q", "--no-hash", "--tools", tools, "--threads", threads};
+        };
+        std::vector<double> ours, theirs;
+        for (int i = 0; i < repeats; ++i) {
+          const bench::Run a = bench::measure(command(D3DMC_ENCODER)), b = bench::measure(command(baseline_encoder));
+          if (a.status != 0 || b.status != 0) {
+            std::fprintf(stderr, "d3dmc-bench: an encode with --tools %s failed\n", tools);
+            return 1;
+          }
+          ours.push_back(a.cpu_seconds);
+          theirs.push_back(b.cpu_seconds);
+        }
+        const double a = median(ours), b = median(theirs);
+        std::printf("%-30s %10.3f %10.3f %9.3fx\n", (std::string("--tools ") + tools + ", " + threads + " thread" +
+                                                     (threads[0] == '1' ? "" : "s")).c_str(), a, b, a / b);
+      }
+    std::filesystem::remove(out);
   }
 
   // A rate target: the search against one encode at the lambda it ends with (all tools).
