@@ -136,8 +136,8 @@ std::string render_results_page(const Ctc& ctc, const std::vector<PointResult>& 
   if (!info.machine.empty()) page << "- Machine: " << info.machine << ".";
   else page << "-";
   page << " The sweep runs one RD point per core at a time; every encoder and decoder "
-          "runs single-threaded, so the speeds below are those of one core, with other points running on the "
-          "other cores.\n";
+          "runs single-threaded, and the speeds below are from the CPU time of the thread that runs the point "
+          "(what the other points take of the other cores is not counted).\n";
   if (info.wall_seconds > 0) {
     page << "- Wall time: " << duration_text(info.wall_seconds) << " for the whole command";
     if (info.build_seconds > 0 || info.sweep_seconds > 0)
