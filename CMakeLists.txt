@@ -15,6 +15,7 @@ find_package(LibLZMA REQUIRED)
 find_package(Threads REQUIRED)
 find_package(draco CONFIG REQUIRED)
 find_package(OpenMesh CONFIG REQUIRED)
+find_package(assimp CONFIG REQUIRED)
 # BUILD_TESTING (on by default): the test suite, which needs GoogleTest; off, the codec, its
 # tools and the library build without it.
 include(CTest)

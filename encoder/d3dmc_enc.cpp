@@ -35,12 +35,16 @@ const char* kUsage =
     "                         ...), in number order; other mesh files there are skipped and named.\n"
     "                         Animation files: .glb/.gltf (morph targets and skins baked at --fps),\n"
     "                         .md2 (frames in file order), .pc2/.mdd point caches (with --base),\n"
-    "                         .wrl (VRML97 CoordinateInterpolator: a frame per key, at its time)\n"
-    "  --clip NAME|N          glTF: the animation to bake, by name or index (default: the first)\n"
-    "  --no-weld              glTF: keep the file's vertices (by default vertices that coincide in\n"
-    "                         every frame, the seams of texture coordinates and normals, are merged)\n"
-    "  --weld-map FILE        glTF: write the map from the file's vertices to the welded ones, for\n"
-    "                         d3dmc-dec --unweld\n"
+    "                         .wrl (VRML97 CoordinateInterpolator: a frame per key, at its time);\n"
+    "                         through Assimp .dae (Collada), .fbx, .md5mesh (with its .md5anim),\n"
+    "                         .x, .ms3d, .b3d, .smd (skins, node and morph animation baked at --fps)\n"
+    "  --clip NAME|N          glTF, Assimp: the animation to bake, by name or index (default: the\n"
+    "                         first)\n"
+    "  --no-weld              glTF, Assimp: keep the file's vertices (by default vertices that\n"
+    "                         coincide in every frame, the seams of texture coordinates and\n"
+    "                         normals, are merged)\n"
+    "  --weld-map FILE        glTF, Assimp: write the map from the file's vertices to the welded\n"
+    "                         ones, for d3dmc-dec --unweld\n"
     "  --base MESH            .pc2/.mdd: the OBJ or PLY mesh whose faces the point cache moves\n"
     "  -v, --verbose          list every file read and skipped, and what an animation reader did\n"
     "  -o, --output STREAM    the d3dmc stream to write\n"
@@ -80,8 +84,8 @@ const char* kUsage =
     "                         --gom (default, RDO modes: also any mesh whose I-mesh costs less\n"
     "                         J = D + lambda R than its P-mesh, as at a cut or a jump of pose)\n"
     "  --no-preserve-order    let the decoder output vertices in Draco's order (fewer bits)\n"
-    "  --fps N                frames per second, the time scale (default 30); the rate a glTF\n"
-    "                         animation is baked at; MDD and VRML key times are rounded to it\n"
+    "  --fps N                frames per second, the time scale (default 30); the rate a glTF or\n"
+    "                         Assimp animation is baked at; MDD and VRML key times are rounded to it\n"
     "  --times FILE           one mesh time per frame, in ticks of the time scale (uneven timing)\n"
     "  --no-hash              write no frame_hash units\n"
     "  --draco-speed N        Draco encoder speed 0..10 (default 0: the smallest I-meshes)\n"
@@ -389,12 +393,13 @@ int main(int argc, char** argv) {
     const bool gltf_input = [&] {
       std::string e = fs::path(input).extension().string();
       for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
-      return e == ".glb" || e == ".gltf";
+      return e == ".glb" || e == ".gltf" || meshio::is_assimp_file(input);
     }();
     if (!gltf_input) {
-      if (!input_options.animation.clip.empty()) throw std::runtime_error("--clip is for a glTF input (.glb, .gltf)");
-      if (!input_options.animation.weld) throw std::runtime_error("--no-weld is for a glTF input (.glb, .gltf)");
-      if (!weld_map_path.empty()) throw std::runtime_error("--weld-map is for a glTF input (.glb, .gltf)");
+      const std::string baked = " is for an input baked at --fps (.glb, .gltf, or one that Assimp reads: .dae, .fbx, ...)";
+      if (!input_options.animation.clip.empty()) throw std::runtime_error("--clip" + baked);
+      if (!input_options.animation.weld) throw std::runtime_error("--no-weld" + baked);
+      if (!weld_map_path.empty()) throw std::runtime_error("--weld-map" + baked);
     }
     if (!weld_map_path.empty() && !input_options.animation.weld) throw std::runtime_error("--weld-map and --no-weld exclude each other");
     if (input == "-")

@@ -50,7 +50,7 @@ std::string extension_of(const std::string& path) { return lowercase(fs::path(pa
 
 bool is_animation_file(const std::string& path) {
   const std::string e = extension_of(path);
-  return e == ".gltf" || e == ".glb" || e == ".md2" || e == ".pc2" || e == ".mdd" || e == ".wrl";
+  return e == ".gltf" || e == ".glb" || e == ".md2" || e == ".pc2" || e == ".mdd" || e == ".wrl" || is_assimp_file(path);
 }
 
 bool is_animation_output(const std::string& path) {
@@ -63,12 +63,13 @@ Animation read_animation(const std::string& path, const AnimationOptions& option
   if (e == ".gltf" || e == ".glb") return read_gltf(path, options);
   if (e == ".md2") return read_md2(path, options.read);
   if (e == ".wrl") return read_vrml(path, options.read);
+  if (is_assimp_file(path)) return read_assimp(path, options);
   if (e == ".pc2" || e == ".mdd") {
     if (options.base_mesh.empty())
       fail(path + ": a point cache has no faces: give the mesh it belongs to (--base MESH.obj)");
     return read_point_cache(path, read_mesh(options.base_mesh, options.read), options.read);
   }
-  fail(path + ": not an animation file (.gltf, .glb, .md2, .pc2, .mdd, .wrl)");
+  fail(path + ": not an animation file (.gltf, .glb, .md2, .pc2, .mdd, .wrl, .dae, .fbx, .md5mesh, .x, .ms3d, .b3d, .smd)");
 }
 
 void write_animation(const std::string& path, const std::vector<Mesh>& frames, const std::vector<double>& times,

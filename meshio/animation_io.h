@@ -1,6 +1,9 @@
 // Animation files, each holding a whole sequence: glTF 2.0 (.gltf, .glb; morph-target and skinned
 // animations baked to frames), Quake MD2 (.md2), point caches (.pc2, .mdd) over a base mesh,
-// VRML97 (.wrl: an IndexedFaceSet driven by a CoordinateInterpolator, MPEG-4 AFX's input).
+// VRML97 (.wrl: an IndexedFaceSet driven by a CoordinateInterpolator, MPEG-4 AFX's input), and
+// through Assimp Collada (.dae), FBX (.fbx), MD5 (.md5mesh beside its .md5anim), DirectX (.x),
+// MilkShape 3D (.ms3d), Blitz3D (.b3d) and Valve SMD (.smd): skinned, node and morph animations
+// baked to frames.
 // Read into frames of one connectivity; written from them. Every error names the file and the
 // element, line or byte offset.
 #pragma once
@@ -15,9 +18,9 @@
 namespace d3dmc::meshio {
 
 struct AnimationOptions {
-  double fps = 30;               // glTF: the rate the animation is baked at
-  std::string clip;              // glTF: the animation by name or index; empty: the first
-  bool weld = true;              // glTF: merge vertices that coincide in every frame
+  double fps = 30;               // glTF, Assimp: the rate the animation is baked at
+  std::string clip;              // glTF, Assimp: the animation by name or index; empty: the first
+  bool weld = true;              // glTF, Assimp: merge vertices that coincide in every frame
   std::string base_mesh;         // .pc2, .mdd: the mesh (OBJ or PLY) whose faces the points use
   ReadOptions read;              // limits for every file read
 };
@@ -38,7 +41,8 @@ struct Animation {
   WeldMap weld;                           // empty unless vertices were welded
 };
 
-// Is the file an animation file by its extension (.gltf, .glb, .md2, .pc2, .mdd, .wrl)?
+// Is the file an animation file by its extension (.gltf, .glb, .md2, .pc2, .mdd, .wrl, or one
+// that goes to Assimp)?
 bool is_animation_file(const std::string& path);
 
 // Reads an animation file (by extension, case-insensitive).
@@ -49,6 +53,11 @@ Animation read_gltf(const std::string& path, const AnimationOptions& options);
 Animation read_md2(const std::string& path, const ReadOptions& options = {});
 Animation read_point_cache(const std::string& path, const Mesh& base, const ReadOptions& options = {});
 Animation read_vrml(const std::string& path, const ReadOptions& options = {});
+// Assimp's formats with animation: .dae, .fbx, .md5mesh, .x, .ms3d, .b3d, .smd (the formats
+// read here on their own, OBJ, PLY, glTF, MD2, never go to it). A file without animation is an
+// error that says how to encode a static mesh; Assimp's own error text is kept in the message.
+bool is_assimp_file(const std::string& path);
+Animation read_assimp(const std::string& path, const AnimationOptions& options);
 
 // Frames of one connectivity written as one file (by extension):
 //  .gltf, .glb  one mesh whose first frame is the base and every later frame a morph target,

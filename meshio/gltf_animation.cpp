@@ -10,42 +10,6 @@
 
 namespace d3dmc::meshio::detail {
 
-Matrix identity() { return {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1}; }
-
-Matrix multiply(const Matrix& a, const Matrix& b) {
-  Matrix m{};
-  for (int column = 0; column < 4; ++column)
-    for (int row = 0; row < 4; ++row) {
-      double sum = 0;
-      for (int k = 0; k < 4; ++k) sum += a[k * 4 + row] * b[column * 4 + k];
-      m[column * 4 + row] = sum;
-    }
-  return m;
-}
-
-Matrix compose(const Vec3& t, const Quat& q, const Vec3& s) {
-  const double x = q[0], y = q[1], z = q[2], w = q[3];
-  Matrix m = identity();
-  m[0] = (1 - 2 * (y * y + z * z)) * s[0];
-  m[1] = (2 * (x * y + z * w)) * s[0];
-  m[2] = (2 * (x * z - y * w)) * s[0];
-  m[4] = (2 * (x * y - z * w)) * s[1];
-  m[5] = (1 - 2 * (x * x + z * z)) * s[1];
-  m[6] = (2 * (y * z + x * w)) * s[1];
-  m[8] = (2 * (x * z + y * w)) * s[2];
-  m[9] = (2 * (y * z - x * w)) * s[2];
-  m[10] = (1 - 2 * (x * x + y * y)) * s[2];
-  m[12] = t[0];
-  m[13] = t[1];
-  m[14] = t[2];
-  return m;
-}
-
-Vec3 transform_point(const Matrix& m, const Vec3& p) {
-  return {m[0] * p[0] + m[4] * p[1] + m[8] * p[2] + m[12], m[1] * p[0] + m[5] * p[1] + m[9] * p[2] + m[13],
-          m[2] * p[0] + m[6] * p[1] + m[10] * p[2] + m[14]};
-}
-
 namespace {
 
 int component_count(int type) {
@@ -181,33 +145,6 @@ std::vector<uint32_t> read_indices(const std::string& path, const tinygltf::Mode
   const std::vector<double> values = read_accessor(path, model, index, 1, what);
   return std::vector<uint32_t>(values.begin(), values.end());
 }
-
-namespace {
-
-Quat normalized(Quat q) {
-  const double length = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-  if (length > 0)
-    for (double& c : q) c /= length;
-  return q;
-}
-
-Quat slerp(Quat a, Quat b, double u) {
-  double cosine = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
-  if (cosine < 0) {  // the shorter way round
-    cosine = -cosine;
-    for (double& c : b) c = -c;
-  }
-  double wa = 1 - u, wb = u;
-  if (cosine < 1 - 1e-9) {
-    const double angle = std::acos(std::min(cosine, 1.0));
-    const double sine = std::sin(angle);
-    wa = std::sin((1 - u) * angle) / sine;
-    wb = std::sin(u * angle) / sine;
-  }
-  return normalized({wa * a[0] + wb * b[0], wa * a[1] + wb * b[1], wa * a[2] + wb * b[2], wa * a[3] + wb * b[3]});
-}
-
-}  // namespace
 
 std::vector<double> sample(const Sampler& s, double t) {
   const size_t keys = s.times.size();

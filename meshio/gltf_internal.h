@@ -1,5 +1,5 @@
-// What the glTF reader's parts share: accessors read as doubles, node transforms, and the
-// evaluation of animation samplers. Internal to meshio.
+// What the glTF reader's parts share: accessors read as doubles and the evaluation of animation
+// samplers (the matrices and quaternions are bake_internal.h's). Internal to meshio.
 #pragma once
 
 #include <array>
@@ -15,16 +15,9 @@
 #define TINYGLTF_NO_EXTERNAL_IMAGE
 #include <tiny_gltf.h>
 
+#include "bake_internal.h"
+
 namespace d3dmc::meshio::detail {
-
-using Matrix = std::array<double, 16>;  // column-major, as glTF stores it
-using Vec3 = std::array<double, 3>;
-using Quat = std::array<double, 4>;  // x, y, z, w
-
-Matrix identity();
-Matrix multiply(const Matrix& a, const Matrix& b);
-Matrix compose(const Vec3& translation, const Quat& rotation, const Vec3& scale);
-Vec3 transform_point(const Matrix& m, const Vec3& p);
 
 // An accessor's elements as doubles, `components` per element (normalized integers mapped to
 // [0, 1] or [-1, 1], sparse accessors applied). `what` names it in errors, which also name the

@@ -123,17 +123,9 @@ int choose_animation(const std::string& path, const tinygltf::Model& model, cons
     if (!clip.empty()) fail(path + ": has no animations (--clip " + clip + ")");
     return -1;
   }
-  if (clip.empty()) return 0;
-  for (size_t a = 0; a < model.animations.size(); ++a)
-    if (model.animations[a].name == clip) return int(a);
-  if (clip.find_first_not_of("0123456789") == std::string::npos && clip.size() < 6) {
-    const size_t index = std::stoul(clip);
-    if (index < model.animations.size()) return int(index);
-  }
-  std::string names;
-  for (size_t a = 0; a < model.animations.size(); ++a)
-    names += (a ? ", " : "") + std::to_string(a) + " '" + model.animations[a].name + "'";
-  fail(path + ": no animation '" + clip + "' (it has " + names + ")");
+  std::vector<std::string> names;
+  for (const auto& animation : model.animations) names.push_back(animation.name);
+  return int(choose_clip(path, names, clip));
 }
 
 std::vector<Channel> read_channels(const std::string& path, const tinygltf::Model& model, int animation_index) {
@@ -301,16 +293,14 @@ Animation read_gltf(const std::string& path, const AnimationOptions& options) {
       end = std::max(end, c.sampler.times.back());
     }
   }
-  const double span = (end - start) * options.fps;
-  if (span > 1e7) fail(path + ": the animation would be more than 10 million frames at this rate");
-  const size_t frame_count = size_t(std::floor(span + 1e-6)) + 1;
+  const size_t frames = frame_count(path, start, end, options.fps);
 
   Animation animation;
   if (animation_index >= 0) {
     const std::string& name = model.animations[size_t(animation_index)].name;
     char text[200];
     std::snprintf(text, sizeof text, "animation %d '%s': %.4g s from %.4g s, %zu frames at %g fps", animation_index,
-                  name.c_str(), end - start, start, frame_count, options.fps);
+                  name.c_str(), end - start, start, frames, options.fps);
     animation.notes.push_back(text);
   } else {
     animation.notes.push_back("no animation: the scene's rest pose as one frame");
@@ -324,7 +314,7 @@ Animation read_gltf(const std::string& path, const AnimationOptions& options) {
   }
   if (topology.positions.size() > max_vertex_count) fail(path + ": too many vertices");
 
-  for (size_t f = 0; f < frame_count; ++f) {
+  for (size_t f = 0; f < frames; ++f) {
     const double t = start + double(f) / options.fps;
     std::vector<NodePose> poses;
     poses.reserve(model.nodes.size());
@@ -369,8 +359,7 @@ Animation read_gltf(const std::string& path, const AnimationOptions& options) {
           for (int i = 0; i < 4; ++i) {
             const double w = p.weights[4 * v + size_t(i)];
             if (w == 0) continue;
-            const Vec3 y = transform_point(joint_matrices[size_t(p.joints[4 * v + size_t(i)])], x);
-            for (int a = 0; a < 3; ++a) skinned[size_t(a)] += w * y[size_t(a)];
+            add_skinned(skinned, w, joint_matrices[size_t(p.joints[4 * v + size_t(i)])], x);
           }
           x = skinned;
         }
@@ -380,20 +369,7 @@ Animation read_gltf(const std::string& path, const AnimationOptions& options) {
     animation.frames.push_back(std::move(frame));
     animation.times.push_back(t);
   }
-  if (options.weld) {
-    const size_t before = animation.frames.front().positions.size();
-    const size_t faces_before = animation.frames.front().faces.size();
-    animation.weld = weld_by_position(animation.frames);
-    const size_t after = animation.frames.front().positions.size();
-    if (after != before) {
-      std::string note = std::to_string(before) + " vertices welded by position to " + std::to_string(after);
-      const size_t faces_after = animation.frames.front().faces.size();
-      if (faces_after != faces_before) note += ", " + std::to_string(faces_before - faces_after) + " faces that closed up dropped";
-      animation.notes.push_back(note);
-    } else {
-      animation.weld = {};
-    }
-  }
+  if (options.weld) weld_frames(animation);
   return animation;
 }
 

@@ -131,7 +131,7 @@ TEST_F(CliFormats, OutputEncodingsByExtensionAndOption) {
   EXPECT_EQ(2, r.status);
   r = run(kEncoder + " " + kSample + " --clip Walk -o " + path("x.d3dmc"));
   EXPECT_EQ(2, r.status);
-  EXPECT_TRUE(contains(r.output, "--clip is for a glTF input")) << r.output;
+  EXPECT_TRUE(contains(r.output, "--clip is for an input baked at --fps")) << r.output;
   EXPECT_FALSE(fs::exists(path("c")));
   // One file of all frames, in its own format.
   ASSERT_EQ(0, run(kDecoder + " " + path("s.d3dmc") + " -q -o " + path("s.mdd")).status);
