@@ -130,6 +130,9 @@ Animation read_assimp(const std::string& path, const AnimationOptions& options) 
     fail(path + ": Assimp cannot read it: " + (error.empty() ? "unknown error" : printable(error)));
   }
 
+  // Incomplete: no mesh (a skeleton and its animation alone, as in .bvh); the mesh Assimp then
+  // draws of the bones is none of the file's.
+  if (scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) fail(path + ": the scene has no triangle mesh (Assimp read an incomplete scene)");
   std::vector<Node> nodes;
   collect(scene->mRootNode, -1, nodes, 0, path);
   std::map<std::string, size_t> node_by_name;

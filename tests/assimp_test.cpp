@@ -327,6 +327,14 @@ TEST(Assimp, BadFilesAreNamedWithAssimpsReason) {
   EXPECT_TRUE(contains(message, "still.dae: has no animation")) << message;
   EXPECT_TRUE(contains(message, "OBJ or PLY")) << message;
 
+  // Bones and their animation, but no mesh.
+  std::string bones = whole;
+  bones.erase(bones.find("<library_geometries>"), bones.find("</library_controllers>") + 22 - bones.find("<library_geometries>"));
+  bones.erase(bones.find("<node id=\"Body\""), bones.find("</node>", bones.find("<node id=\"Body\"")) + 7 - bones.find("<node id=\"Body\""));
+  write_text(dir / "bones.dae", bones);
+  message = error_of([&] { read_animation((dir / "bones.dae").string()); });
+  EXPECT_TRUE(contains(message, "bones.dae: the scene has no triangle mesh")) << message;
+
   message = error_of([&] { read_animation((dir / "missing.fbx").string()); });
   EXPECT_TRUE(contains(message, "missing.fbx: cannot open")) << message;
 
