@@ -258,9 +258,9 @@ TEST(Assimp, FoxThroughAssimpMatchesTheProjectsGltfBake) {
 }
 
 TEST(Assimp, FoxExportedToColladaAndFbxReadsBackAsTheGltfBake) {
-  // Walk's keys are 1/24 s apart. Collada keeps them and is compared between them too (30 fps);
-  // the FBX round trip turns rotations into Euler curves, which Assimp's importer interpolates
-  // otherwise between keys, so FBX is compared at its keys (24 fps).
+  // Walk's keys are 1/24 s apart. Collada keeps them and is compared between them too (30 fps).
+  // The FBX round trip (rotations as Euler curves) adds keys to one leg between two of them,
+  // where its rotation turns by about 180 degrees: FBX is compared at the keys (24 fps).
   const fs::path dir = scratch("fox");
   for (const auto& [format, name, fps] : {std::tuple<std::string, std::string, double>{"collada", "Fox.dae", 30}, {"fbxa", "Fox.fbx", 24}}) {
     AnimationOptions options;
