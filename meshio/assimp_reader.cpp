@@ -164,8 +164,7 @@ Animation read_assimp(const std::string& path, const AnimationOptions& options) 
   if (instances.empty()) fail(path + ": the scene has no triangle mesh");
 
   if (scene->mNumAnimations == 0)
-    fail(path + ": has no animation (" + std::to_string(instances.size()) +
-         " meshes, no clip): a static mesh is encoded from an OBJ or PLY file");
+    fail(path + ": has no animation (no clip): a static mesh is encoded from an OBJ or PLY file (a folder of one frame)");
   std::vector<std::string> names;
   for (unsigned a = 0; a < scene->mNumAnimations; ++a) names.push_back(clip_name(*scene->mAnimations[a], a));
   const size_t clip = choose_clip(path, names, options.clip);
