@@ -16,21 +16,18 @@
 #include "decoder.h"
 #include "encoder.h"
 #include "syntax.h"
+#include "p_header_test_util.h"
 #include "stream_test_util.h"
 #include "test_sequences.h"
 
 using namespace d3dmc;
+using test::expect_reconstruction;
+using test::p_headers;
+using test::tools;
 
 namespace {
 
 std::vector<meshio::Mesh> sample(size_t n) { return test::load_frames(std::string(D3DMC_SAMPLE_DIR) + "/fox-walk", n); }
-
-enc::CodingTools tools(const std::string& text) {
-  enc::CodingTools t;
-  std::string error;
-  EXPECT_TRUE(enc::parse_tools(text, &t, &error)) << error;
-  return t;
-}
 
 enc::EncodeResult encode(const std::vector<meshio::Mesh>& frames, const enc::CodingTools& set, double lambda = 5e-5,
                          const enc::StreamOverrides* overrides = nullptr) {
@@ -40,35 +37,6 @@ enc::EncodeResult encode(const std::vector<meshio::Mesh>& frames, const enc::Cod
   config.measure_quality = false;
   config.overrides = overrides;
   return enc::encode_sequence(frames, config);
-}
-
-void expect_reconstruction(const enc::EncodeResult& result) {
-  const std::vector<dec::DecodedFrame> decoded = test::decode(result.stream, test::verifying());
-  ASSERT_EQ(decoded.size(), result.reconstruction.size());
-  for (size_t i = 0; i < decoded.size(); ++i)
-    ASSERT_EQ(decoded[i].frame.positions, result.reconstruction[i].positions) << "frame " << i;
-}
-
-// The P-mesh header elements of a stream, from the decoder's trace: one map per P-mesh, from the
-// element's name (with its indices) to its value.
-std::vector<std::map<std::string, int64_t>> p_headers(const std::vector<uint8_t>& stream) {
-  std::ostringstream trace;
-  dec::DecoderOptions options;
-  options.trace = &trace;
-  test::decode(stream, options);
-  std::vector<std::map<std::string, int64_t>> out;
-  std::istringstream lines(trace.str());
-  for (std::string line; std::getline(lines, line);) {
-    std::istringstream fields(line);
-    std::string position, name, descriptor, colon;
-    int64_t value = 0;
-    if (!(fields >> position >> name >> descriptor >> colon >> value) || colon != ":") continue;
-    if (name == "mesh_time_delta_minus1") out.emplace_back();
-    if (!out.empty() && name != "cabac_alignment_zero_bit" && descriptor != "ae(v)" && name != "unit_crc32" &&
-        name != "unit_type" && name != "unit_size" && name.rfind("frame_md5", 0) != 0 && name.rfind("mesh_", 0) != 0)
-      out.back()[name] = value;
-  }
-  return out;
 }
 
 TEST(LeanHeader, TheSpecsWorkedExampleHasTheBitsItPrints) {
