@@ -2,6 +2,7 @@
 // hand, the Fox glTF baked through Assimp against the project's own glTF bake, the same
 // animation exported to Collada and FBX by Assimp and read back, morph targets, the encoder on
 // a Collada file, and the errors.
+#include "meshio_test_util.h"
 #include "animation_io.h"
 #include "mesh_io.h"
 #include "run_command.h"
@@ -23,21 +24,12 @@
 namespace fs = std::filesystem;
 using namespace d3dmc::meshio;
 
+using d3dmc::test::contains;
+using d3dmc::test::error_of;
+
 namespace {
 
 const std::string kFox = std::string(D3DMC_SOURCE_DIR) + "/tests/data/Fox.glb";
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
-std::string error_of(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const MeshIoError& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "expected a MeshIoError";
-  return {};
-}
 
 fs::path scratch(const std::string& name) {
   const fs::path dir = fs::path(D3DMC_BINARY_DIR) / "assimp_test" / name;

@@ -7,6 +7,7 @@
 #include <random>
 #include <string>
 
+#include "meshio_test_util.h"
 #include "animation_io.h"
 #include "mesh_io.h"
 #include "run_command.h"
@@ -18,11 +19,11 @@ using d3dmc::test::kSample;
 using d3dmc::test::run;
 using namespace d3dmc::meshio;
 
+using d3dmc::test::contains;
+
 namespace {
 
 const std::string kData = std::string(D3DMC_SOURCE_DIR) + "/tests/data";
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 class CliFormats : public testing::Test {
  protected:

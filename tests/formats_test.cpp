@@ -1,5 +1,6 @@
 // Tests of the animation readers and writers (glTF, MD2, PC2, MDD), compressed frames, the folder
 // rule and the output encodings, on the real files in tests/data and the shared sequences.
+#include "meshio_test_util.h"
 #include "animation_io.h"
 #include "mesh_io.h"
 
@@ -18,6 +19,9 @@
 namespace fs = std::filesystem;
 using namespace d3dmc::meshio;
 
+using d3dmc::test::contains;
+using d3dmc::test::error_of;
+
 namespace {
 
 const std::string kData = std::string(D3DMC_SOURCE_DIR) + "/tests/data";
@@ -25,18 +29,6 @@ const std::string kFox = kData + "/Fox.glb";
 const std::string kFaerie = kData + "/faerie.md2";
 const std::string kShared = D3DMC_SHARED_DATA;
 const std::string kSamples = D3DMC_SAMPLE_DIR;
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
-std::string error_of(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const MeshIoError& error) {
-    return error.what();
-  }
-  ADD_FAILURE() << "expected a MeshIoError";
-  return {};
-}
 
 std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

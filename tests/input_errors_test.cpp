@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "meshio_test_util.h"
 #include "encoder.h"
 #include "mesh_io.h"
 #include "outliers.h"
@@ -24,9 +25,9 @@
 namespace fs = std::filesystem;
 using namespace d3dmc;
 
-namespace {
+using d3dmc::test::contains;
 
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+namespace {
 
 bool has_control_bytes(const std::string& text) {
   return std::any_of(text.begin(), text.end(), [](char c) {

@@ -7,6 +7,7 @@
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 #endif
 
+#include "meshio_test_util.h"
 #include "mesh_io.h"
 
 #include <OpenMesh/Core/IO/MeshIO.hh>
@@ -33,6 +34,8 @@ using d3dmc::meshio::read_mesh;
 using d3dmc::meshio::write_mesh;
 using Face = std::array<uint32_t, 3>;
 using Position = std::array<double, 3>;
+
+using d3dmc::test::contains;
 
 namespace {
 
@@ -80,8 +83,6 @@ class MeshIoTest : public ::testing::Test {
 
   fs::path folder_;
 };
-
-bool contains(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
 
 // Doubles that are awkward to print and parse: non-terminating fractions, extremes, subnormals.
 Mesh awkward_mesh() {
