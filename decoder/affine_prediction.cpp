@@ -20,15 +20,17 @@ int64_t signed_shift(int64_t a, int s) {
 
 int64_t clip3(int64_t lo, int64_t hi, int64_t x) { return x < lo ? lo : x > hi ? hi : x; }
 
-// Floor( a / d ) for 0 <= a < 2^62 and 1 <= d < 2^52, where d's reciprocal is at hand: the
-// floating-point product only guesses the quotient, and the remainder, in integers, corrects the
-// guess until 0 <= a - q d < d, which only Floor( a / d ) satisfies. The quotients of Y are below
-// 2^28 (8.4.7.1), where the guess is off by at most 1; the loops hold for any.
+// Floor( a / d ) for 0 <= a < 2^62 + 2^50 and 1 <= d < 2^51 (the bounds below Table 8-2), where
+// d's reciprocal is at hand: the floating-point product only guesses the quotient, and the
+// remainder, in integers, corrects the guess until 0 <= a - q d < d, which only Floor( a / d )
+// satisfies. The quotients of Y are below 2^28 (8.4.7.1), where the guess is off by at most 1, so
+// that q d stays within d of a and below 2^63, and the loops make the result exact whatever the
+// guess's rounding.
 int64_t divide(int64_t a, int64_t d, double reciprocal) {
   int64_t q = int64_t(double(a) * reciprocal);
   if (q < 0) q = 0;
   if (q > a) q = a;
-  __int128 r = __int128(a) - __int128(q) * d;
+  int64_t r = a - q * d;
   while (r < 0) {
     --q;
     r += d;
