@@ -45,6 +45,7 @@ void set_info(d3dmc_decoder* handle, const d3dmc::StreamInfo& info) {
   handle->info.residual_contexts = info.residual_contexts;
   handle->info.residual_prediction = info.residual_prediction;
   handle->info.affine_prediction = info.affine_prediction;
+  handle->info.affine_key_geometry = info.affine_key_geometry;
   handle->have_info = true;
 }
 

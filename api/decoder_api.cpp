@@ -64,6 +64,7 @@ StreamInfo info_of(const dec::SequenceHeader& header) {
   info.residual_contexts = header.residual_context_enabled;
   info.residual_prediction = header.residual_prediction_enabled;
   info.affine_prediction = header.affine_prediction_enabled;
+  info.affine_key_geometry = header.affine_key_geometry;
   return info;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "coverage.h"
+#include "prediction_topology.h"
 #include "rounded_division.h"
 #include "syntax.h"
 
@@ -44,13 +45,13 @@ int64_t divide(int64_t a, int64_t d, double reciprocal) {
 
 }  // namespace
 
-void affine_correction(int ridge, const AffineNeighbours& k, const int64_t reference_v[3], const int64_t mean[3],
-                       int64_t correction[3]) {
-  correction[0] = correction[1] = correction[2] = 0;
+void affine_weights(int ridge, const AffineNeighbours& k, const int64_t reference_v[3], AffineWeights* out) {
   const int n = k.count;
+  out->count = n;
+  for (int i = 0; i < kAffineMaxNeighbours; ++i) out->weight[i] = 0;
   if (n < 2) return;
-  // The centre of the neighbours' reference positions and their offsets from it. From here to
-  // M and C every value fits 32 bits (the bounds below Table 8-2).
+  // The centre of the neighbours' positions and their offsets from it. From here to M every
+  // value fits 32 bits (the bounds below Table 8-2).
   int32_t centre[3];
   for (int c = 0; c < 3; ++c) {
     int64_t sum = 0;
@@ -71,30 +72,23 @@ void affine_correction(int ridge, const AffineNeighbours& k, const int64_t refer
     target[c] = clip3(-kAffineTargetClip, kAffineTargetClip, signed_shift(reference_v[c] - centre[c], s));
     if (magnitude(target[c]) == kAffineTargetClip) D3DMC_COVER("affine_prediction:target_clipped");
   }
-  // M = sum of a a^T plus the ridge on its diagonal (symmetric: its upper triangle, mirrored
-  // below); C = sum of the motion deviations times a^T.
-  int32_t m6[6] = {}, c9[9] = {};
+  // M = sum of a a^T plus the ridge on its diagonal (symmetric: its upper triangle, mirrored).
+  int32_t a[kAffineMaxNeighbours][3];
+  int32_t m6[6] = {};
   for (int i = 0; i < n; ++i) {
-    int32_t a[3], d[3];
     for (int c = 0; c < 3; ++c) {
       const int32_t r = k.reference[i][c] - centre[c];
       const int32_t q = (r < 0 ? -r : r) >> s;
-      a[c] = r < 0 ? -q : q;
-      d[c] = int32_t(clip3(-kAffineMotionClip, kAffineMotionClip, k.motion[i][c] - mean[c]));
+      a[i][c] = r < 0 ? -q : q;
     }
-    m6[0] += a[0] * a[0];
-    m6[1] += a[0] * a[1];
-    m6[2] += a[0] * a[2];
-    m6[3] += a[1] * a[1];
-    m6[4] += a[1] * a[2];
-    m6[5] += a[2] * a[2];
-    for (int r = 0; r < 3; ++r)
-      for (int j = 0; j < 3; ++j) c9[3 * r + j] += d[r] * a[j];
+    m6[0] += a[i][0] * a[i][0];
+    m6[1] += a[i][0] * a[i][1];
+    m6[2] += a[i][0] * a[i][2];
+    m6[3] += a[i][1] * a[i][1];
+    m6[4] += a[i][1] * a[i][2];
+    m6[5] += a[i][2] * a[i][2];
   }
   int64_t m[3][3] = {{m6[0], m6[1], m6[2]}, {m6[1], m6[3], m6[4]}, {m6[2], m6[4], m6[5]}};
-  int64_t cross[3][3];
-  for (int r = 0; r < 3; ++r)
-    for (int j = 0; j < 3; ++j) cross[r][j] = c9[3 * r + j];
   const int64_t trace = m[0][0] + m[1][1] + m[2][2];
   // Floor( x / ( 16 k ) ) = Floor( Floor( x / 16 ) / k ), with x below 2^21 (Abs( A ) <= 63).
   int64_t mu = quotient((trace * kAffineRidge[ridge]) >> 4, n);
@@ -113,12 +107,24 @@ void affine_correction(int ridge, const AffineNeighbours& k, const int64_t refer
     const int64_t q = divide(magnitude(t) * (int64_t{1} << kAffineFractionBits) + (det >> 1), det, reciprocal);
     y[j] = t < 0 ? -q : q;
   }
-  // The division by 2^FractionBits of a non-negative value is a shift.
-  for (int c = 0; c < 3; ++c) {
-    const int64_t z = cross[c][0] * y[0] + cross[c][1] * y[1] + cross[c][2] * y[2];
-    const int64_t q = (magnitude(z) + (int64_t{1} << (kAffineFractionBits - 1))) >> kAffineFractionBits;
-    correction[c] = z < 0 ? -q : q;
-  }
+  // W[ u ] = A[ u ] . Y: |A| <= 63 and |Y| < 2^28 keep it below 2^36.
+  for (int i = 0; i < n; ++i) out->weight[i] = a[i][0] * y[0] + a[i][1] * y[1] + a[i][2] * y[2];
+}
+
+void set_affine_key_geometry(const PredictionTopology& topology, const std::vector<std::array<int32_t, 3>>& positions,
+                             AffineKeyGeometry* key) {
+  key->key.resize(positions.size());
+  for (size_t i = 0; i < topology.order.size(); ++i) key->key[i] = positions[topology.order[i]];
+  key->known.assign(positions.size(), ~uint64_t{0});
+  key->ridges.assign(positions.size(), 0);
+  key->weights.resize(3 * positions.size());
+}
+
+void affine_correction(int ridge, const AffineNeighbours& k, const int64_t reference_v[3], const int64_t mean[3],
+                       int64_t correction[3]) {
+  AffineWeights weights;
+  affine_weights(ridge, k, reference_v, &weights);
+  apply_affine_weights(weights, k, mean, correction);
 }
 
 }  // namespace d3dmc::dec

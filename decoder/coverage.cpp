@@ -77,6 +77,10 @@ std::vector<std::string> required_points() {
            // version 1.6: the compact P-mesh header
            "version:1.6", "p_header:inherited", "p_header:not_inherited", "p_header:mv_range_changed",
            "unit:size_bytes_1", "unit:size_bytes_2", "unit:size_leading_zero", "unit:size_too_long", "unit:size_truncated",
+           // version 1.7: the affine key geometry; a vertex whose known neighbours (or ridge) differ
+           // from those of its previous fit in the GOM, and KeyPos of a GOM after the first
+           "version:1.7", "tools:affine_key_geometry_on", "tools:affine_key_geometry_off",
+           "affine_key:neighbours_changed", "affine_key:ridge_changed", "affine_key:later_gom",
            // rules of clauses 7 to 10 that only a non-conforming stream (or a level) reaches
            "intra_order_mode:1_single_vertex", "rule:i_mesh_alignment_bit", "rule:cabac_alignment_bit",
            "rule:cabac_init_p_mesh", "rule:cabac_init_vertex_map", "rule:end_of_mesh_flag_0",

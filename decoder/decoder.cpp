@@ -316,8 +316,13 @@ class StreamDecoder {
         contexts_ = initial_contexts();  // 9.3.1.2
         header_history_ = PHeaderHistory{};  // 8.4.1: nothing to inherit from before the I-mesh
         hasher_.set_connectivity(uint32_t(frame.positions.size()), frame.faces.get());
-        if (sequence_.spatial_prediction_enabled)  // 8.4.7, once per GOM
+        if (sequence_.spatial_prediction_enabled) {  // 8.4.7, once per GOM
           topology_ = build_prediction_topology(uint32_t(frame.positions.size()), *frame.faces);
+          if (sequence_.affine_prediction_enabled && sequence_.affine_key_geometry) {
+            if (!affine_key_.key.empty()) D3DMC_COVER("affine_key:later_gom");
+            set_affine_key_geometry(topology_, frame.positions, &affine_key_);  // 8.4.7.1: KeyPos
+          }
+        }
         before_reference_.clear();
         in_gom_ = true;
         gom_start_index_ = frame.mesh_index;
@@ -341,6 +346,7 @@ class StreamDecoder {
         // Temporal prediction needs the frame before the reference once the reference is a P-mesh.
         if (reference_.mesh_index != gom_start_index_) references.before_reference = &before_reference_;
         if (sequence_.spatial_prediction_enabled) references.topology = &topology_;
+        if (sequence_.affine_prediction_enabled && sequence_.affine_key_geometry) references.affine_key = &affine_key_;
         references.bin_count = options_.bin_count;
         references.octree_leaves = options_.octree_leaves;
         references.header_history = &header_history_;
@@ -455,7 +461,13 @@ class StreamDecoder {
           sequence_.residual_prediction_enabled = read_u(SyntaxElement::residual_prediction_enabled_flag) != 0;
           if (sequence_.version_minor >= 4) {
             sequence_.affine_prediction_enabled = read_u(SyntaxElement::affine_prediction_enabled_flag) != 0;
-            read_u(SyntaxElement::reserved_zero_2bits);
+            if (sequence_.version_minor >= kAffineKeyGeometryVersionMinor) {
+              sequence_.affine_key_geometry = read_u(SyntaxElement::affine_key_geometry_flag) != 0;
+              read_u(SyntaxElement::reserved_zero_1bit);
+              D3DMC_COVER(std::string("tools:affine_key_geometry_") + (sequence_.affine_key_geometry ? "on" : "off"));
+            } else {
+              read_u(SyntaxElement::reserved_zero_2bits);
+            }
             D3DMC_COVER(std::string("tools:affine_prediction_") + (sequence_.affine_prediction_enabled ? "on" : "off"));
           } else {
             read_u(SyntaxElement::reserved_zero_3bits);
@@ -526,6 +538,7 @@ class StreamDecoder {
   std::vector<LatticePoint> spare_positions_;  // a released frame's storage
   uint32_t gom_start_index_ = 0;  // mesh_index of the GOM's I-mesh
   PredictionTopology topology_;
+  AffineKeyGeometry affine_key_;  // 8.4.7.1, version 1.7: KeyPos of the GOM and the kept fits
   std::optional<LatticeFrame> pending_;
   Md5Digest pending_md5_{};
   HashCheck pending_hash_ = HashCheck::absent;

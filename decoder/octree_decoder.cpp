@@ -81,6 +81,7 @@ class OctreeDecoder {
         trace_(trace),
         reference_(input.reference),
         topology_(input.topology),
+        affine_key_(input.affine_key),
         leaves_(input.leaves),
         mesh_index_(input.mesh_index),
         output_(*output),
@@ -350,6 +351,8 @@ class OctreeDecoder {
     const bool residual_context = header_.residual_context;
     const int64_t weight = header_.residual_prediction_weight;
     const int ridge = header_.affine_prediction_ridge;
+    // Version 1.7: the fit's geometry is KeyPos, and the weights of a vertex's last fit are kept.
+    AffineKeyGeometry* const key = affine_key_;
     const int unary_cutoff = header_.residual_unary_cutoff, eg_order = header_.residual_eg_order;
     const bool coded[3] = {header_.mv_range[0] > 0, header_.mv_range[1] > 0, header_.mv_range[2] > 0};
     for (uint32_t i = 0; i < count_vertices; ++i) {
@@ -361,16 +364,19 @@ class OctreeDecoder {
       int64_t n = 0, count = 0;
       int64_t sum[3] = {0, 0, 0}, magnitude_sum[3] = {0, 0, 0}, residual_sum[3] = {0, 0, 0};
       AffineNeighbours fit;
+      uint64_t fitted = 0;  // bit j: the j-th neighbour is in the fit (first 64 neighbours)
       for (uint32_t k = first[i]; k < first[i + 1]; ++k) {
         const VertexState& u = state[neighbours[k]];
         if (ridge > 0) {
           // 8.4.7.1: the first known neighbours, in increasing index. Each is written to the
           // next row and counted if known, without a branch on it (the ninth row takes the rest).
-          for (int c = 0; c < 3; ++c) {
-            fit.reference[fit.count][c] = u.reference[c];
-            fit.motion[fit.count][c] = u.motion[c];
-          }
-          fit.count += u.known & int(fit.count < kAffineMaxNeighbours);
+          if (!key)
+            for (int c = 0; c < 3; ++c) fit.reference[fit.count][c] = u.reference[c];
+          for (int c = 0; c < 3; ++c) fit.motion[fit.count][c] = u.motion[c];
+          fit.index[fit.count] = neighbours[k];
+          const int take = u.known & int(fit.count < kAffineMaxNeighbours);
+          fitted |= uint64_t(take) << ((k - first[i]) & 63);
+          fit.count += take;
         }
         n += u.known;
         count += u.has_residual;
@@ -404,10 +410,33 @@ class OctreeDecoder {
       if (ridge > 0) {
         if (fit.count < 2) D3DMC_COVER("affine_prediction:too_few_neighbours");
         if (fit.count == kAffineMaxNeighbours) D3DMC_COVER("affine_prediction:neighbours_capped");
-        const int32_t* r = state[i].reference;
-        const int64_t reference_v[3] = {r[0], r[1], r[2]}, mean[3] = {d[0], d[1], d[2]};
+        const int64_t mean[3] = {d[0], d[1], d[2]};
         int64_t correction[3];
-        affine_correction(ridge, fit, reference_v, mean, correction);
+        if (key) {
+          // The same KeyPos, K and ridge give the same weights: they are computed again only
+          // when K differs from this vertex's last in the GOM, or the ridge is new for it.
+          const bool keepable = first[i + 1] - first[i] <= 64;
+          if (!keepable || key->known[i] != fitted) {
+            if (key->known[i] != ~uint64_t{0}) D3DMC_COVER("affine_key:neighbours_changed");
+            key->known[i] = keepable ? fitted : ~uint64_t{0};
+            key->ridges[i] = 0;
+          }
+          AffineWeights& weights = key->weights[3 * size_t(i) + size_t(ridge - 1)];
+          if (!(key->ridges[i] & (1 << (ridge - 1)))) {
+            if (key->ridges[i] != 0) D3DMC_COVER("affine_key:ridge_changed");
+            for (int j = 0; j < fit.count; ++j)
+              for (int c = 0; c < 3; ++c) fit.reference[j][c] = key->key[fit.index[j]][c];
+            const std::array<int32_t, 3>& p = key->key[i];
+            const int64_t key_v[3] = {p[0], p[1], p[2]};
+            affine_weights(ridge, fit, key_v, &weights);
+            if (keepable) key->ridges[i] = uint8_t(key->ridges[i] | (1 << (ridge - 1)));
+          }
+          apply_affine_weights(weights, fit, mean, correction);
+        } else {
+          const int32_t* r = state[i].reference;
+          const int64_t reference_v[3] = {r[0], r[1], r[2]};
+          affine_correction(ridge, fit, reference_v, mean, correction);
+        }
         for (int c = 0; c < 3; ++c) d[c] += correction[c];
       }
       for (int c = 0; c < 3; ++c) {
@@ -474,6 +503,7 @@ class OctreeDecoder {
   Tracer& trace_;
   const std::vector<LatticePoint>& reference_;
   const PredictionTopology* topology_;
+  AffineKeyGeometry* affine_key_;
   const OctreeLeafSink* leaves_;
   const uint32_t mesh_index_;
   std::vector<LatticePoint>& output_;

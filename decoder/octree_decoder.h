@@ -9,6 +9,7 @@
 #include "bit_reader.h"
 #include "contexts.h"
 #include "decoder.h"
+#include "affine_prediction.h"
 #include "prediction_topology.h"
 #include "tracer.h"
 
@@ -41,6 +42,7 @@ struct OctreeInput {
   int position_bits;
   const std::vector<LatticePoint>& reference;  // the prediction reference (8.4.1)
   const PredictionTopology* topology;           // with spatial prediction
+  AffineKeyGeometry* affine_key;                // version 1.7 key geometry (8.4.7.1), else null
   const OctreeLeafSink* leaves;                 // when set, told of every leaf
   uint32_t mesh_index;
 };

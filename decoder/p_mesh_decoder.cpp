@@ -185,8 +185,8 @@ void decode_p_mesh(BitReader& reader, const SequenceHeader& sequence, ContextTab
   }
   const std::vector<LatticePoint>& prediction_reference =
       header.temporal_prediction_weight != 0 ? extrapolated : reference.positions;
-  const OctreeInput input{header, sequence.position_bits, prediction_reference, references.topology,
-                          references.octree_leaves, frame->mesh_index};
+  const OctreeInput input{header,          sequence.position_bits,  prediction_reference, references.topology,
+                          references.affine_key, references.octree_leaves, frame->mesh_index};
   const uint64_t bins = decode_octree(reader, input, contexts, trace, &frame->positions);
   if (references.bin_count) *references.bin_count += bins;
 }

@@ -4,6 +4,7 @@
 #include "bit_reader.h"
 #include "contexts.h"
 #include "decoder.h"
+#include "affine_prediction.h"
 #include "prediction_topology.h"
 #include "tracer.h"
 
@@ -16,6 +17,9 @@ struct PMeshReferences {
   // (temporal prediction, 8.4.1).
   const std::vector<LatticePoint>* before_reference = nullptr;
   const PredictionTopology* topology = nullptr;  // the GOM's, when spatial prediction is enabled
+  // Version 1.7, affine_key_geometry_flag equal to 1: the GOM's KeyPos and the fits kept from
+  // its previous P-meshes (8.4.7.1), else null.
+  AffineKeyGeometry* affine_key = nullptr;
   uint64_t* bin_count = nullptr;  // when set, the bins decoded are added to it
   const OctreeLeafSink* octree_leaves = nullptr;  // when set, told of every leaf of the octree
   // Version 1.6: what the previous P-mesh of the GOM left (8.4.1), updated with this one's header;

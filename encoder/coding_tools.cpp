@@ -47,6 +47,12 @@ const std::vector<ToolInfo>& coding_tool_table() {
        "unit_size in 1 to 5 bytes of 7 bits rather than 4: a stream with any tool of version 1.1 or later is then "
        "version 1.6 (with lean-header only, whose header it extends)",
        &CodingTools::compact_header},
+      {"affine-key", "(version 1.7) the affine fit takes its offsets from the positions of the GOM's I-mesh "
+       "rather than from the reference mesh's: a vertex's fit is then the same in every P-mesh of the GOM where "
+       "the same neighbours are known, so that a decoder computes it once and keeps it (with affine-prediction, "
+       "lean-header and compact-header only, whose P-mesh header version 1.7 keeps); for decoding speed, "
+       "at about the rate of the fit on the reference",
+       &CodingTools::affine_key_geometry, true, true},
   };
   return table;
 }
@@ -77,9 +83,15 @@ CodingTools CodingTools::up_to_version_1_4() {
 }
 
 CodingTools CodingTools::up_to_version_1_5() {
+  CodingTools tools = up_to_version_1_6();
+  tools.compact_header = false;
+  return tools;
+}
+
+CodingTools CodingTools::up_to_version_1_6() {
   CodingTools tools;
   for (const ToolInfo& t : coding_tool_table()) tools.*t.flag = true;
-  tools.compact_header = false;
+  tools.affine_key_geometry = false;
   return tools;
 }
 
@@ -88,6 +100,7 @@ bool CodingTools::any() const {
   with_syntax.uniform_step = false;
   with_syntax.lean_header = false;
   with_syntax.compact_header = false;
+  with_syntax.affine_key_geometry = false;  // nothing without affine prediction, which counts
   return !(with_syntax == paper());
 }
 

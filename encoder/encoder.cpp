@@ -191,6 +191,8 @@ struct SequenceEncoder::State {
   int version_minor = 0;
   bool lattice_forced = false, lattice_enabled = false;
   bool residual_context = false, residual_prediction = false, affine_prediction = false;
+  bool affine_key_geometry = false;    // version 1.7: the fit on the GOM's I-mesh (KeyPos)
+  std::vector<LatticePoint> key_positions;  // the GOM's I-mesh as decoded, with affine_key_geometry
   IMeshSettings intra_settings;
   PMeshSetup p_setup;
   bool intra_switch = false;
@@ -256,6 +258,10 @@ void SequenceEncoder::State::start(const meshio::Mesh& first) {
   residual_context = config.tools.residual_context && config.tools.spatial_prediction;
   residual_prediction = config.tools.residual_prediction && config.tools.spatial_prediction;
   affine_prediction = config.tools.affine_prediction && config.tools.spatial_prediction;
+  // Version 1.7 keeps the P-mesh header of 1.5 and 1.6: with either header off, the key geometry
+  // is left out as well (as the compact header is without the lean one).
+  affine_key_geometry = affine_prediction && config.tools.affine_key_geometry && config.tools.lean_header &&
+                        config.tools.compact_header;
   version_minor = std::max(affine_prediction                           ? 4
                            : residual_context || residual_prediction ? 3
                            : lattice_enabled                         ? 2
@@ -267,6 +273,7 @@ void SequenceEncoder::State::start(const meshio::Mesh& first) {
   // The compact P-mesh header (version 1.6) builds on the lean one, whose elements it keeps.
   if (config.tools.compact_header && config.tools.lean_header && version_minor >= 1)
     version_minor = std::max(version_minor, kCompactHeaderVersionMinor);
+  if (affine_key_geometry) version_minor = std::max(version_minor, kAffineKeyGeometryVersionMinor);
   stream = std::make_unique<StreamWriter>(trace, version_minor);
   {
     std::ostringstream text;
@@ -296,7 +303,12 @@ void SequenceEncoder::State::start(const meshio::Mesh& first) {
         element(SyntaxElement::residual_prediction_enabled_flag, residual_prediction);
         if (version_minor >= 4) {
           element(SyntaxElement::affine_prediction_enabled_flag, affine_prediction);
-          element(SyntaxElement::reserved_zero_2bits, 0);
+          if (version_minor >= kAffineKeyGeometryVersionMinor) {
+            element(SyntaxElement::affine_key_geometry_flag, affine_key_geometry);
+            element(SyntaxElement::reserved_zero_1bit, 0);
+          } else {
+            element(SyntaxElement::reserved_zero_2bits, 0);
+          }
         } else {
           element(SyntaxElement::reserved_zero_3bits, 0);
         }
@@ -383,6 +395,7 @@ void SequenceEncoder::State::code(const meshio::Mesh& input, const meshio::Mesh*
     PMeshJob job;
     prepare_p_mesh(p_setup, input, points, source_vertex, uint32_t(i), recon.mesh_time - reference.mesh_time, &job);
     if (config.tools.spatial_prediction) job.params.neighbourhood = &neighbourhood;
+    if (affine_key_geometry) job.params.key_positions = &key_positions;
     const std::vector<LatticePoint>* before = meshes_in_gom >= 2 ? &before_reference.positions : nullptr;
     job.params.before_reference = before;
     if (!grid_lattice.empty()) job.params.lambda_grid = &grid_lattice;
@@ -438,6 +451,7 @@ void SequenceEncoder::State::code(const meshio::Mesh& input, const meshio::Mesh*
     hasher.set_connectivity(uint32_t(recon.positions.size()), recon.faces.get());
     if (config.tools.spatial_prediction)  // 8.4.7, once per GOM
       neighbourhood = build_neighbourhood(uint32_t(recon.positions.size()), *recon.faces);
+    if (affine_key_geometry) key_positions = recon.positions;  // 8.4.7.1: KeyPos
     gom_input_faces = input.faces;
     gom_vertex_count = input.positions.size();
     meshes_in_gom = 0;

@@ -55,6 +55,9 @@ struct CodingTools {
   // version 1.1 or later and the lean header on, the stream is version 1.6 (which keeps the 1.5
   // header's elements); without the lean header it does nothing.
   bool compact_header = false;
+  // The affine fit on the positions of the GOM's I-mesh rather than the reference's (version 1.7),
+  // with affine prediction and the lean and compact headers only (version 1.7 keeps their syntax).
+  bool affine_key_geometry = false;
 
   static CodingTools paper() { return CodingTools{}; }
   static CodingTools all();  // every tool of the table that is in_all
@@ -65,16 +68,18 @@ struct CodingTools {
   static CodingTools up_to_version_1_4();  // every tool of versions 1.1 to 1.4 (all but the uniform step
                                            // and the lean and compact headers)
   static CodingTools up_to_version_1_5();  // every tool of versions 1.1 to 1.5 (all but the compact header)
+  static CodingTools up_to_version_1_6();  // every tool of versions 1.1 to 1.6 (all but the affine key geometry)
   // Some tool with syntax is on (version 1.1 or later; the lattice alone may go unused); the
-  // encoder-only uniform step does not count, nor the lean or compact header, which alone leave
-  // version 1.0.
+  // encoder-only uniform step does not count, nor the lean or compact header or the affine key
+  // geometry, which alone leave version 1.0.
   bool any() const;
   bool operator==(const CodingTools& o) const {
     return spatial_prediction == o.spatial_prediction && temporal_prediction == o.temporal_prediction &&
            order_map == o.order_map && intra_shift == o.intra_shift && mesh_lattice == o.mesh_lattice &&
            residual_context == o.residual_context && residual_prediction == o.residual_prediction &&
            affine_prediction == o.affine_prediction && uniform_step == o.uniform_step &&
-           lean_header == o.lean_header && compact_header == o.compact_header;
+           lean_header == o.lean_header && compact_header == o.compact_header &&
+           affine_key_geometry == o.affine_key_geometry;
   }
 };
 
@@ -86,6 +91,8 @@ struct ToolInfo {
   // In CodingTools::all() (the encoder's default). A tool that no longer pays for itself is left
   // out, still available by name: its syntax stays, and the proposal shows it added to all.
   bool in_all = true;
+  // In all for the decoding time it saves rather than for rate: it need only cost (almost) none.
+  bool for_speed = false;
 };
 const std::vector<ToolInfo>& coding_tool_table();
 // "paper" (all off), "all", or a comma-separated list applied left to right: "all,-temporal",

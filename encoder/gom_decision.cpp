@@ -162,6 +162,7 @@ IntraWeighing weigh_intra(const PMeshSetup& setup, const IMeshSettings& settings
     prepare_p_mesh(setup, *next->input, *next->points, *state.source_vertex, next->mesh_index, next->time_delta,
                    &after_inter);
     after_inter.params.neighbourhood = state.neighbourhood;
+    after_inter.params.key_positions = job.params.key_positions;
     after_inter.params.before_reference = state.reference;
     after_inter.params.header_history = &coded.header_history;
     ContextTable inter_contexts = contexts_after;
@@ -175,6 +176,8 @@ IntraWeighing weigh_intra(const PMeshSetup& setup, const IMeshSettings& settings
       neighbourhood = build_neighbourhood(uint32_t(source.size()), out.choice.intra.faces);
       after_intra.params.neighbourhood = &neighbourhood;
     }
+    // With the affine key geometry, the fit of the GOM this I-mesh would start is on its positions.
+    if (job.params.key_positions) after_intra.params.key_positions = &out.choice.reconstruction;
     ContextTable intra_contexts = initial_contexts();
     out.cost_intra +=
         encode_p_mesh(out.choice.reconstruction, after_intra.current, after_intra.params, intra_contexts, 0, false).cost;

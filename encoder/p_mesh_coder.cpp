@@ -204,6 +204,11 @@ bool lattice_quantizer(const std::vector<Motion>& motion, const MeshLattice& lat
   return false;
 }
 
+// 8.4.7.1 mirrored: the positions the affine fit takes its offsets from.
+const std::vector<LatticePoint>& fit_geometry(const PMeshParams& params, const std::vector<LatticePoint>& reference) {
+  return params.key_positions ? *params.key_positions : reference;
+}
+
 Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<LatticePoint>& current,
                   const PMeshParams& params, const ContextTable& contexts, const MeshLattice* snap) {
   const size_t count = reference.size();
@@ -263,7 +268,7 @@ Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<
       const int ridges = params.affine_prediction ? 4 : 1, weights = params.residual_prediction ? 4 : 1;
       double least = 0;
       const std::vector<std::vector<Motion>> by_ridge =
-          open_loop_residuals_by_ridge(*params.neighbourhood, reference, motion, ridges);
+          open_loop_residuals_by_ridge(*params.neighbourhood, fit_geometry(params, reference), motion, ridges);
       for (int ridge = 0; ridge < ridges; ++ridge) {
         const std::vector<Motion>& fitted = by_ridge[size_t(ridge)];
         for (int w = 0; w < weights; ++w) {
@@ -321,11 +326,12 @@ std::vector<LatticePoint> extrapolate(const std::vector<LatticePoint>& reference
 // An estimate of the bits of the motion against reference (of the open-loop residuals when
 // spatial prediction is on): the sum over vertices and components of log2( 1 + |value| ).
 double estimated_bits(const std::vector<LatticePoint>& reference, const std::vector<LatticePoint>& current,
-                            const Neighbourhood* neighbourhood, int affine_ridge) {
+                      const PMeshParams& params, int affine_ridge) {
   std::vector<Motion> motion(reference.size());
   for (size_t v = 0; v < motion.size(); ++v)
     for (int c = 0; c < 3; ++c) motion[v][c] = int64_t(current[v][c]) - reference[v][c];
-  if (neighbourhood) motion = open_loop_residuals(*neighbourhood, reference, motion, affine_ridge);
+  if (params.neighbourhood)
+    motion = open_loop_residuals(*params.neighbourhood, fit_geometry(params, reference), motion, affine_ridge);
   double sum = 0;
   for (const Motion& m : motion)
     for (int c = 0; c < 3; ++c) sum += log2_one_plus(std::abs(m[c]));
@@ -349,11 +355,11 @@ PMeshCoded code_p_mesh(const std::vector<LatticePoint>& previous, const std::vec
     // not see how the extrapolation's errors weaken mean and trilinear cells.
     // With affine prediction, estimated with its middle ridge.
     const int ridge = params.affine_prediction ? 2 : 0;
-    double least = 0.95 * estimated_bits(previous, current, params.neighbourhood, ridge);
+    double least = 0.95 * estimated_bits(previous, current, params, ridge);
     for (int w = 1; w < 4; ++w) {
       std::vector<LatticePoint> candidate =
           extrapolate(previous, *params.before_reference, kTemporalWeight[w], params.position_bits);
-      const double bits = estimated_bits(candidate, current, params.neighbourhood, ridge);
+      const double bits = estimated_bits(candidate, current, params, ridge);
       if (bits < least) {
         least = bits;
         temporal_weight = w;
@@ -425,7 +431,8 @@ PMeshCoded code_p_mesh(const std::vector<LatticePoint>& previous, const std::vec
       *reconstruction = octree_reconstruction;
       return code_predicted_vertices(*params.neighbourhood, marks, reference, motion, quantizer, rates, lambda,
                                      params.squared_error, params.position_bits, reconstruction, snap,
-                                     params.residual_context ? &class_rates : nullptr, weight, ridge);
+                                     params.residual_context ? &class_rates : nullptr, weight, ridge,
+                                     params.key_positions);
     };
     const int forced_weight = overrides && overrides->residual_weight ? overrides->residual_weight(params.mesh_index) : -1;
     const int forced_ridge = overrides && overrides->affine_ridge ? overrides->affine_ridge(params.mesh_index) : -1;

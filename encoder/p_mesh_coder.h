@@ -37,6 +37,9 @@ struct PMeshParams {
   bool residual_context = false;           // residual_context_enabled_flag (version 1.3)
   bool residual_prediction = false;        // residual_prediction_enabled_flag (version 1.3)
   bool affine_prediction = false;          // affine_prediction_enabled_flag (version 1.4)
+  // affine_key_geometry_flag (version 1.7): the GOM's I-mesh as decoded (KeyPos), whose positions
+  // the affine fit takes in place of the reference's; null: the reference's.
+  const std::vector<LatticePoint>* key_positions = nullptr;
   bool lean_header = false;                // version 1.5 header: mv_range_shared_flag, octree_depth_reduction
   bool compact_header = false;             // version 1.6 header: p_header_inherit_flag, mv_range deltas
   // Version 1.6: what the previous P-mesh of the GOM left (8.4.1); null or not available at the

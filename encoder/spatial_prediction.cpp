@@ -96,7 +96,8 @@ PredictedVertices code_predicted_vertices(const Neighbourhood& n, const std::vec
                                           int position_bits,
                                           std::vector<LatticePoint>* recon, const MeshLattice* snap,
                                           const std::vector<ValueRates>* class_rates, int residual_weight,
-                                          int affine_ridge) {
+                                          int affine_ridge, const std::vector<LatticePoint>* key_positions) {
+  const std::vector<LatticePoint>& fit_geometry = key_positions ? *key_positions : reference;
   const int64_t lattice_max = (int64_t{1} << position_bits) - 1;
   std::vector<uint8_t> known(predicted.size());
   for (size_t v = 0; v < known.size(); ++v) known[v] = !predicted[v];
@@ -141,11 +142,11 @@ PredictedVertices code_predicted_vertices(const Neighbourhood& n, const std::vec
         decoded[c] = int64_t((*recon)[u][c]) - reference[u][c];
         sum[c] += decoded[c];
       }
-      if (affine_ridge > 0) fit.add(reference[u].data(), decoded);
+      if (affine_ridge > 0) fit.add(fit_geometry[u].data(), decoded);
     }
     int64_t prediction[3], mean[3], fitted[3] = {0, 0, 0};
     for (int c = 0; c < 3; ++c) mean[c] = rounded_mean(sum[c], count);
-    if (affine_ridge > 0) affine_fit_correction(affine_ridge, fit, reference[v].data(), mean, fitted);
+    if (affine_ridge > 0) affine_fit_correction(affine_ridge, fit, fit_geometry[v].data(), mean, fitted);
     int32_t candidates[3][2];
     int choices[3];
     for (int c = 0; c < 3; ++c) {

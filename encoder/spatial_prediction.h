@@ -54,7 +54,9 @@ struct PredictedVertices {
 // mesh lattice (8.4.8), or null; then the rounded value is the one whose snapped position lands
 // nearest (snapped_value). class_rates: with residual contexts, the rates of each context class
 // (9.3.2), which then replace rates and give PredictedVertices::classes. residual_weight:
-// residual_prediction_weight (8.4.7). affine_ridge: affine_prediction_ridge (8.4.7.1).
+// residual_prediction_weight (8.4.7). affine_ridge: affine_prediction_ridge (8.4.7.1);
+// key_positions: the I-mesh's positions the fit takes its offsets from (version 1.7), or null for
+// the reference's.
 PredictedVertices code_predicted_vertices(const Neighbourhood& neighbourhood, const std::vector<uint8_t>& predicted,
                                           const std::vector<LatticePoint>& reference,
                                           const std::vector<Motion>& motion, const Quantizer& quantizer,
@@ -62,6 +64,7 @@ PredictedVertices code_predicted_vertices(const Neighbourhood& neighbourhood, co
                                           int position_bits,
                                           std::vector<LatticePoint>* recon, const MeshLattice* snap = nullptr,
                                           const std::vector<ValueRates>* class_rates = nullptr,
-                                          int residual_weight = 0, int affine_ridge = 0);
+                                          int residual_weight = 0, int affine_ridge = 0,
+                                          const std::vector<LatticePoint>* key_positions = nullptr);
 
 }  // namespace d3dmc::enc

@@ -88,6 +88,7 @@ py::dict info_dict(const d3dmc::StreamInfo& info) {
   d["residual_contexts"] = int(info.residual_contexts);
   d["residual_prediction"] = int(info.residual_prediction);
   d["affine_prediction"] = int(info.affine_prediction);
+  d["affine_key_geometry"] = int(info.affine_key_geometry);
   return d;
 }
 

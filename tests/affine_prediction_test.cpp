@@ -168,7 +168,7 @@ TEST(AffinePrediction, EveryRidgeDecodesToTheReconstruction) {
     config.lambda = 5e-6;
     config.measure_quality = false;
     const enc::EncodeResult result = enc::encode_sequence(frames, config);
-    EXPECT_EQ(result.stream[5], 6) << "version_minor (all tools: affine prediction and the lean and compact headers)";
+    EXPECT_EQ(result.stream[5], 7) << "version_minor (all tools: affine prediction with its key geometry, the lean and compact headers)";
     const std::vector<dec::DecodedFrame> decoded = test::decode(result.stream, test::verifying());
     ASSERT_EQ(decoded.size(), frames.size());
     for (size_t i = 0; i < decoded.size(); ++i)

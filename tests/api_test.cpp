@@ -61,6 +61,15 @@ TEST(Api, TheHeaderSaysWhichCodingToolsTheStreamEnables) {
   EXPECT_EQ(lean.version_minor, 5);
   EXPECT_TRUE(lean.residual_contexts && lean.affine_prediction);
   EXPECT_FALSE(lean.residual_prediction);
+  EXPECT_FALSE(lean.affine_key_geometry || every.affine_key_geometry);
+  // Version 1.7: the affine key geometry, on in all and off in a stream that clears it.
+  const d3dmc::StreamInfo key = d3dmc::Decoder::open_file(streams + "KEYAFFINE_A_1/stream.d3dmc").info();
+  EXPECT_EQ(key.version_minor, 7);
+  EXPECT_TRUE(key.affine_prediction && key.affine_key_geometry);
+  const d3dmc::StreamInfo no_key = d3dmc::Decoder::open_file(streams + "KEYAFFINE_C_1/stream.d3dmc").info();
+  EXPECT_EQ(no_key.version_minor, 7);
+  EXPECT_TRUE(no_key.affine_prediction);
+  EXPECT_FALSE(no_key.affine_key_geometry);
   // The C API's info says the same.
   d3dmc_decoder* decoder = nullptr;
   ASSERT_EQ(d3dmc_decoder_open_file((streams + "AFFINE_C_1/stream.d3dmc").c_str(), &decoder), D3DMC_OK) << d3dmc_last_error();
@@ -71,6 +80,10 @@ TEST(Api, TheHeaderSaysWhichCodingToolsTheStreamEnables) {
   EXPECT_EQ(c->residual_contexts, 1);
   EXPECT_EQ(c->residual_prediction, 1);
   EXPECT_EQ(c->affine_prediction, 0);
+  EXPECT_EQ(c->affine_key_geometry, 0);
+  d3dmc_decoder_close(decoder);
+  ASSERT_EQ(d3dmc_decoder_open_file((streams + "KEYAFFINE_A_1/stream.d3dmc").c_str(), &decoder), D3DMC_OK) << d3dmc_last_error();
+  EXPECT_EQ(d3dmc_decoder_info(decoder)->affine_key_geometry, 1);
   d3dmc_decoder_close(decoder);
 }
 

@@ -59,7 +59,8 @@ TEST(CompactHeader, TheSpecsWorkedExampleHasTheBitsItPrints) {
 
 TEST(CompactHeader, TheToolMakesVersion16AndOffLeavesVersion15) {
   const std::vector<meshio::Mesh> frames = sample(6);
-  const enc::EncodeResult compact = encode(frames, tools("all"));
+  // Without the affine key geometry of version 1.7, which builds on the compact header.
+  const enc::EncodeResult compact = encode(frames, tools("all,-affine-key"));
   const enc::EncodeResult lean = encode(frames, tools("all,-compact-header"));
   EXPECT_EQ(compact.stream[5], 6) << "version_minor with the compact header";
   EXPECT_EQ(lean.stream[5], 5) << "version_minor without it";
@@ -86,7 +87,7 @@ TEST(CompactHeader, RangesAreDifferencesAndInheritedFieldsAreLeftOut) {
   overrides.mv_quant_bits = [](uint32_t mesh) { return mesh % 4 == 3 ? 7 : 6; };
   overrides.header_inherit = [](uint32_t mesh) { return mesh % 3 == 2 ? 0 : 1; };
   overrides.per_component_range = [](uint32_t mesh) { return mesh % 5 >= 3; };
-  const enc::EncodeResult compact = encode(frames, tools("all"), 5e-5, &overrides, 5);
+  const enc::EncodeResult compact = encode(frames, tools("all,-affine-key"), 5e-5, &overrides, 5);
   const enc::EncodeResult lean = encode(frames, tools("all,-compact-header"), 5e-5, &overrides, 5);
   ASSERT_EQ(compact.stream[5], 6);
   expect_reconstruction(compact);
@@ -174,7 +175,7 @@ TEST(CompactHeader, TheEncoderInheritsOnTheWalkAndTheHeaderShrinks) {
 TEST(CompactHeader, DecodingFromALaterIMeshGivesTheSameFrames) {
   const std::vector<meshio::Mesh> frames = sample(10);
   const enc::EncodeResult result = encode(frames, tools("all"), 3e-4, nullptr, 4);
-  ASSERT_EQ(result.stream[5], 6);
+  ASSERT_EQ(result.stream[5], 7) << "all tools: version 1.7, with the compact header of 1.6";
   ASSERT_TRUE(result.meshes[4].intra);
   const std::vector<dec::DecodedFrame> all = test::decode(result.stream, test::verifying());
   dec::DecoderOptions options = test::verifying();

@@ -104,7 +104,7 @@ TEST(MeshLattice, ChangesNothingWhereNoFrameLiesOnAGrid) {
   const enc::EncodeResult with = encode(fox, "all", 2e-5);
   const enc::EncodeResult without = encode(fox, "all,-lattice", 2e-5);
   EXPECT_EQ(with.stream, without.stream);
-  EXPECT_EQ(with.stream[5], 6) << "all tools: the compact header of version 1.6";
+  EXPECT_EQ(with.stream[5], 7) << "all tools: the affine key geometry of version 1.7";
   // With no other tool, an unused mesh lattice leaves the paper's version 1.0 stream.
   EXPECT_EQ(encode(fox, "paper,lattice", 2e-5).stream, encode(fox, "paper", 2e-5).stream);
 }

@@ -51,6 +51,10 @@ with d3dmc.Decoder(lean) as decoder:
     assert flags["version_minor"] == 5, flags
     assert flags["spatial_prediction"] == 1 and flags["affine_prediction"] == 1, flags
     assert flags["residual_contexts"] == 1 and flags["residual_prediction"] == 0, flags
+    assert flags["affine_key_geometry"] == 0, flags
+key = os.path.join(os.path.dirname(os.path.dirname(stream)), "KEYAFFINE_A_1", "stream.d3dmc")
+with d3dmc.Decoder(key) as decoder:
+    assert decoder.info["version_minor"] == 7 and decoder.info["affine_key_geometry"] == 1, decoder.info
 
 with open(stream, "rb") as f:
     data = f.read()

@@ -83,10 +83,19 @@ TEST(Tools, ThePaperConfigurationIsAVersion10Stream) {
   config.tools.lean_header = false;
   config.tools.compact_header = true;
   EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 0) << "the compact header alone leaves version 1.0";
-  config.tools = enc::CodingTools::all();
-  EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 6) << "the compact header is version 1.6";
   config.tools.compact_header = false;
-  EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 5) << "the lean header is version 1.5";
+  config.tools.affine_key_geometry = true;
+  EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 0) << "the affine key geometry alone leaves version 1.0";
+  config.tools = enc::CodingTools::all();
+  EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 7) << "the affine key geometry is version 1.7";
+  config.tools.affine_key_geometry = false;
+  EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 6) << "the compact header is version 1.6";
+  config.tools = enc::CodingTools::up_to_version_1_6();
+  EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 6) << "the tools of version 1.6";
+  config.tools = enc::CodingTools::all();
+  config.tools.compact_header = false;
+  EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 5)
+      << "the lean header is version 1.5 (the key geometry needs the compact header)";
   config.tools = enc::CodingTools::up_to_version_1_5();
   EXPECT_EQ(enc::encode_sequence(sample(3), config).stream[5], 5) << "the tools of version 1.5";
   config.tools = enc::CodingTools::all();
@@ -111,7 +120,7 @@ TEST(Tools, ToolListsParseAndBadOnesAreNamed) {
   EXPECT_TRUE(t.order_map);
   EXPECT_TRUE(t.intra_shift);
   EXPECT_EQ(enc::tools_text(t), "spatial,order-map,intra-shift,lattice,residual-contexts,affine-prediction,uniform-step,"
-                                "lean-header,compact-header");
+                                "lean-header,compact-header,affine-key");
   // The lean header: in all, not in the tools of version 1.4, and alone no version 1.1 tool.
   EXPECT_TRUE(tools("all").lean_header);
   EXPECT_FALSE(enc::CodingTools::up_to_version_1_4().lean_header);
@@ -224,7 +233,10 @@ TEST(Tools, EachToolPaysForItselfOnTheSample) {
       ++n;
     }
     ASSERT_GE(n, 3) << t.name;
-    EXPECT_LT(std::exp(sum / n), 1.0) << "switching " << t.name << " on does not lower the rate";
+    if (t.for_speed)
+      EXPECT_LT(std::exp(sum / n), 1.01) << "switching " << t.name << " on (for decoding speed) costs over 1 % rate";
+    else
+      EXPECT_LT(std::exp(sum / n), 1.0) << "switching " << t.name << " on does not lower the rate";
   }
 }
 

@@ -51,7 +51,7 @@ TEST(UnitSize, AVersion16StreamFramesEveryUnitInTheShortestCode) {
   config.lambda = 3e-4;
   config.measure_quality = false;
   const enc::EncodeResult result = enc::encode_sequence(frames, config);
-  ASSERT_EQ(result.stream[5], 6);
+  ASSERT_EQ(result.stream[5], 7) << "all tools: version 1.7, framed as version 1.6";
   const std::vector<test::Unit> units = test::split_units(result.stream);
   size_t framed = 6, with_u32 = 6, two_byte = 0;
   for (const test::Unit& u : units) {
@@ -93,7 +93,7 @@ TEST(UnitSize, MisCodedSizesAreRejectedAsTheHeaderIsRead) {
   enc::EncoderConfig config;
   config.measure_quality = false;
   const std::vector<uint8_t> s = enc::encode_sequence(frames, config).stream;
-  ASSERT_EQ(s[5], 6);
+  ASSERT_EQ(s[5], 7) << "all tools: version 1.7, framed as version 1.6";
   ASSERT_EQ(s[6], uint8_t(UnitType::sequence_header));
   ASSERT_EQ(s[7], 42) << "one byte of unit_size for the sequence header";
   // The sequence header's unit_size with a leading zero group, then with six bytes.

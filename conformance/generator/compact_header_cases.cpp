@@ -92,6 +92,7 @@ std::vector<Case> compact_header_cases(const CaseBuilders& build) {
   {
     enc::EncoderConfig c;
     c.tools = enc::CodingTools::all();
+    c.tools.affine_key_geometry = false;  // every tool of version 1.6 (all as it was then)
     out.push_back(build.encoded_case(
         "COMPACT_A_1",
         "The compact P-mesh header (version 1.6) as the reference encoder writes it, every tool on: after the first "
@@ -107,6 +108,7 @@ std::vector<Case> compact_header_cases(const CaseBuilders& build) {
     overrides.per_component_range = [](uint32_t mesh) { return mesh % 5 >= 3; };
     enc::EncoderConfig c;
     c.tools = enc::CodingTools::all();
+    c.tools.affine_key_geometry = false;  // every tool of version 1.6 (all as it was then)
     c.gom_length = 6;
     c.overrides = &overrides;
     out.push_back(build.encoded_case(

@@ -71,6 +71,7 @@ std::vector<Case> lean_header_cases(const CaseBuilders& build) {
     enc::EncoderConfig c;
     c.tools = enc::CodingTools::all();
     c.tools.compact_header = false;  // every tool of version 1.5 (all as it was then)
+    c.tools.affine_key_geometry = false;
     out.push_back(build.encoded_case(
         "LEAN_A_1",
         "The lean P-mesh header (version 1.5) as the reference encoder writes it, every tool on: one "
@@ -85,6 +86,7 @@ std::vector<Case> lean_header_cases(const CaseBuilders& build) {
     enc::EncoderConfig c;
     c.tools = enc::CodingTools::all();
     c.tools.compact_header = false;
+    c.tools.affine_key_geometry = false;
     c.tools.spatial_prediction = false;  // the octree codes every vertex: the depth limit binds
     c.overrides = &overrides;
     out.push_back(build.encoded_case(

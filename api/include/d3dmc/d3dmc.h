@@ -60,13 +60,14 @@ typedef struct d3dmc_stream_info {
   double lattice_origin[3];
   double lattice_step;
   uint32_t time_scale;
-  /* The coding tools the sequence header enables, 0 or 1 (versions 1.1 to 1.4; 1.5 adds none). */
+  /* The coding tools the sequence header enables, 0 or 1 (versions 1.1 to 1.4 and 1.7; 1.5 and 1.6 add none). */
   int spatial_prediction;
   int temporal_prediction;
   int mesh_lattice;
   int residual_contexts;
   int residual_prediction;
   int affine_prediction;
+  int affine_key_geometry; /* version 1.7: the affine fits on the positions of the GOM's I-mesh */
 } d3dmc_stream_info;
 
 typedef struct d3dmc_frame {

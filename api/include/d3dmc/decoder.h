@@ -42,6 +42,7 @@ struct StreamInfo {
   bool residual_contexts = false;         // version 1.3
   bool residual_prediction = false;
   bool affine_prediction = false;         // version 1.4 (version 1.5 adds no flag: its P-mesh header)
+  bool affine_key_geometry = false;       // version 1.7: the affine fits on the GOM's I-mesh positions
 };
 
 // One decoded frame. Connectivity is shared by the frames of a group of meshes (GOM): a frame
