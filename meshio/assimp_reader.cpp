@@ -11,7 +11,8 @@
 //  - Morph targets (aiAnimMesh) weighted by the clip's morph channels (linear between keys),
 //    else by their own weights, before skinning.
 //  - Frames at start + i / fps for i = 0 .. floor(duration x fps), start and duration those of
-//    the clip's key times (ticks over its ticks per second, 25 when the file gives none).
+//    the clip's key times (ticks over its ticks per second, 25 when the file gives none). A clip
+//    whose keys are all at one time (a pose) is an error, as a file without clips is.
 // Assimp splits vertices where normals or texture coordinates differ; they are welded back.
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
@@ -102,6 +103,42 @@ void check_keys(const std::string& path, const std::string& what, const Key* key
   }
 }
 
+// The span of a clip's keys in ticks (node and morph channels): first <= last, or first > last
+// when it has no key at all.
+std::pair<double, double> key_span(const aiAnimation& animation) {
+  double first = INFINITY, last = -INFINITY;
+  auto span = [&](double a, double b) {
+    first = std::min(first, a);
+    last = std::max(last, b);
+  };
+  for (unsigned c = 0; c < animation.mNumChannels; ++c) {
+    const aiNodeAnim& channel = *animation.mChannels[c];
+    if (channel.mNumPositionKeys) span(channel.mPositionKeys[0].mTime, channel.mPositionKeys[channel.mNumPositionKeys - 1].mTime);
+    if (channel.mNumRotationKeys) span(channel.mRotationKeys[0].mTime, channel.mRotationKeys[channel.mNumRotationKeys - 1].mTime);
+    if (channel.mNumScalingKeys) span(channel.mScalingKeys[0].mTime, channel.mScalingKeys[channel.mNumScalingKeys - 1].mTime);
+  }
+  for (unsigned c = 0; c < animation.mNumMorphMeshChannels; ++c) {
+    const aiMeshMorphAnim& channel = *animation.mMorphMeshChannels[c];
+    if (channel.mNumKeys) span(channel.mKeys[0].mTime, channel.mKeys[channel.mNumKeys - 1].mTime);
+  }
+  return {first, last};
+}
+
+// Why a file Assimp read has no clip. An MD5 mesh's animation is another file, the
+// .md5anim of the same name beside it, which Assimp loads with it.
+[[noreturn]] void fail_without_animation(const std::string& path) {
+  const std::string static_mesh = "a static mesh is encoded from an OBJ or PLY file (a folder of one frame)";
+  if (lowercase(fs::path(path).extension().string()) == ".md5mesh") {
+    const std::string anim = fs::path(path).replace_extension(".md5anim").string();
+    std::error_code error;
+    if (!fs::exists(anim, error))
+      fail(path + ": has no animation: an MD5 mesh's animation is read from " + anim + " beside it, which does not exist; " +
+           static_mesh);
+    fail(path + ": has no animation: Assimp read none from " + anim + " beside it; " + static_mesh);
+  }
+  fail(path + ": has no animation (no clip): " + static_mesh);
+}
+
 }  // namespace
 
 bool is_assimp_file(const std::string& path) {
@@ -127,7 +164,13 @@ Animation read_assimp(const std::string& path, const AnimationOptions& options) 
   if (!scene || !scene->mRootNode) {
     std::string error = importer.GetErrorString();
     while (!error.empty() && (error.back() == '\n' || error.back() == ' ')) error.pop_back();
-    fail(path + ": Assimp cannot read it: " + (error.empty() ? "unknown error" : printable(error)));
+    // An MD5 mesh is read with the .md5anim beside it: which file Assimp's text is about is not said.
+    std::string with;
+    std::error_code exists_error;
+    const fs::path anim = fs::path(path).replace_extension(".md5anim");
+    if (lowercase(fs::path(path).extension().string()) == ".md5mesh" && fs::exists(anim, exists_error))
+      with = " (with " + anim.string() + " beside it)";
+    fail(path + ": Assimp cannot read it" + with + ": " + (error.empty() ? "unknown error" : printable(error)));
   }
 
   // Incomplete: no mesh (a skeleton and its animation alone, as in .bvh); the mesh Assimp then
@@ -163,30 +206,21 @@ Animation read_assimp(const std::string& path, const AnimationOptions& options) 
     }
   if (instances.empty()) fail(path + ": the scene has no triangle mesh");
 
-  if (scene->mNumAnimations == 0)
-    fail(path + ": has no animation (no clip): a static mesh is encoded from an OBJ or PLY file (a folder of one frame)");
+  if (scene->mNumAnimations == 0) fail_without_animation(path);
   std::vector<std::string> names;
   for (unsigned a = 0; a < scene->mNumAnimations; ++a) names.push_back(clip_name(*scene->mAnimations[a], a));
   const size_t clip = choose_clip(path, names, options.clip);
   const aiAnimation& animation = *scene->mAnimations[clip];
   const double ticks_per_second = animation.mTicksPerSecond > 0 ? animation.mTicksPerSecond : kDefaultTicksPerSecond;
 
-  // Channels by node; key times checked; the clip's span in ticks.
+  // Channels by node; key times checked.
   std::vector<const aiNodeAnim*> channel_of(nodes.size(), nullptr);
-  double start = INFINITY, end = -INFINITY;
-  auto span = [&](double first, double last) {
-    start = std::min(start, first);
-    end = std::max(end, last);
-  };
   for (unsigned c = 0; c < animation.mNumChannels; ++c) {
     const aiNodeAnim* channel = animation.mChannels[c];
     const std::string what = "clip '" + names[clip] + "' channel " + std::to_string(c) + " ('" + channel->mNodeName.C_Str() + "')";
     check_keys(path, what, channel->mPositionKeys, channel->mNumPositionKeys);
     check_keys(path, what, channel->mRotationKeys, channel->mNumRotationKeys);
     check_keys(path, what, channel->mScalingKeys, channel->mNumScalingKeys);
-    if (channel->mNumPositionKeys) span(channel->mPositionKeys[0].mTime, channel->mPositionKeys[channel->mNumPositionKeys - 1].mTime);
-    if (channel->mNumRotationKeys) span(channel->mRotationKeys[0].mTime, channel->mRotationKeys[channel->mNumRotationKeys - 1].mTime);
-    if (channel->mNumScalingKeys) span(channel->mScalingKeys[0].mTime, channel->mScalingKeys[channel->mNumScalingKeys - 1].mTime);
     const auto node = node_by_name.find(channel->mNodeName.C_Str());
     if (node != node_by_name.end()) channel_of[node->second] = channel;  // a channel of no node moves nothing
   }
@@ -196,11 +230,27 @@ Animation read_assimp(const std::string& path, const AnimationOptions& options) 
     const aiMeshMorphAnim* channel = animation.mMorphMeshChannels[c];
     if (channel->mNumKeys == 0) continue;
     check_keys(path, "clip '" + names[clip] + "' morph channel " + std::to_string(c), channel->mKeys, channel->mNumKeys);
-    span(channel->mKeys[0].mTime, channel->mKeys[channel->mNumKeys - 1].mTime);
     for (size_t i = 0; i < instances.size(); ++i)
       if (channel->mName == nodes[instances[i].node].node->mName || channel->mName == instances[i].mesh->mName) morph_of[i] = channel;
   }
-  if (!(start <= end)) start = end = 0;  // no keys: the rest pose
+  // The clip's span in ticks. One without keys, or with every key at one time (a pose, as a
+  // reference SMD or a bind pose clip holds), does not move: no frames, as for a file without
+  // clips; the message names the clips that do move.
+  const std::pair<double, double> key_times = key_span(animation);
+  const double start = key_times.first, end = key_times.second;
+  if (!(start < end)) {
+    std::string moving;
+    for (unsigned a = 0; a < scene->mNumAnimations; ++a) {
+      const auto [first, last] = key_span(*scene->mAnimations[a]);
+      if (first < last) moving += (moving.empty() ? "" : ", ") + std::to_string(a) + " '" + names[a] + "'";
+    }
+    char at[64];
+    std::snprintf(at, sizeof at, "%g", start / ticks_per_second);
+    const std::string pose = start <= end ? std::string("a single pose (every key at ") + at + " s)" : "without keys";
+    fail(path + ": clip " + std::to_string(clip) + " '" + names[clip] + "' is " + pose + ": nothing moves; " +
+         (moving.empty() ? "the file has no clip that moves; a static mesh is encoded from an OBJ or PLY file"
+                         : "the clips that move: " + moving + " (--clip)"));
+  }
 
   // Bones: the node each follows; every vertex's influences.
   struct Skin {

@@ -6,7 +6,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-packages=(cmake make g++ clang binutils pkg-config python3 python3-dev python3-numpy pybind11-dev zlib1g-dev liblzma-dev libtinygltf-dev nlohmann-json3-dev libdraco-dev libopenmesh-dev libgtest-dev libgmock-dev libmeshoptimizer-dev libassimp-dev)
+packages=(cmake make g++ clang binutils pkg-config python3 python3-dev python3-numpy pybind11-dev zlib1g-dev liblzma-dev libtinygltf-dev nlohmann-json3-dev libdraco-dev libopenmesh-dev libgtest-dev libgmock-dev libmeshoptimizer-dev libassimp-dev assimp-testmodels)
 
 install_missing() {
   local missing=()

@@ -127,3 +127,15 @@ target_link_libraries(cli_formats_test PRIVATE d3dmc_formats)
 add_dependencies(cli_formats_test d3dmc-enc d3dmc-dec)
 d3dmc_test(streaming_test)
 target_link_libraries(streaming_test PRIVATE d3dmc_encoder d3dmc_meshio)
+# Assimp's own test models (Debian's assimp-testmodels): the Assimp reader on real files.
+find_path(D3DMC_ASSIMP_MODELS Collada/box_nested_animation.dae PATHS /usr/share/assimp/models NO_DEFAULT_PATH)
+if(D3DMC_ASSIMP_MODELS)
+  d3dmc_test(assimp_models_test)
+  target_link_libraries(assimp_models_test PRIVATE d3dmc_formats)
+  target_compile_definitions(assimp_models_test PRIVATE D3DMC_ASSIMP_MODELS="${D3DMC_ASSIMP_MODELS}")
+  add_dependencies(assimp_models_test d3dmc-enc d3dmc-dec)
+else()
+  message(WARNING "Assimp's test models were not found (no /usr/share/assimp/models/Collada/box_nested_animation.dae): "
+                  "the tests of the Assimp reader on real files (assimp_models_test) are left out. "
+                  "Install them with: apt-get install assimp-testmodels")
+endif()
