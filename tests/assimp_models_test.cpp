@@ -3,7 +3,8 @@
 // takes with an animated model in that package (Collada, FBX, DirectX), the frame count that the
 // file's keys give at the chosen rate, the vertex and face counts, motion between frames of a
 // plausible size, the clips by name and index and the error of an unknown one; for the formats
-// whose models there do not animate (SMD, MD5, MilkShape, Blitz3D) or are broken, the errors;
+// whose models there do not animate (SMD, MD5, MilkShape, Blitz3D) or are broken, the errors,
+// and the MD5 mesh with an .md5anim written here;
 // the one morph-target animation (glTF, through Assimp's morph channels) against the project's
 // own glTF bake; and the encoder and decoder on an FBX file.
 #include "meshio_test_util.h"
@@ -216,6 +217,48 @@ TEST(AssimpModels, FilesThatDoNotMoveAreErrorsThatSaySo) {
   EXPECT_TRUE(contains(message, (dir / "SimpleCube.md5mesh").string() + ": Assimp cannot read it (with " +
                                     (dir / "SimpleCube.md5anim").string() + " beside it): "))
       << message;
+}
+
+// An .md5anim for the package's SimpleCube.md5mesh (which comes without one): `frames` frames
+// at 24 fps moving joint1 along its parent's x axis by 2.5 units a frame from the base frame.
+std::string simple_cube_anim(int frames) {
+  std::string s = "MD5Version 10\ncommandline \"\"\n\nnumFrames " + std::to_string(frames) +
+                  "\nnumJoints 3\nframeRate 24\nnumAnimatedComponents 1\n\n"
+                  "hierarchy {\n\t\"origin\" -1 0 0\n\t\"root\" 0 0 0\n\t\"joint1\" 1 1 0\n}\n\nbounds {\n";
+  for (int f = 0; f < frames; ++f) s += "\t( -64 -64 -64 ) ( 64 64 64 )\n";
+  s += "}\n\nbaseframe {\n\t( 0 0 0 ) ( 0 0 0 )\n\t( 0 0 0 ) ( -0.5001951456 0.4998047054 -0.4998047054 )\n"
+       "\t( 0.0249728262 0.0000019062 31.9803333282 ) ( -0.7071067691 0.0000000527 0.0000000105 )\n}\n";
+  for (int f = 0; f < frames; ++f) s += "\nframe " + std::to_string(f) + " {\n\t" + std::to_string(0.0249728262 + 2.5 * f) + "\n}\n";
+  return s;
+}
+
+TEST(AssimpModels, Md5MeshWithItsAnimationBesideIt) {
+  // The cube's 8 corners are weighed to joint1 by 0.5 or about 0.261 (the rest to root): moving
+  // joint1 by a vector moves each corner by its weight times that vector.
+  const fs::path dir = scratch("md5anim");
+  fs::copy_file(model("MD5/SimpleCube.md5mesh"), dir / "SimpleCube.md5mesh");
+  std::ofstream(dir / "SimpleCube.md5anim") << simple_cube_anim(5);
+  const std::string file = (dir / "SimpleCube.md5mesh").string();
+  for (const double fps : {24.0, 48.0}) {
+    const Animation animation = read_animation(file, at_rate(fps));
+    const size_t frames = fps == 24 ? 5 : 9;
+    expect_frames(animation, frames, fps, 0, 8, 12, 0.02, 0.04, "SimpleCube at " + std::to_string(fps) + " fps");
+    if (HasFailure()) return;
+    const double per_frame = 2.5 * 24 / fps;  // joint1's travel from one frame to the next
+    double least = INFINITY, most = 0;
+    for (size_t v = 0; v < 8; ++v) {
+      const Vec3& rest = animation.frames[0].positions[v];
+      const Vec3& first = animation.frames[1].positions[v];
+      const double weight = distance(first, rest) / per_frame;
+      least = std::min(least, weight);
+      most = std::max(most, weight);
+      for (size_t f = 1; f < frames; ++f)
+        for (size_t a = 0; a < 3; ++a)
+          EXPECT_NEAR(rest[a] + double(f) * (first[a] - rest[a]), animation.frames[f].positions[v][a], 1e-4) << f << " " << v;
+    }
+    EXPECT_NEAR(0.5, most, 1e-4);
+    EXPECT_NEAR(0.2612, least, 1e-3);
+  }
 }
 
 TEST(AssimpModels, MorphTargetsOfARealFileFollowTheirChannel) {

@@ -1,7 +1,7 @@
 // Tests of the Assimp reader: a skinned Collada file written here whose frames are computed by
 // hand, the Fox glTF baked through Assimp against the project's own glTF bake, the same
 // animation exported to Collada and FBX by Assimp and read back, morph targets, the encoder on
-// a Collada file, and the errors.
+// a Collada file, and the errors. assimp_models_test.cpp reads Assimp's own test models.
 #include "meshio_test_util.h"
 #include "animation_io.h"
 #include "mesh_io.h"
