@@ -232,18 +232,21 @@ class OctreeDecoder {
   void reconstruct(uint32_t vertex, const std::array<int64_t, 3>& d) {
     const LatticePoint& r = reference_[vertex];
     LatticePoint& out = output_[vertex];
-    for (int c = 0; c < 3; ++c) {
-      const int64_t p = r[c] + d[c];
-      if (p < 0) D3DMC_COVER("recon:clip_low");
-      if (p > lattice_max_) D3DMC_COVER("recon:clip_high");
-      const int64_t clipped = std::clamp<int64_t>(p, 0, lattice_max_);
-      out[c] = header_.mesh_lattice_flag ? snap(clipped, c) : int32_t(clipped);
-    }
+    for (int c = 0; c < 3; ++c) out[c] = position(r[c], d[c], c);
     if (vertices_) {
       VertexState& s = vertices_[rank_[vertex]];
       // Its mv_residual, if any, is recorded after this (predicted_vertices()).
       s = VertexState{{out[0] - r[0], out[1] - r[1], out[2] - r[2]}, 1, {0, 0, 0}, 0, {0, 0, 0}, {r[0], r[1], r[2]}};
     }
+  }
+
+  // One component of 8.4.6 (and 8.4.8): the reference moved by d, clipped to the lattice.
+  int32_t position(int64_t reference, int64_t d, int c) const {
+    const int64_t p = reference + d;
+    if (p < 0) D3DMC_COVER("recon:clip_low");
+    if (p > lattice_max_) D3DMC_COVER("recon:clip_high");
+    const int64_t clipped = std::clamp<int64_t>(p, 0, lattice_max_);
+    return header_.mesh_lattice_flag ? snap(clipped, c) : int32_t(clipped);
   }
 
   // 8.4.8: with mesh_lattice_flag, a position moves to the nearest point of the mesh lattice,
@@ -443,13 +446,17 @@ class OctreeDecoder {
         if (weight > 0 && count > 0) d[c] += signed_quotient(weight * residual_sum[c], 2 * count, 4 * count);
         d[c] += residual[c];
       }
-      reconstruct(v, d);
+      // reconstruct( v, d ), from the reference position the record already holds.
       VertexState& s = state[i];
-      s.has_residual = 1;
+      LatticePoint& out = output_[v];
       for (int c = 0; c < 3; ++c) {
+        out[c] = position(s.reference[c], d[c], c);
+        s.motion[c] = out[c] - s.reference[c];
         s.level[c] = level[c];
         s.residual[c] = residual[c];
       }
+      s.known = 1;
+      s.has_residual = 1;
     }
   }
 
