@@ -45,10 +45,9 @@ int64_t divide(int64_t a, int64_t d, double reciprocal) {
 
 }  // namespace
 
-void affine_weights(int ridge, const AffineNeighbours& k, const int64_t reference_v[3], AffineWeights* out) {
+void affine_shape(const AffineNeighbours& k, const int64_t reference_v[3], AffineShape* out) {
   const int n = k.count;
-  out->count = n;
-  for (int i = 0; i < kAffineMaxNeighbours; ++i) out->weight[i] = 0;
+  out->count = uint8_t(n);
   if (n < 2) return;
   // The centre of the neighbours' positions and their offsets from it. From here to M every
   // value fits 32 bits (the bounds below Table 8-2).
@@ -67,26 +66,33 @@ void affine_weights(int ridge, const AffineNeighbours& k, const int64_t referenc
   int s = 0;
   while ((largest >> s) >= (1 << kAffineOffsetBits)) ++s;
   if (s > 0) D3DMC_COVER("affine_prediction:offsets_scaled");
-  int64_t target[3];
   for (int c = 0; c < 3; ++c) {
-    target[c] = clip3(-kAffineTargetClip, kAffineTargetClip, signed_shift(reference_v[c] - centre[c], s));
-    if (magnitude(target[c]) == kAffineTargetClip) D3DMC_COVER("affine_prediction:target_clipped");
+    const int64_t t = clip3(-kAffineTargetClip, kAffineTargetClip, signed_shift(reference_v[c] - centre[c], s));
+    if (magnitude(t) == kAffineTargetClip) D3DMC_COVER("affine_prediction:target_clipped");
+    out->target[c] = int8_t(t);
   }
-  // M = sum of a a^T plus the ridge on its diagonal (symmetric: its upper triangle, mirrored).
-  int32_t a[kAffineMaxNeighbours][3];
-  int32_t m6[6] = {};
-  for (int i = 0; i < n; ++i) {
+  for (int i = 0; i < n; ++i)
     for (int c = 0; c < 3; ++c) {
       const int32_t r = k.reference[i][c] - centre[c];
       const int32_t q = (r < 0 ? -r : r) >> s;
-      a[i][c] = r < 0 ? -q : q;
+      out->a[i][c] = int8_t(r < 0 ? -q : q);
     }
-    m6[0] += a[i][0] * a[i][0];
-    m6[1] += a[i][0] * a[i][1];
-    m6[2] += a[i][0] * a[i][2];
-    m6[3] += a[i][1] * a[i][1];
-    m6[4] += a[i][1] * a[i][2];
-    m6[5] += a[i][2] * a[i][2];
+}
+
+void affine_solve(int ridge, const AffineShape& shape, int32_t y[3]) {
+  const int n = shape.count;
+  y[0] = y[1] = y[2] = 0;
+  if (n < 2) return;
+  // M = sum of a a^T plus the ridge on its diagonal (symmetric: its upper triangle, mirrored).
+  int32_t m6[6] = {};
+  for (int i = 0; i < n; ++i) {
+    const int32_t a0 = shape.a[i][0], a1 = shape.a[i][1], a2 = shape.a[i][2];
+    m6[0] += a0 * a0;
+    m6[1] += a0 * a1;
+    m6[2] += a0 * a2;
+    m6[3] += a1 * a1;
+    m6[4] += a1 * a2;
+    m6[5] += a2 * a2;
   }
   int64_t m[3][3] = {{m6[0], m6[1], m6[2]}, {m6[1], m6[3], m6[4]}, {m6[2], m6[4], m6[5]}};
   const int64_t trace = m[0][0] + m[1][1] + m[2][2];
@@ -101,14 +107,11 @@ void affine_weights(int ridge, const AffineNeighbours& k, const int64_t referenc
       {m[1][0] * m[2][1] - m[1][1] * m[2][0], m[0][1] * m[2][0] - m[0][0] * m[2][1], m[0][0] * m[1][1] - m[0][1] * m[1][0]}};
   const int64_t det = m[0][0] * adj[0][0] + m[0][1] * adj[1][0] + m[0][2] * adj[2][0];
   const double reciprocal = 1.0 / double(det);
-  int64_t y[3];
   for (int j = 0; j < 3; ++j) {
-    const int64_t t = adj[j][0] * target[0] + adj[j][1] * target[1] + adj[j][2] * target[2];
+    const int64_t t = adj[j][0] * shape.target[0] + adj[j][1] * shape.target[1] + adj[j][2] * shape.target[2];
     const int64_t q = divide(magnitude(t) * (int64_t{1} << kAffineFractionBits) + (det >> 1), det, reciprocal);
-    y[j] = t < 0 ? -q : q;
+    y[j] = int32_t(t < 0 ? -q : q);
   }
-  // W[ u ] = A[ u ] . Y: |A| <= 63 and |Y| < 2^28 keep it below 2^36.
-  for (int i = 0; i < n; ++i) out->weight[i] = a[i][0] * y[0] + a[i][1] * y[1] + a[i][2] * y[2];
 }
 
 void set_affine_key_geometry(const PredictionTopology& topology, const std::vector<std::array<int32_t, 3>>& positions,
@@ -116,15 +119,16 @@ void set_affine_key_geometry(const PredictionTopology& topology, const std::vect
   key->key.resize(positions.size());
   for (size_t i = 0; i < topology.order.size(); ++i) key->key[i] = positions[topology.order[i]];
   key->known.assign(positions.size(), ~uint64_t{0});
-  key->ridges.assign(positions.size(), 0);
-  key->weights.resize(3 * positions.size());
+  key->kept.resize(positions.size());
 }
 
 void affine_correction(int ridge, const AffineNeighbours& k, const int64_t reference_v[3], const int64_t mean[3],
                        int64_t correction[3]) {
-  AffineWeights weights;
-  affine_weights(ridge, k, reference_v, &weights);
-  apply_affine_weights(weights, k, mean, correction);
+  AffineShape shape;
+  affine_shape(k, reference_v, &shape);
+  int32_t y[3];
+  affine_solve(ridge, shape, y);
+  apply_affine_fit(shape, y, k, mean, correction);
 }
 
 }  // namespace d3dmc::dec

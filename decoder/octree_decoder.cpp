@@ -42,19 +42,26 @@ inline int64_t lerp(int64_t a, int64_t b, int64_t u, int s) {
 }
 
 // What spatial prediction (8.4.7) and the residual contexts (9.3.2) know of a vertex while its
-// mesh is decoded, in one record so that a neighbour is one look-up. Every field is 0 until it
-// is known, so that the neighbour sums need no test: motion (the decoded position minus the
-// prediction reference) and known are set when the vertex is reconstructed, level (the
-// magnitudes of its mv_residual), residual (dequantized) and has_residual when it is decoded in
-// a predicted cell. The reference position is kept beside them (set with motion) so that a
-// neighbour is one cache line.
-struct alignas(64) VertexState {
+// mesh is decoded, in one record of 32 bytes so that a neighbour is one look-up and the records
+// of a large mesh stay in the cache. Every field is 0 until it is known, so that the neighbour
+// sums need no test: motion (the decoded position minus the prediction reference) and known are
+// set when the vertex is reconstructed, level (the magnitudes of its mv_residual) and
+// has_residual when it is decoded in a predicted cell. What only some streams need is kept by
+// rank beside it (RankedExtras).
+struct alignas(32) VertexState {
   int32_t motion[3];
   int32_t known;
   int32_t level[3];
   int32_t has_residual;
-  int32_t residual[3];
-  int32_t reference[3];
+};
+
+// By rank too, where a stream needs them: the dequantized residual of a vertex decoded in a
+// predicted cell (0 until then), for residual prediction (residual_prediction_weight > 0), and
+// the reference position, for the affine fit on the reference (version 1.4 to 1.6, or the flag
+// of 1.7 equal to 0).
+struct RankedExtras {
+  std::array<int32_t, 3>* residual = nullptr;
+  LatticePoint* reference = nullptr;
 };
 
 // What the octree decoding of a mesh needs beside its output, kept from mesh to mesh so that
@@ -65,6 +72,8 @@ struct Workspace {
   std::vector<uint32_t> rank;  // and its rank among that child's vertices
   std::vector<int64_t> dequantized[3];  // by component and magnitude, filled up to the largest seen
   std::vector<VertexState> vertices;  // spatial prediction
+  std::vector<std::array<int32_t, 3>> ranked_residual;
+  std::vector<LatticePoint> ranked_reference;
 };
 
 Workspace& workspace() {
@@ -126,6 +135,14 @@ class OctreeDecoder {
     if (header_.spatial_prediction) {
       w_.vertices.resize(count);
       rank_ = topology_->rank.data();
+      if (header_.residual_prediction_weight > 0) {
+        w_.ranked_residual.resize(count);
+        extras_.residual = w_.ranked_residual.data();
+      }
+      if (header_.affine_prediction_ridge > 0 && !affine_key_) {
+        w_.ranked_reference.resize(count);
+        extras_.reference = w_.ranked_reference.data();
+      }
     }
     vertices_ = header_.spatial_prediction ? w_.vertices.data() : nullptr;
     cell(0, root_origin_, 0, count);
@@ -234,9 +251,10 @@ class OctreeDecoder {
     LatticePoint& out = output_[vertex];
     for (int c = 0; c < 3; ++c) out[c] = position(r[c], d[c], c);
     if (vertices_) {
-      VertexState& s = vertices_[rank_[vertex]];
-      // Its mv_residual, if any, is recorded after this (predicted_vertices()).
-      s = VertexState{{out[0] - r[0], out[1] - r[1], out[2] - r[2]}, 1, {0, 0, 0}, 0, {0, 0, 0}, {r[0], r[1], r[2]}};
+      const uint32_t i = rank_[vertex];
+      vertices_[i] = VertexState{{out[0] - r[0], out[1] - r[1], out[2] - r[2]}, 1, {0, 0, 0}, 0};
+      if (extras_.residual) extras_.residual[i] = {0, 0, 0};
+      if (extras_.reference) extras_.reference[i] = r;
     }
   }
 
@@ -295,8 +313,10 @@ class OctreeDecoder {
       case CellMode::predicted:
         // 8.4.7: decoded after the octree, in PredictionOrder; nothing is known of them yet.
         for (uint32_t i = begin; i < end; ++i) {
-          const LatticePoint& r = reference_[order[i]];
-          vertices_[rank_[order[i]]] = VertexState{{0, 0, 0}, 0, {0, 0, 0}, 0, {0, 0, 0}, {r[0], r[1], r[2]}};
+          const uint32_t rank = rank_[order[i]];
+          vertices_[rank] = VertexState{{0, 0, 0}, 0, {0, 0, 0}, 0};
+          if (extras_.residual) extras_.residual[rank] = {0, 0, 0};
+          if (extras_.reference) extras_.reference[rank] = reference_[order[i]];
         }
         break;
       case CellMode::direct:
@@ -356,6 +376,8 @@ class OctreeDecoder {
     const int ridge = header_.affine_prediction_ridge;
     // Version 1.7: the fit's geometry is KeyPos, and the weights of a vertex's last fit are kept.
     AffineKeyGeometry* const key = affine_key_;
+    const std::array<int32_t, 3>* const ranked_residual = extras_.residual;
+    const LatticePoint* const ranked_reference = extras_.reference;
     const int unary_cutoff = header_.residual_unary_cutoff, eg_order = header_.residual_eg_order;
     const bool coded[3] = {header_.mv_range[0] > 0, header_.mv_range[1] > 0, header_.mv_range[2] > 0};
     for (uint32_t i = 0; i < count_vertices; ++i) {
@@ -373,8 +395,8 @@ class OctreeDecoder {
         if (ridge > 0) {
           // 8.4.7.1: the first known neighbours, in increasing index. Each is written to the
           // next row and counted if known, without a branch on it (the ninth row takes the rest).
-          if (!key)
-            for (int c = 0; c < 3; ++c) fit.reference[fit.count][c] = u.reference[c];
+          if (ranked_reference)
+            for (int c = 0; c < 3; ++c) fit.reference[fit.count][c] = ranked_reference[neighbours[k]][c];
           for (int c = 0; c < 3; ++c) fit.motion[fit.count][c] = u.motion[c];
           fit.index[fit.count] = neighbours[k];
           const int take = u.known & int(fit.count < kAffineMaxNeighbours);
@@ -386,8 +408,9 @@ class OctreeDecoder {
         for (int c = 0; c < 3; ++c) {
           sum[c] += u.motion[c];
           magnitude_sum[c] += u.level[c];
-          residual_sum[c] += u.residual[c];
         }
+        if (ranked_residual)
+          for (int c = 0; c < 3; ++c) residual_sum[c] += ranked_residual[neighbours[k]][c];
       }
       if (n == 0) D3DMC_COVER("predicted:no_neighbour");
       if (n >= 6) D3DMC_COVER("predicted:six_neighbours");
@@ -416,27 +439,30 @@ class OctreeDecoder {
         const int64_t mean[3] = {d[0], d[1], d[2]};
         int64_t correction[3];
         if (key) {
-          // The same KeyPos, K and ridge give the same weights: they are computed again only
-          // when K differs from this vertex's last in the GOM, or the ridge is new for it.
+          // The same KeyPos and K give the same shape, and with the same ridge the same Y: they
+          // are computed again only when K differs from this vertex's last in the GOM, or the
+          // ridge is new for it.
+          KeptAffineFit& kept = key->kept[i];
           const bool keepable = first[i + 1] - first[i] <= 64;
           if (!keepable || key->known[i] != fitted) {
             if (key->known[i] != ~uint64_t{0}) D3DMC_COVER("affine_key:neighbours_changed");
             key->known[i] = keepable ? fitted : ~uint64_t{0};
-            key->ridges[i] = 0;
-          }
-          AffineWeights& weights = key->weights[3 * size_t(i) + size_t(ridge - 1)];
-          if (!(key->ridges[i] & (1 << (ridge - 1)))) {
-            if (key->ridges[i] != 0) D3DMC_COVER("affine_key:ridge_changed");
             for (int j = 0; j < fit.count; ++j)
               for (int c = 0; c < 3; ++c) fit.reference[j][c] = key->key[fit.index[j]][c];
             const std::array<int32_t, 3>& p = key->key[i];
             const int64_t key_v[3] = {p[0], p[1], p[2]};
-            affine_weights(ridge, fit, key_v, &weights);
-            if (keepable) key->ridges[i] = uint8_t(key->ridges[i] | (1 << (ridge - 1)));
+            affine_shape(fit, key_v, &kept.shape);
+            kept.ridges = 0;
           }
-          apply_affine_weights(weights, fit, mean, correction);
+          int32_t* y = kept.y[ridge - 1];
+          if (!(kept.ridges & (1 << (ridge - 1)))) {
+            if (kept.ridges != 0) D3DMC_COVER("affine_key:ridge_changed");
+            affine_solve(ridge, kept.shape, y);
+            kept.ridges = uint8_t(kept.ridges | (1 << (ridge - 1)));
+          }
+          apply_affine_fit(kept.shape, y, fit, mean, correction);
         } else {
-          const int32_t* r = state[i].reference;
+          const LatticePoint& r = ranked_reference[i];
           const int64_t reference_v[3] = {r[0], r[1], r[2]};
           affine_correction(ridge, fit, reference_v, mean, correction);
         }
@@ -446,17 +472,18 @@ class OctreeDecoder {
         if (weight > 0 && count > 0) d[c] += signed_quotient(weight * residual_sum[c], 2 * count, 4 * count);
         d[c] += residual[c];
       }
-      // reconstruct( v, d ), from the reference position the record already holds.
+      // reconstruct( v, d ), with the mv_residual's magnitudes and value recorded.
       VertexState& s = state[i];
+      const LatticePoint& r = reference_[v];
       LatticePoint& out = output_[v];
       for (int c = 0; c < 3; ++c) {
-        out[c] = position(s.reference[c], d[c], c);
-        s.motion[c] = out[c] - s.reference[c];
+        out[c] = position(r[c], d[c], c);
+        s.motion[c] = out[c] - r[c];
         s.level[c] = level[c];
-        s.residual[c] = residual[c];
       }
       s.known = 1;
       s.has_residual = 1;
+      if (ranked_residual) extras_.residual[i] = {residual[0], residual[1], residual[2]};
     }
   }
 
@@ -518,6 +545,7 @@ class OctreeDecoder {
   const int64_t max_coded_;
   const int32_t lattice_max_;
   VertexState* vertices_ = nullptr;  // with spatial prediction, by rank in PredictionOrder
+  RankedExtras extras_;
   const uint32_t* rank_ = nullptr;
   CabacDecoder cabac_;
   LatticePoint root_origin_{};
