@@ -102,9 +102,11 @@ const char* kUsage =
     "  -n                     never overwrite existing outputs (the default without a terminal)\n"
     "  -q, --quiet            print nothing but errors\n"
     "  --version              print the encoder's version and the stream versions it writes\n"
-    "Frame files are read one at a time: once to check them and fit the lattice (a few times more\n"
-    "where outliers must be searched for), once to code them, so that memory does not grow with\n"
-    "the number of frames; an animation file (.glb, .md2, ...) is read whole. A target\n"
+    "Frame files are read one at a time and kept parsed up to 64 MiB of frames; the encoder goes\n"
+    "over them once to check them and fit the lattice (a few times more where outliers must be\n"
+    "searched for), once to code them, reading again from its file only a frame beyond those kept,\n"
+    "so that memory does not grow with the number of frames; an animation file (.glb, .md2, ...)\n"
+    "is read whole. A target\n"
     "(--target-*) keeps every frame in memory, as it encodes the sequence several times, up to\n"
     "--target-memory.\n"
     "Outputs (stream, --recon, --stats, --trace) are written to temporary files as the frames are\n"
@@ -420,8 +422,8 @@ int main(int argc, char** argv) {
     input_options.animation.read = read_options;
     input_options.animation.fps = config.time_scale;
     // Without a target the frame files are read one at a time as the encoder needs them (once to
-    // check them and fit the lattice, then again to code them); a target re-encodes the sequence
-    // and keeps it in memory.
+    // check them and fit the lattice, then again to code them: from memory while the frames kept
+    // fit InputFrames' budget); a target re-encodes the sequence and keeps it in memory.
     const bool targeted = target.kind != enc::Target::none;
     enc_cli::Input source = enc_cli::read_input(input, input_options, true);
     if (targeted) {

@@ -121,10 +121,17 @@ std::vector<std::string> check_frames(const Input& input) {
 
 meshio::Mesh InputFrames::read(size_t index) {
   const std::string& name = input_.frame_names.at(index);
-  meshio::Mesh frame = input_.streamed ? meshio::read_mesh(name, options_.animation.read) : input_.frames.at(index);
-  const uint32_t print = input_.streamed ? fingerprint(frame) : 0;
+  if (index < cached_.size() && cached_[index]) return cache_[index];
+  if (!input_.streamed && index < fingerprints_.size()) return input_.frames.at(index);
+  meshio::Mesh frame;
+  if (input_.streamed) {
+    frame = meshio::read_mesh(name, options_.animation.read);
+    ++files_parsed_;
+  } else {
+    frame = input_.frames.at(index);
+  }
   if (index < fingerprints_.size()) {
-    if (fingerprints_[index] != print)
+    if (fingerprints_[index] != fingerprint(frame))
       throw std::runtime_error(name + " changed while it was being encoded (it differs from when it was first read)");
     return frame;
   }
@@ -137,7 +144,16 @@ meshio::Mesh InputFrames::read(size_t index) {
     changes_.push_back(std::move(change));
   previous_vertices_ = frame.positions.size();
   previous_faces_ = frame.faces;
-  fingerprints_.push_back(print);
+  // A frame kept is never read again, so it needs no fingerprint.
+  const size_t bytes = frame.positions.size() * sizeof frame.positions[0] + frame.faces.size() * sizeof frame.faces[0];
+  const bool keep = input_.streamed && bytes <= cache_bytes_ - std::min(cached_bytes_, cache_bytes_);
+  fingerprints_.push_back(input_.streamed && !keep ? fingerprint(frame) : 0);
+  cache_.emplace_back();
+  cached_.push_back(keep ? 1 : 0);
+  if (keep) {
+    cached_bytes_ += bytes;
+    cache_.back() = frame;
+  }
   return frame;
 }
 

@@ -37,23 +37,34 @@ Input read_input(const std::string& input, const InputOptions& options, bool str
 // stream); an animation file's input is left as it is.
 void read_listed_frames(Input* input, const InputOptions& options);
 
-// The input's frames for the encoder, read from their files each time they are asked for (an
-// animation file's from memory). The first time a frame is read it is checked as check_frames
-// does (a frame that cannot be coded is an error naming its file; a connectivity change is noted
-// in changes()), and its contents are fingerprinted: a file that differs when it is read again
-// (changed while the encode runs) is an error.
+// The input's frames for the encoder (an animation file's from memory). The first time a frame
+// file is read it is checked as check_frames does (a frame that cannot be coded is an error naming
+// its file; a connectivity change is noted in changes()). Frames are kept as they are first read
+// while all those kept take at most cache_bytes; a frame beyond that is read from its file again
+// each time it is asked for, fingerprinted when first read: a file that differs when it is read
+// again (changed while the encode runs) is an error. Memory stays bounded by cache_bytes whatever
+// the sequence's length, and a sequence within it is read and parsed once.
 class InputFrames : public enc::FrameSource {
  public:
-  InputFrames(const Input& input, const InputOptions& options) : input_(input), options_(options) {}
+  static constexpr size_t kDefaultCacheBytes = size_t{64} << 20;
+  InputFrames(const Input& input, const InputOptions& options, size_t cache_bytes = kDefaultCacheBytes)
+      : input_(input), options_(options), cache_bytes_(cache_bytes) {}
   size_t size() const override { return input_.frame_names.size(); }
   meshio::Mesh read(size_t index) override;
   const std::vector<std::string>& changes() const { return changes_; }
   size_t first_vertex_count() const { return first_vertex_count_; }
+  // How many times a frame file has been read and parsed (the cache's effect, for tests).
+  size_t files_parsed() const { return files_parsed_; }
 
  private:
   const Input& input_;
   const InputOptions& options_;
+  size_t cache_bytes_;
   std::vector<uint32_t> fingerprints_;  // of the frames read so far, in order
+  std::vector<meshio::Mesh> cache_;     // by index: the frames kept (the others empty)
+  std::vector<uint8_t> cached_;         // by index: 1 where cache_ holds the frame
+  size_t cached_bytes_ = 0;
+  size_t files_parsed_ = 0;
   std::vector<std::string> changes_;
   size_t previous_vertices_ = 0;
   std::vector<std::array<uint32_t, 3>> previous_faces_;
