@@ -35,10 +35,6 @@ OctreeGeometry::OctreeGeometry(const std::vector<LatticePoint>& reference) {
 }
 
 namespace {
-inline int64_t lerp(int64_t a, int64_t b, int64_t u, int s) {
-  return (a * ((int64_t{1} << s) - u) + b * u + ((int64_t{1} << s) >> 1)) >> s;
-}
-
 // Solves the 8 x 8 system a x = b in place (partial pivoting); a is well conditioned by construction.
 void solve8(double a[8][8], double b[8][3]) {
   for (int col = 0; col < 8; ++col) {
@@ -61,16 +57,6 @@ void solve8(double a[8][8], double b[8][3]) {
     }
 }
 }  // namespace
-
-Motion trilinear_motion(const Motion corner[8], const int64_t u[3], int s) {
-  Motion d;
-  for (int c = 0; c < 3; ++c) {
-    int64_t along_x[4];
-    for (int j = 0; j < 4; ++j) along_x[j] = lerp(corner[2 * j][c], corner[2 * j + 1][c], u[0], s);
-    d[c] = lerp(lerp(along_x[0], along_x[1], u[1], s), lerp(along_x[2], along_x[3], u[1], s), u[2], s);
-  }
-  return d;
-}
 
 void fit_trilinear(const std::vector<LatticePoint>& reference, const std::vector<Motion>& motion,
                    const uint32_t* vertices, size_t count, const LatticePoint& origin, int s, double corners[8][3]) {

@@ -81,8 +81,21 @@ struct OctreeGeometry {
   }
 };
 
-// 8.4.5 mirrored: the interpolated motion at offset u inside a cell of size 2^s.
-Motion trilinear_motion(const Motion corner[8], const int64_t u[3], int s);
+// 8.4.5 mirrored: the interpolated motion at offset u inside a cell of size 2^s. Inline: the RD
+// search interpolates every vertex of every cell at every quantization it tries.
+inline int64_t trilinear_lerp(int64_t a, int64_t b, int64_t u, int s) {
+  return (a * ((int64_t{1} << s) - u) + b * u + ((int64_t{1} << s) >> 1)) >> s;
+}
+inline Motion trilinear_motion(const Motion corner[8], const int64_t u[3], int s) {
+  Motion d;
+  for (int c = 0; c < 3; ++c) {
+    int64_t along_x[4];
+    for (int j = 0; j < 4; ++j) along_x[j] = trilinear_lerp(corner[2 * j][c], corner[2 * j + 1][c], u[0], s);
+    d[c] = trilinear_lerp(trilinear_lerp(along_x[0], along_x[1], u[1], s), trilinear_lerp(along_x[2], along_x[3], u[1], s),
+                          u[2], s);
+  }
+  return d;
+}
 
 // Least-squares corner vectors (the paper's o = (W^T W)^-1 W^T d), regularized towards the
 // cell's mean so that corners no vertex weighs stay near the data.

@@ -8,6 +8,10 @@
 
 #include "mesh_lattice.h"
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace d3dmc::enc {
 
 namespace {
@@ -27,6 +31,29 @@ struct Node {
 
 inline double euclidean(double x, double y, double z) { return std::sqrt(x * x + y * y + z * z); }
 
+// Quantizer::dequantize by table: the search dequantizes every vertex and every cell's mean and
+// corners at each quantization it tries, and the table costs a division per coded magnitude
+// (at most 2^11 per component) where the quantizer costs one per value.
+class Dequantizer {
+ public:
+  explicit Dequantizer(const Quantizer& quantizer) : quantizer_(quantizer) {
+    for (int c = 0; c < 3; ++c) {
+      table_[c].resize(size_t(quantizer.max_coded) + 1);
+      for (int64_t m = 0; m <= quantizer.max_coded; ++m) table_[c][size_t(m)] = quantizer.dequantize(m, c);
+    }
+  }
+  int64_t operator()(int64_t q, int c) const {
+    const uint64_t m = uint64_t(q < 0 ? -q : q);
+    if (m >= table_[c].size()) return quantizer_.dequantize(q, c);
+    return q < 0 ? -table_[c][m] : table_[c][m];
+  }
+  Motion operator()(const Values& q) const { return {(*this)(q[0], 0), (*this)(q[1], 1), (*this)(q[2], 2)}; }
+
+ private:
+  const Quantizer& quantizer_;
+  std::vector<int64_t> table_[3];
+};
+
 class Search {
  public:
   Search(const std::vector<LatticePoint>& reference, const std::vector<Motion>& motion, const OctreeGeometry& geometry,
@@ -37,10 +64,40 @@ class Search {
     for (uint32_t v = 0; v < order_.size(); ++v) order_[v] = v;
     scratch_.resize(order_.size());
     build(0, uint32_t(order_.size()), 0, geometry.root_origin);
+    // The motion and the reference in the search's order: the sweeps over a cell's vertices
+    // read them in sequence rather than gathered through order_.
+    ordered_motion_.resize(order_.size());
+    ordered_reference_.resize(order_.size());
+    for (size_t i = 0; i < order_.size(); ++i) {
+      ordered_motion_[i] = motion_[order_[i]];
+      ordered_reference_[i] = reference_[order_[i]];
+    }
+    exact_doubles_ = !params.snap && !params.squared_error;
+    ordered_x_.resize(order_.size());
+    ordered_y_.resize(order_.size());
+    ordered_z_.resize(order_.size());
+    for (size_t i = 0; i < order_.size(); ++i) {
+      const Motion& m = ordered_motion_[i];
+      for (int c = 0; c < 3; ++c) exact_doubles_ = exact_doubles_ && std::abs(m[c]) < (int64_t{1} << 50);
+      ordered_x_[i] = double(m[0]);
+      ordered_y_[i] = double(m[1]);
+      ordered_z_[i] = double(m[2]);
+    }
     zero_prefix_.assign(order_.size() + 1, 0);
     for (size_t i = 0; i < order_.size(); ++i) {
-      zero_prefix_[i + 1] = zero_prefix_[i] + vertex_error(order_[i], Motion{0, 0, 0});
+      zero_prefix_[i + 1] = zero_prefix_[i] + vertex_error_at(i, Motion{0, 0, 0});
     }
+    // The context states are those the mesh starts with: each flag's and mode's bits, by depth
+    // context, are the same for every cell and every quantization.
+    for (int d = 0; d < kDepthContexts; ++d) {
+      const ContextState& nonzero_ctx = contexts_[kCtxCellNonzero + d];
+      const ContextState& split_ctx = contexts_[kCtxSplit + d];
+      flag_bits_[d].zero = bin_bits(nonzero_ctx, 0);
+      flag_bits_[d].leaf[0] = bin_bits(nonzero_ctx, 1);
+      flag_bits_[d].leaf[1] = bin_bits(nonzero_ctx, 1) + bin_bits(split_ctx, 0);
+      flag_bits_[d].split = bin_bits(nonzero_ctx, 1) + bin_bits(split_ctx, 1);
+    }
+    for (const Choice c : {kDirect, kMean, kTrilinear, kPredicted}) mode_bits_[c] = compute_mode_bits(c);
     if (params.residual_classes) {
       // The neighbours earlier in the prediction order, by their place in the search's order:
       // the same for every quantization tried.
@@ -186,13 +243,45 @@ class Search {
 
   // The distortion of vertex v reconstructed with motion r (clipped and, with a mesh lattice,
   // snapped to it as the decoder does).
-  double vertex_error(uint32_t v, const Motion& r) const {
-    const Motion& m = motion_[v];
+  static constexpr uint32_t kBlock = 16;
+
+  // Whether the errors against motion r are Euclidean distances that euclidean_errors may take
+  // from the motion as doubles: no mesh lattice, no squared error, and every difference exact.
+  bool plain_euclidean(const Motion& r) const {
+    constexpr int64_t kExact = int64_t{1} << 50;
+    return exact_doubles_ && std::abs(r[0]) < kExact && std::abs(r[1]) < kExact && std::abs(r[2]) < kExact;
+  }
+
+  // error[ k ] = the Euclidean distance of motion r from the motion at place begin + k of the
+  // order, for the places begin .. end (at most kBlock): as vertex_error_at computes it (each
+  // difference of integers below 2^51 is exact as a difference of doubles; sqrt is exact IEEE).
+  void euclidean_errors(double rx, double ry, double rz, uint32_t begin, uint32_t end, double* error) const {
+    const double* mx = ordered_x_.data() + begin;
+    const double* my = ordered_y_.data() + begin;
+    const double* mz = ordered_z_.data() + begin;
+    const uint32_t count = end - begin;
+    uint32_t k = 0;
+#if defined(__SSE2__)
+    const __m128d x0 = _mm_set1_pd(rx), y0 = _mm_set1_pd(ry), z0 = _mm_set1_pd(rz);
+    for (; k + 2 <= count; k += 2) {
+      const __m128d x = _mm_sub_pd(x0, _mm_loadu_pd(mx + k));
+      const __m128d y = _mm_sub_pd(y0, _mm_loadu_pd(my + k));
+      const __m128d z = _mm_sub_pd(z0, _mm_loadu_pd(mz + k));
+      _mm_storeu_pd(error + k, _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(x, x), _mm_mul_pd(y, y)), _mm_mul_pd(z, z))));
+    }
+#endif
+    for (; k < count; ++k) error[k] = euclidean(rx - mx[k], ry - my[k], rz - mz[k]);
+  }
+
+  // The vertex at place i of the search's order.
+  double vertex_error_at(size_t i, const Motion& r) const {
+    const Motion& m = ordered_motion_[i];
     if (!params_.snap) return error_measure(double(r[0] - m[0]), double(r[1] - m[1]), double(r[2] - m[2]));
+    const LatticePoint& p = ordered_reference_[i];
     double e[3];
     for (int c = 0; c < 3; ++c) {
-      const int64_t x = std::clamp<int64_t>(int64_t(reference_[v][c]) + r[c], 0, params_.snap->lattice_max);
-      e[c] = double(params_.snap->snap(x, c) - (int64_t(reference_[v][c]) + m[c]));
+      const int64_t x = std::clamp<int64_t>(int64_t(p[c]) + r[c], 0, params_.snap->lattice_max);
+      e[c] = double(params_.snap->snap(x, c) - (int64_t(p[c]) + m[c]));
     }
     return error_measure(e[0], e[1], e[2]);
   }
@@ -245,8 +334,9 @@ class Search {
 
   bool spatial() const { return params_.predicted_residuals != nullptr; }
 
-  // 9.2.2: TU with cMax 2, or 3 with spatial prediction enabled.
-  double mode_bits(Choice choice) const {
+  // 9.2.2: TU with cMax 2, or 3 with spatial prediction enabled (computed once: mode_bits).
+  double mode_bits(Choice choice) const { return mode_bits_[choice]; }
+  double compute_mode_bits(Choice choice) const {
     const ContextState* ctx = &contexts_[kCtxCellMode];
     const ContextState& bin2 = contexts_[kCtxCellModeBin2];
     switch (choice) {
@@ -268,8 +358,8 @@ class Search {
     std::vector<double> bits;  // prefix sums, for the lambda grid only
   };
 
-  PerVertex per_vertex(const std::vector<Motion>& values, const Quantizer& quantizer, const bool coded[3],
-                       int prefix_offset) const {
+  PerVertex per_vertex(const std::vector<Motion>& values, const Quantizer& quantizer, const Dequantizer& dequantize,
+                       const bool coded[3], int prefix_offset) const {
     const size_t count = order_.size();
     thread_local std::vector<Values> quantized;
     quantized.resize(count);
@@ -302,7 +392,7 @@ class Search {
     if (params_.lambda_grid) out.bits.assign(count + 1, 0);
     for (size_t i = 0; i < count; ++i) {
       const uint32_t v = order_[i];
-      const Motion r = quantizer.dequantize(quantized[i]);
+      const Motion r = dequantize(quantized[i]);
       const Motion& d = values[v];
       double e[3];
       for (int c = 0; c < 3; ++c) {
@@ -337,7 +427,8 @@ class Search {
 
     // Direct coding of every vertex, and predicted coding estimated from the open-loop residuals:
     // their distortion and J, summed along the order.
-    const PerVertex direct = per_vertex(motion_, quantizer, coded, kCtxMvPrefix);
+    const Dequantizer dequantize(quantizer);
+    const PerVertex direct = per_vertex(motion_, quantizer, dequantize, coded, kCtxMvPrefix);
     Evaluation e;
     e.binarization = direct.binarization;
     const ValueRates& rates = direct.rates;
@@ -346,7 +437,7 @@ class Search {
     const std::vector<double>& direct_distortion = direct.distortion;
     std::optional<PerVertex> predicted;
     if (spatial()) {
-      predicted = per_vertex(*params_.predicted_residuals, quantizer, coded, kCtxResidualPrefix);
+      predicted = per_vertex(*params_.predicted_residuals, quantizer, dequantize, coded, kCtxResidualPrefix);
       e.residual_binarization = predicted->binarization;
     }
 
@@ -367,16 +458,14 @@ class Search {
     if (grid) options.assign(nodes_.size(), NodeOptions{});
     for (size_t n = nodes_.size(); n-- > 0;) {
       const Node& node = nodes_[n];
-      const int ctx_depth = std::min(node.depth, kDepthContexts - 1);
-      const ContextState& nonzero_ctx = contexts_[kCtxCellNonzero + ctx_depth];
-      const ContextState& split_ctx = contexts_[kCtxSplit + ctx_depth];
-      const double leaf_bits = bin_bits(nonzero_ctx, 1) + (node.splittable ? bin_bits(split_ctx, 0) : 0);
+      const FlagBits& flags = flag_bits_[std::min(node.depth, kDepthContexts - 1)];
+      const double leaf_bits = flags.leaf[node.splittable ? 1 : 0];
 
       Choice choice = kZero;
       double distortion = zero_prefix_[node.end] - zero_prefix_[node.begin];
-      double cost = distortion + lambda * bin_bits(nonzero_ctx, 0);
+      double cost = distortion + lambda * flags.zero;
       NodeOptions* opts = grid ? &options[n] : nullptr;
-      if (opts) opts->add(distortion, bin_bits(nonzero_ctx, 0));
+      if (opts) opts->add(distortion, flags.zero);
       auto consider = [&](Choice c, double c_cost, double c_distortion) {
         if (c_cost < cost) {
           cost = c_cost;
@@ -387,7 +476,7 @@ class Search {
       // The split's J, known before the leaf options are (the children come first in the sweep).
       double split_cost = INFINITY, split_distortion = 0;
       if (node.splittable) {
-        split_cost = lambda * (bin_bits(nonzero_ctx, 1) + bin_bits(split_ctx, 1));
+        split_cost = lambda * flags.split;
         for (int32_t child : node.child)
           if (child >= 0) {
             split_cost += best[size_t(child)];
@@ -424,8 +513,21 @@ class Search {
           d = mean_distortion[child];
           i = mean_reached[child];
         }
-        const Motion r = quantizer.dequantize(q);
-        for (; i < node.end && !hopeless(d + lambda * bits); ++i) d += vertex_error(order_[i], r);
+        const Motion r = dequantize(q);
+        if (plain_euclidean(r)) {
+          // The errors a block at a time (the square roots two by two), summed in order as
+          // below; the sum is checked a block at a time, which changes where a hopeless sum
+          // stops but not what is chosen (the sum only grows).
+          const double rx = double(r[0]), ry = double(r[1]), rz = double(r[2]);
+          while (i < node.end && !hopeless(d + lambda * bits)) {
+            const uint32_t stop = std::min<uint32_t>(node.end, i + kBlock);
+            double error[kBlock];
+            euclidean_errors(rx, ry, rz, i, stop, error);
+            for (uint32_t k = 0; k < stop - i; ++k) d += error[k];
+            i = stop;
+          }
+        }
+        for (; i < node.end && !hopeless(d + lambda * bits); ++i) d += vertex_error_at(i, r);
         mean_distortion[n] = d;
         mean_reached[n] = i;
         if (i == node.end) consider(kMean, d + lambda * bits, d);
@@ -437,22 +539,21 @@ class Search {
         for (int k = 0; k < 8; ++k) {
           const Values q = quantizer.quantize(fits_[size_t(node.fit)].data[k]);
           bits += vector_bits(q);
-          corner[k] = quantizer.dequantize(q);
+          corner[k] = dequantize(q);
         }
         const int s = geometry_.root_log2 - node.depth;
         double d = 0;
         uint32_t i = node.begin;
         for (; i < node.end && !hopeless(d + lambda * bits); ++i) {
-          const uint32_t v = order_[i];
-          const int64_t u[3] = {reference_[v][0] - node.origin[0], reference_[v][1] - node.origin[1],
-                                reference_[v][2] - node.origin[2]};
-          d += vertex_error(v, trilinear_motion(corner, u, s));
+          const LatticePoint& p = ordered_reference_[i];
+          const int64_t u[3] = {p[0] - node.origin[0], p[1] - node.origin[1], p[2] - node.origin[2]};
+          d += vertex_error_at(i, trilinear_motion(corner, u, s));
         }
         if (i == node.end) consider(kTrilinear, d + lambda * bits, d);
         if (opts) opts->add(d, bits);
       }
       if (node.splittable) {
-        if (opts) opts->split_bits = bin_bits(nonzero_ctx, 1) + bin_bits(split_ctx, 1);
+        if (opts) opts->split_bits = flags.split;
         consider(kSplit, split_cost, split_distortion);
       }
       best[n] = cost;
@@ -511,17 +612,28 @@ class Search {
     const Node& node = nodes_[n];
     CellPlan plan;
     // A cell lists its vertices in increasing index order (8.4.2); the search's order within
-    // this range has been permuted further by the partitions of the cells below.
+    // this range has been permuted further by the partitions of the cells below. A split cell's
+    // list is its children's (disjoint, each in order) merged; a leaf's is sorted.
+    if (choice[n] == kSplit) {
+      plan.nonzero = true;
+      plan.split = true;
+      plan.children.reserve(8);
+      for (int32_t child : node.child)
+        plan.children.push_back(child >= 0 ? build_plan(size_t(child), choice, quantizer) : CellPlan{});
+      std::vector<uint32_t> merged;
+      for (const CellPlan& child : plan.children) {
+        if (child.vertices.empty()) continue;
+        merged.resize(plan.vertices.size() + child.vertices.size());
+        std::merge(plan.vertices.begin(), plan.vertices.end(), child.vertices.begin(), child.vertices.end(), merged.begin());
+        plan.vertices.swap(merged);
+      }
+      return plan;
+    }
     plan.vertices.assign(order_.begin() + node.begin, order_.begin() + node.end);
     std::sort(plan.vertices.begin(), plan.vertices.end());
     switch (Choice(choice[n])) {
-      case kZero: break;
-      case kSplit:
-        plan.nonzero = true;
-        plan.split = true;
-        for (int32_t child : node.child)
-          plan.children.push_back(child >= 0 ? build_plan(size_t(child), choice, quantizer) : CellPlan{});
-        break;
+      case kZero:
+      case kSplit: break;
       case kDirect:
         plan.mode = CellMode::direct;
         for (uint32_t v : plan.vertices) {
@@ -562,6 +674,17 @@ class Search {
   std::vector<Node> nodes_;
   std::vector<Fit> fits_;
   std::vector<double> zero_prefix_;
+  std::vector<Motion> ordered_motion_;          // motion_[ order_[ i ] ]
+  std::vector<LatticePoint> ordered_reference_;  // reference_[ order_[ i ] ]
+  std::vector<double> ordered_x_, ordered_y_, ordered_z_;  // ordered_motion_'s components
+  bool exact_doubles_ = false;  // no snap, no squared error, every motion component below 2^50
+  struct FlagBits {
+    double zero;     // cell_nonzero_flag 0
+    double leaf[2];  // cell_nonzero_flag 1 and, where the cell may split (leaf[ 1 ]), split 0
+    double split;    // cell_nonzero_flag 1, split 1
+  };
+  FlagBits flag_bits_[kDepthContexts];
+  double mode_bits_[kSplit + 1] = {};
   // With residual contexts: the places in order_ of each vertex's neighbours earlier in the
   // prediction order, earlier_[ earlier_first_[ i ] .. earlier_first_[ i + 1 ] ) for order_[ i ].
   std::vector<uint32_t> earlier_first_, earlier_;
