@@ -23,6 +23,7 @@ struct Binarization {
 // Bits of every coded value magnitude for each component, at frozen context states.
 class ValueRates {
  public:
+  ValueRates() = default;  // no component coded, to be assigned
   // prefix_offset: kCtxMvPrefix for motion values, kCtxResidualPrefix for mv_residual.
   ValueRates(const ContextTable& contexts, const Binarization& binarization, int64_t max_magnitude, const bool coded[3],
              int prefix_offset = kCtxMvPrefix);
@@ -47,7 +48,7 @@ class ValueRates {
   double ones_at_cutoff_[3] = {0, 0, 0};
   int cutoff_ = 0;
   int eg_order_ = 0;
-  bool coded_[3];
+  bool coded_[3] = {false, false, false};
 };
 
 // The paper derives the unary and Exp-Golomb part sizes from the data: the pair that minimizes

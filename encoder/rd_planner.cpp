@@ -72,6 +72,10 @@ class Search {
       ordered_motion_[i] = motion_[order_[i]];
       ordered_reference_[i] = reference_[order_[i]];
     }
+    if (params.predicted_residuals) {
+      ordered_predicted_.resize(order_.size());
+      for (size_t i = 0; i < order_.size(); ++i) ordered_predicted_[i] = (*params.predicted_residuals)[order_[i]];
+    }
     exact_doubles_ = !params.snap && !params.squared_error;
     ordered_x_.resize(order_.size());
     ordered_y_.resize(order_.size());
@@ -358,28 +362,32 @@ class Search {
     std::vector<double> bits;  // prefix sums, for the lambda grid only
   };
 
-  PerVertex per_vertex(const std::vector<Motion>& values, const Quantizer& quantizer, const Dequantizer& dequantize,
-                       const bool coded[3], int prefix_offset) const {
+  // values: in the search's order (ordered_motion_ or ordered_predicted_). out: kept per thread
+  // from evaluation to evaluation (fresh sums per quantization cost page faults).
+  void per_vertex(const std::vector<Motion>& values, const Quantizer& quantizer, const Dequantizer& dequantize,
+                  const bool coded[3], int prefix_offset, PerVertex* out_buffer) const {
     const size_t count = order_.size();
-    thread_local std::vector<Values> quantized;
-    quantized.resize(count);
+    thread_local std::vector<Values> quantized_buffer;
+    quantized_buffer.resize(count);
+    Values* const quantized = quantized_buffer.data();  // not looked up per vertex
     std::vector<int64_t> histogram[3];
     for (int c = 0; c < 3; ++c) histogram[c].assign(size_t(quantizer.max_coded) + 1, 0);
     const MeshLattice* snap = params_.snap;
     for (size_t i = 0; i < count; ++i) {
-      const uint32_t v = order_[i];
-      const Motion& d = values[v];
+      const Motion& d = values[i];
       const double dd[3] = {double(d[0]), double(d[1]), double(d[2])};
       quantized[i] = quantizer.quantize(dd);
       if (snap)
         for (int c = 0; c < 3; ++c) {
-          const int64_t target = int64_t(reference_[v][c]) + motion_[v][c];
+          const int64_t target = int64_t(ordered_reference_[i][c]) + ordered_motion_[i][c];
           quantized[i][c] = snapped_value(*snap, quantizer, c, quantized[i][c], target - d[c], target);
         }
       for (int c = 0; c < 3; ++c) ++histogram[c][size_t(std::abs(quantized[i][c]))];
     }
     const Binarization binarization = choose_binarization(histogram, coded);
-    PerVertex out{binarization, ValueRates(contexts_, binarization, quantizer.max_coded, coded, prefix_offset), {}, {}, {}};
+    PerVertex& out = *out_buffer;
+    out.binarization = binarization;
+    out.rates = ValueRates(contexts_, binarization, quantizer.max_coded, coded, prefix_offset);
     // Residual contexts: each vertex's classes from the quantized values of its neighbours
     // earlier in the prediction order.
     const bool nb = prefix_offset == kCtxResidualPrefix && params_.residual_classes;
@@ -391,19 +399,20 @@ class Search {
     out.distortion.assign(count + 1, 0);
     if (params_.lambda_grid) out.bits.assign(count + 1, 0);
     for (size_t i = 0; i < count; ++i) {
-      const uint32_t v = order_[i];
       const Motion r = dequantize(quantized[i]);
-      const Motion& d = values[v];
-      double e[3];
-      for (int c = 0; c < 3; ++c) {
-        e[c] = double(r[c] - d[c]);
-        if (snap) {
-          const int64_t target = int64_t(reference_[v][c]) + motion_[v][c];
+      const Motion& d = values[i];
+      double dist;
+      if (!snap) {
+        dist = error_measure(double(r[0] - d[0]), double(r[1] - d[1]), double(r[2] - d[2]));
+      } else {
+        double e[3];
+        for (int c = 0; c < 3; ++c) {
+          const int64_t target = int64_t(ordered_reference_[i][c]) + ordered_motion_[i][c];
           const int64_t x = std::clamp<int64_t>(target - d[c] + r[c], 0, snap->lattice_max);
           e[c] = double(snap->snap(x, c) - target);
         }
+        dist = error_measure(e[0], e[1], e[2]);
       }
-      const double dist = error_measure(e[0], e[1], e[2]);
       double bits = 0;
       if (nb) {
         const int64_t n = earlier_first_[i + 1] - earlier_first_[i];
@@ -418,7 +427,6 @@ class Search {
       out.cost[i + 1] = out.cost[i] + dist + params_.lambda * bits;
       if (params_.lambda_grid) out.bits[i + 1] = out.bits[i] + bits;
     }
-    return out;
   }
 
   Evaluation evaluate(const Quantizer& quantizer) const {
@@ -428,16 +436,19 @@ class Search {
     // Direct coding of every vertex, and predicted coding estimated from the open-loop residuals:
     // their distortion and J, summed along the order.
     const Dequantizer dequantize(quantizer);
-    const PerVertex direct = per_vertex(motion_, quantizer, dequantize, coded, kCtxMvPrefix);
+    thread_local PerVertex direct_buffer, predicted_buffer;
+    per_vertex(ordered_motion_, quantizer, dequantize, coded, kCtxMvPrefix, &direct_buffer);
+    const PerVertex& direct = direct_buffer;
     Evaluation e;
     e.binarization = direct.binarization;
     const ValueRates& rates = direct.rates;
     auto vector_bits = [&](const Values& q) { return rates.bits(0, q[0]) + rates.bits(1, q[1]) + rates.bits(2, q[2]); };
     const std::vector<double>& direct_cost = direct.cost;
     const std::vector<double>& direct_distortion = direct.distortion;
-    std::optional<PerVertex> predicted;
+    const PerVertex* predicted = nullptr;
     if (spatial()) {
-      predicted = per_vertex(*params_.predicted_residuals, quantizer, dequantize, coded, kCtxResidualPrefix);
+      per_vertex(ordered_predicted_, quantizer, dequantize, coded, kCtxResidualPrefix, &predicted_buffer);
+      predicted = &predicted_buffer;
       e.residual_binarization = predicted->binarization;
     }
 
@@ -445,13 +456,18 @@ class Search {
     // The tree-sized buffers are kept per thread from evaluation to evaluation: fresh ones per
     // quantization cost more in page faults (the freed heap given back each time) than the
     // search's sweeps. Every node's entry is written before it is read.
-    thread_local std::vector<double> best, best_distortion;
+    thread_local std::vector<double> best_buffer, best_distortion_buffer;
     // A mean replacement's distortion summed along the order up to mean_reached (its end when
     // the sum was not cut short): a cell whose one child holds all its vertices goes on from it.
-    thread_local std::vector<double> mean_distortion;
-    thread_local std::vector<uint32_t> mean_reached;
-    for (auto* v : {&best, &best_distortion, &mean_distortion}) v->resize(nodes_.size());
-    mean_reached.resize(nodes_.size());
+    thread_local std::vector<double> mean_distortion_buffer;
+    thread_local std::vector<uint32_t> mean_reached_buffer;
+    for (auto* v : {&best_buffer, &best_distortion_buffer, &mean_distortion_buffer}) v->resize(nodes_.size());
+    mean_reached_buffer.resize(nodes_.size());
+    // The buffers by pointer: the sweep does not look the thread's storage up at every node.
+    double* const best = best_buffer.data();
+    double* const best_distortion = best_distortion_buffer.data();
+    double* const mean_distortion = mean_distortion_buffer.data();
+    uint32_t* const mean_reached = mean_reached_buffer.data();
     e.choice.assign(nodes_.size(), kZero);
     const bool grid = params_.lambda_grid != nullptr;
     thread_local std::vector<NodeOptions> options;
@@ -675,6 +691,7 @@ class Search {
   std::vector<Fit> fits_;
   std::vector<double> zero_prefix_;
   std::vector<Motion> ordered_motion_;          // motion_[ order_[ i ] ]
+  std::vector<Motion> ordered_predicted_;       // ( *params_.predicted_residuals )[ order_[ i ] ]
   std::vector<LatticePoint> ordered_reference_;  // reference_[ order_[ i ] ]
   std::vector<double> ordered_x_, ordered_y_, ordered_z_;  // ordered_motion_'s components
   bool exact_doubles_ = false;  // no snap, no squared error, every motion component below 2^50
