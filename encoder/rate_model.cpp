@@ -82,6 +82,20 @@ Binarization choose_binarization(const std::vector<int64_t> histogram_in[3], con
     const uint64_t size = histogram[c].size();
     return below[c][size_t(std::min(hi, size))] - below[c][size_t(std::min(lo, size))];
   };
+  // The unary part's bins, the same for every cut-off that reaches them and every order:
+  // unary[ c ][ i ] the entropy of bin i, for the bins before the magnitudes run out (reached).
+  double unary[3][kMaxUnaryCutoff];
+  int reached[3] = {0, 0, 0};
+  for (int c = 0; c < 3; ++c) {
+    const std::vector<int64_t>& h = histogram[c];
+    double at_least = total[c];
+    for (int i = 0; i < kMaxUnaryCutoff && at_least > 0; ++i) {
+      const double equal = i < int(h.size()) ? double(h[size_t(i)]) : 0;
+      unary[c][i] = binary_entropy_bits(at_least - equal, at_least);
+      at_least -= equal;
+      reached[c] = i + 1;
+    }
+  }
   Binarization best_binarization;
   double best = -1;
   for (int u = 0; u <= kMaxUnaryCutoff; ++u)
@@ -90,12 +104,7 @@ Binarization choose_binarization(const std::vector<int64_t> histogram_in[3], con
       for (int c = 0; c < 3; ++c) {
         if (!coded[c]) continue;
         const std::vector<int64_t>& h = histogram[c];
-        double at_least = total[c];
-        for (int i = 0; i < u && at_least > 0; ++i) {
-          const double equal = i < int(h.size()) ? double(h[size_t(i)]) : 0;
-          bits += binary_entropy_bits(at_least - equal, at_least);
-          at_least -= equal;
-        }
+        for (int i = 0; i < std::min(u, reached[c]); ++i) bits += unary[c][i];
         int64_t suffix_bits = 0;
         for (int j = 0;; ++j) {
           const uint64_t lo = uint64_t(u) + (((uint64_t{1} << j) - 1) << k);

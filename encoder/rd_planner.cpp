@@ -560,10 +560,17 @@ class Search {
         const int s = geometry_.root_log2 - node.depth;
         double d = 0;
         uint32_t i = node.begin;
-        for (; i < node.end && !hopeless(d + lambda * bits); ++i) {
-          const LatticePoint& p = ordered_reference_[i];
-          const int64_t u[3] = {p[0] - node.origin[0], p[1] - node.origin[1], p[2] - node.origin[2]};
-          d += vertex_error_at(i, trilinear_motion(corner, u, s));
+        // A block of errors at a time, then their sum in order (as for the mean).
+        while (i < node.end && !hopeless(d + lambda * bits)) {
+          const uint32_t stop = std::min<uint32_t>(node.end, i + kBlock);
+          double error[kBlock];
+          for (uint32_t j = i; j < stop; ++j) {
+            const LatticePoint& p = ordered_reference_[j];
+            const int64_t u[3] = {p[0] - node.origin[0], p[1] - node.origin[1], p[2] - node.origin[2]};
+            error[j - i] = vertex_error_at(j, trilinear_motion(corner, u, s));
+          }
+          for (uint32_t k = 0; k < stop - i; ++k) d += error[k];
+          i = stop;
         }
         if (i == node.end) consider(kTrilinear, d + lambda * bits, d);
         if (opts) opts->add(d, bits);
