@@ -76,15 +76,16 @@ void fit_trilinear(const std::vector<LatticePoint>& reference, const std::vector
     const double wx[2] = {1 - t[0], t[0]}, wy[2] = {1 - t[1], t[1]}, wz[2] = {1 - t[2], t[2]};
     for (int k = 0; k < 8; ++k) w[k] = wx[k & 1] * wy[(k >> 1) & 1] * wz[k >> 2];
     const double dm[3] = {double(motion[v][0]) - mean[0], double(motion[v][1]) - mean[1], double(motion[v][2]) - mean[2]};
-    // The whole matrix, which vectorizes where its upper triangle alone does not: the lower
-    // triangle's sums are the upper's (w[ r ] w[ k ] == w[ k ] w[ r ], summed in the same order).
     for (int r = 0; r < 8; ++r) {
-      for (int k = 0; k < 8; ++k) a[r][k] += w[r] * w[k];
+      for (int k = r; k < 8; ++k) a[r][k] += w[r] * w[k];
       for (int c = 0; c < 3; ++c) corners[r][c] += w[r] * dm[c];
     }
   }
   double trace = 0;
-  for (int r = 0; r < 8; ++r) trace += a[r][r];
+  for (int r = 0; r < 8; ++r) {
+    for (int k = 0; k < r; ++k) a[r][k] = a[k][r];
+    trace += a[r][r];
+  }
   const double ridge = 1e-6 * trace / 8 + 1e-12;
   for (int r = 0; r < 8; ++r) a[r][r] += ridge;
   solve8(a, corners);

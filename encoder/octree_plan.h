@@ -83,8 +83,10 @@ struct OctreeGeometry {
 
 // 8.4.5 mirrored: the interpolated motion at offset u inside a cell of size 2^s. Inline: the RD
 // search interpolates every vertex of every cell at every quantization it tries.
+// ( a ( 2^s - u ) + b u + 2^(s-1) ) >> s, as 8.4.5 writes it, is a + ( ( ( b - a ) u + 2^(s-1) ) >> s ):
+// a 2^s leaves the floor of the quotient by 2^s as a whole, and one product is left.
 inline int64_t trilinear_lerp(int64_t a, int64_t b, int64_t u, int s) {
-  return (a * ((int64_t{1} << s) - u) + b * u + ((int64_t{1} << s) >> 1)) >> s;
+  return a + (((b - a) * u + ((int64_t{1} << s) >> 1)) >> s);
 }
 inline Motion trilinear_motion(const Motion corner[8], const int64_t u[3], int s) {
   Motion d;
