@@ -9,6 +9,7 @@ add_library(d3dmc_encoder STATIC
   fixed_planner.cpp
   rate_model.cpp
   rd_planner.cpp
+  rd_cell_plan.cpp
   rate_control.cpp
   neighbourhood.cpp
   spatial_prediction.cpp

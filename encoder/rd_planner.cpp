@@ -2,57 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <thread>
 #include <tuple>
 
 #include "mesh_lattice.h"
-
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
+#include "rd_search_parts.h"
 
 namespace d3dmc::enc {
 
 namespace {
 
-enum Choice : uint8_t { kZero, kDirect, kMean, kTrilinear, kPredicted, kSplit };
-
-struct Node {
-  uint32_t begin, end;  // range of the vertex order
-  int depth;
-  LatticePoint origin;
-  int32_t child[8];     // -1: no vertices there
-  bool splittable;
-  bool single_child;    // one child holds all the vertices
-  int32_t fit;          // index into the corner fits, -1 when trilinear is not considered
-  double mean[3];
-};
-
-inline double euclidean(double x, double y, double z) { return std::sqrt(x * x + y * y + z * z); }
-
-// Quantizer::dequantize by table: the search dequantizes every vertex and every cell's mean and
-// corners at each quantization it tries, and the table costs a division per coded magnitude
-// (at most 2^11 per component) where the quantizer costs one per value.
-class Dequantizer {
- public:
-  explicit Dequantizer(const Quantizer& quantizer) : quantizer_(quantizer) {
-    for (int c = 0; c < 3; ++c) {
-      table_[c].resize(size_t(quantizer.max_coded) + 1);
-      for (int64_t m = 0; m <= quantizer.max_coded; ++m) table_[c][size_t(m)] = quantizer.dequantize(m, c);
-    }
-  }
-  int64_t operator()(int64_t q, int c) const {
-    const uint64_t m = uint64_t(q < 0 ? -q : q);
-    if (m >= table_[c].size()) return quantizer_.dequantize(q, c);
-    return q < 0 ? -table_[c][m] : table_[c][m];
-  }
-  Motion operator()(const Values& q) const { return {(*this)(q[0], 0), (*this)(q[1], 1), (*this)(q[2], 2)}; }
-
- private:
-  const Quantizer& quantizer_;
-  std::vector<int64_t> table_[3];
-};
+using namespace rd;
 
 class Search {
  public:
@@ -185,18 +145,6 @@ class Search {
     std::vector<RdGridPoint> grid;  // the best tree at each RdParams::lambda_grid lambda
   };
 
-  // A leaf choice of a node: its distortion and bits, for the lambda grid.
-  struct LeafOption {
-    double distortion, bits;
-  };
-  static constexpr int kMaxLeafOptions = 5;  // zero, direct, predicted, mean, trilinear
-  struct NodeOptions {
-    LeafOption option[kMaxLeafOptions];
-    int count = 0;
-    double split_bits = -1;  // < 0: not splittable
-    void add(double distortion, double bits) { option[count++] = {distortion, bits}; }
-  };
-
   struct Candidate {
     int bits;         // mv_quant_bits
     int range_scale;  // of mv_range, / 256 (Quantizer)
@@ -245,9 +193,7 @@ class Search {
     return params_.squared_error ? x * x + y * y + z * z : euclidean(x, y, z);
   }
 
-  // The distortion of vertex v reconstructed with motion r (clipped and, with a mesh lattice,
-  // snapped to it as the decoder does).
-  static constexpr uint32_t kBlock = 16;
+  static constexpr uint32_t kBlock = rd::kBlock;
 
   // Whether the errors against motion r are Euclidean distances that euclidean_errors may take
   // from the motion as doubles: no mesh lattice, no squared error, and every difference exact.
@@ -263,21 +209,11 @@ class Search {
     const double* mx = ordered_x_.data() + begin;
     const double* my = ordered_y_.data() + begin;
     const double* mz = ordered_z_.data() + begin;
-    const uint32_t count = end - begin;
-    uint32_t k = 0;
-#if defined(__SSE2__)
-    const __m128d x0 = _mm_set1_pd(rx), y0 = _mm_set1_pd(ry), z0 = _mm_set1_pd(rz);
-    for (; k + 2 <= count; k += 2) {
-      const __m128d x = _mm_sub_pd(x0, _mm_loadu_pd(mx + k));
-      const __m128d y = _mm_sub_pd(y0, _mm_loadu_pd(my + k));
-      const __m128d z = _mm_sub_pd(z0, _mm_loadu_pd(mz + k));
-      _mm_storeu_pd(error + k, _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(x, x), _mm_mul_pd(y, y)), _mm_mul_pd(z, z))));
-    }
-#endif
-    for (; k < count; ++k) error[k] = euclidean(rx - mx[k], ry - my[k], rz - mz[k]);
+    rd::euclidean_errors(rx, ry, rz, mx, my, mz, end - begin, error);
   }
 
-  // The vertex at place i of the search's order.
+  // The distortion of the vertex at place i of the search's order reconstructed with motion r
+  // (clipped and, with a mesh lattice, snapped to it as the decoder does).
   double vertex_error_at(size_t i, const Motion& r) const {
     const Motion& m = ordered_motion_[i];
     if (!params_.snap) return error_measure(double(r[0] - m[0]), double(r[1] - m[1]), double(r[2] - m[2]));
@@ -585,107 +521,13 @@ class Search {
     }
     e.cost = best[0];
     e.distortion = best_distortion[0];
-    if (grid) e.grid = grid_search(options);
+    if (grid) e.grid = grid_search(nodes_, options, *params_.lambda_grid);
     return e;
   }
 
-  // The bottom-up search again at every grid lambda, from the options the search recorded:
-  // one sweep per lambda over arrays the size of the tree.
-  std::vector<RdGridPoint> grid_search(const std::vector<NodeOptions>& options) const {
-    const std::vector<double>& lambdas = *params_.lambda_grid;
-    std::vector<RdGridPoint> out(lambdas.size());
-    thread_local std::vector<double> bits, distortion;
-    bits.resize(nodes_.size());
-    distortion.resize(nodes_.size());
-    for (size_t j = 0; j < lambdas.size(); ++j) {
-      const double lambda = lambdas[j];
-      for (size_t n = nodes_.size(); n-- > 0;) {
-        const NodeOptions& o = options[n];
-        double best_bits = o.option[0].bits, best_distortion = o.option[0].distortion;
-        double cost = best_distortion + lambda * best_bits;
-        for (int k = 1; k < o.count; ++k) {
-          const double c = o.option[k].distortion + lambda * o.option[k].bits;
-          if (c < cost) {
-            cost = c;
-            best_bits = o.option[k].bits;
-            best_distortion = o.option[k].distortion;
-          }
-        }
-        if (o.split_bits >= 0) {
-          double split_bits = o.split_bits, split_distortion = 0;
-          for (int32_t child : nodes_[n].child)
-            if (child >= 0) {
-              split_bits += bits[size_t(child)];
-              split_distortion += distortion[size_t(child)];
-            }
-          if (split_distortion + lambda * split_bits < cost) {
-            best_bits = split_bits;
-            best_distortion = split_distortion;
-          }
-        }
-        bits[n] = best_bits;
-        distortion[n] = best_distortion;
-      }
-      out[j] = {bits[0], distortion[0]};
-    }
-    return out;
-  }
-
   CellPlan build_plan(size_t n, const std::vector<uint8_t>& choice, const Quantizer& quantizer) const {
-    const Node& node = nodes_[n];
-    CellPlan plan;
-    // A cell lists its vertices in increasing index order (8.4.2); the search's order within
-    // this range has been permuted further by the partitions of the cells below. A split cell's
-    // list is its children's (disjoint, each in order) merged; a leaf's is sorted.
-    if (choice[n] == kSplit) {
-      plan.nonzero = true;
-      plan.split = true;
-      plan.children.reserve(8);
-      for (int32_t child : node.child)
-        plan.children.push_back(child >= 0 ? build_plan(size_t(child), choice, quantizer) : CellPlan{});
-      std::vector<uint32_t> merged;
-      for (const CellPlan& child : plan.children) {
-        if (child.vertices.empty()) continue;
-        merged.resize(plan.vertices.size() + child.vertices.size());
-        std::merge(plan.vertices.begin(), plan.vertices.end(), child.vertices.begin(), child.vertices.end(), merged.begin());
-        plan.vertices.swap(merged);
-      }
-      return plan;
-    }
-    plan.vertices.assign(order_.begin() + node.begin, order_.begin() + node.end);
-    std::sort(plan.vertices.begin(), plan.vertices.end());
-    switch (Choice(choice[n])) {
-      case kZero:
-      case kSplit: break;
-      case kDirect:
-        plan.mode = CellMode::direct;
-        for (uint32_t v : plan.vertices) {
-          const double d[3] = {double(motion_[v][0]), double(motion_[v][1]), double(motion_[v][2])};
-          plan.values.push_back(quantizer.quantize(d));
-        }
-        break;
-      case kMean:
-        plan.mode = CellMode::mean;
-        plan.values.push_back(quantizer.quantize(node.mean));
-        break;
-      case kTrilinear:
-        plan.mode = CellMode::trilinear;
-        for (int k = 0; k < 8; ++k) plan.values.push_back(quantizer.quantize(fits_[size_t(node.fit)].data[k]));
-        break;
-      case kPredicted:
-        // The residuals are coded after the octree (8.4.7), in code_predicted_vertices.
-        plan.mode = CellMode::predicted;
-        plan.nonzero = true;
-        break;
-    }
-    if (choice[n] != kZero && choice[n] != kSplit && choice[n] != kPredicted)
-      for (const Values& q : plan.values) plan.nonzero |= q != Values{0, 0, 0};
-    return plan;
+    return build_cell_plan({nodes_, order_, fits_, motion_}, n, choice, quantizer);
   }
-
-  struct Fit {
-    double data[8][3];
-  };
 
   const std::vector<LatticePoint>& reference_;
   const std::vector<Motion>& motion_;
