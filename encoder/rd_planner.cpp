@@ -2,30 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <thread>
 #include <tuple>
 
 #include "mesh_lattice.h"
+#include "rd_search_parts.h"
 
 namespace d3dmc::enc {
 
 namespace {
 
-enum Choice : uint8_t { kZero, kDirect, kMean, kTrilinear, kPredicted, kSplit };
-
-struct Node {
-  uint32_t begin, end;  // range of the vertex order
-  int depth;
-  LatticePoint origin;
-  int32_t child[8];     // -1: no vertices there
-  bool splittable;
-  bool single_child;    // one child holds all the vertices
-  int32_t fit;          // index into the corner fits, -1 when trilinear is not considered
-  double mean[3];
-};
-
-inline double euclidean(double x, double y, double z) { return std::sqrt(x * x + y * y + z * z); }
+using namespace rd;
 
 class Search {
  public:
@@ -37,10 +24,44 @@ class Search {
     for (uint32_t v = 0; v < order_.size(); ++v) order_[v] = v;
     scratch_.resize(order_.size());
     build(0, uint32_t(order_.size()), 0, geometry.root_origin);
+    // The motion and the reference in the search's order: the sweeps over a cell's vertices
+    // read them in sequence rather than gathered through order_.
+    ordered_motion_.resize(order_.size());
+    ordered_reference_.resize(order_.size());
+    for (size_t i = 0; i < order_.size(); ++i) {
+      ordered_motion_[i] = motion_[order_[i]];
+      ordered_reference_[i] = reference_[order_[i]];
+    }
+    if (params.predicted_residuals) {
+      ordered_predicted_.resize(order_.size());
+      for (size_t i = 0; i < order_.size(); ++i) ordered_predicted_[i] = (*params.predicted_residuals)[order_[i]];
+    }
+    exact_doubles_ = !params.snap && !params.squared_error;
+    ordered_x_.resize(order_.size());
+    ordered_y_.resize(order_.size());
+    ordered_z_.resize(order_.size());
+    for (size_t i = 0; i < order_.size(); ++i) {
+      const Motion& m = ordered_motion_[i];
+      for (int c = 0; c < 3; ++c) exact_doubles_ = exact_doubles_ && std::abs(m[c]) < (int64_t{1} << 50);
+      ordered_x_[i] = double(m[0]);
+      ordered_y_[i] = double(m[1]);
+      ordered_z_[i] = double(m[2]);
+    }
     zero_prefix_.assign(order_.size() + 1, 0);
     for (size_t i = 0; i < order_.size(); ++i) {
-      zero_prefix_[i + 1] = zero_prefix_[i] + vertex_error(order_[i], Motion{0, 0, 0});
+      zero_prefix_[i + 1] = zero_prefix_[i] + vertex_error_at(i, Motion{0, 0, 0});
     }
+    // The context states are those the mesh starts with: each flag's and mode's bits, by depth
+    // context, are the same for every cell and every quantization.
+    for (int d = 0; d < kDepthContexts; ++d) {
+      const ContextState& nonzero_ctx = contexts_[kCtxCellNonzero + d];
+      const ContextState& split_ctx = contexts_[kCtxSplit + d];
+      flag_bits_[d].zero = bin_bits(nonzero_ctx, 0);
+      flag_bits_[d].leaf[0] = bin_bits(nonzero_ctx, 1);
+      flag_bits_[d].leaf[1] = bin_bits(nonzero_ctx, 1) + bin_bits(split_ctx, 0);
+      flag_bits_[d].split = bin_bits(nonzero_ctx, 1) + bin_bits(split_ctx, 1);
+    }
+    for (const Choice c : {kDirect, kMean, kTrilinear, kPredicted}) mode_bits_[c] = compute_mode_bits(c);
     if (params.residual_classes) {
       // The neighbours earlier in the prediction order, by their place in the search's order:
       // the same for every quantization tried.
@@ -124,18 +145,6 @@ class Search {
     std::vector<RdGridPoint> grid;  // the best tree at each RdParams::lambda_grid lambda
   };
 
-  // A leaf choice of a node: its distortion and bits, for the lambda grid.
-  struct LeafOption {
-    double distortion, bits;
-  };
-  static constexpr int kMaxLeafOptions = 5;  // zero, direct, predicted, mean, trilinear
-  struct NodeOptions {
-    LeafOption option[kMaxLeafOptions];
-    int count = 0;
-    double split_bits = -1;  // < 0: not splittable
-    void add(double distortion, double bits) { option[count++] = {distortion, bits}; }
-  };
-
   struct Candidate {
     int bits;         // mv_quant_bits
     int range_scale;  // of mv_range, / 256 (Quantizer)
@@ -184,15 +193,35 @@ class Search {
     return params_.squared_error ? x * x + y * y + z * z : euclidean(x, y, z);
   }
 
-  // The distortion of vertex v reconstructed with motion r (clipped and, with a mesh lattice,
-  // snapped to it as the decoder does).
-  double vertex_error(uint32_t v, const Motion& r) const {
-    const Motion& m = motion_[v];
+  static constexpr uint32_t kBlock = rd::kBlock;
+
+  // Whether the errors against motion r are Euclidean distances that euclidean_errors may take
+  // from the motion as doubles: no mesh lattice, no squared error, and every difference exact.
+  bool plain_euclidean(const Motion& r) const {
+    constexpr int64_t kExact = int64_t{1} << 50;
+    return exact_doubles_ && std::abs(r[0]) < kExact && std::abs(r[1]) < kExact && std::abs(r[2]) < kExact;
+  }
+
+  // error[ k ] = the Euclidean distance of motion r from the motion at place begin + k of the
+  // order, for the places begin .. end (at most kBlock): as vertex_error_at computes it (each
+  // difference of integers below 2^51 is exact as a difference of doubles; sqrt is exact IEEE).
+  void euclidean_errors(double rx, double ry, double rz, uint32_t begin, uint32_t end, double* error) const {
+    const double* mx = ordered_x_.data() + begin;
+    const double* my = ordered_y_.data() + begin;
+    const double* mz = ordered_z_.data() + begin;
+    rd::euclidean_errors(rx, ry, rz, mx, my, mz, end - begin, error);
+  }
+
+  // The distortion of the vertex at place i of the search's order reconstructed with motion r
+  // (clipped and, with a mesh lattice, snapped to it as the decoder does).
+  double vertex_error_at(size_t i, const Motion& r) const {
+    const Motion& m = ordered_motion_[i];
     if (!params_.snap) return error_measure(double(r[0] - m[0]), double(r[1] - m[1]), double(r[2] - m[2]));
+    const LatticePoint& p = ordered_reference_[i];
     double e[3];
     for (int c = 0; c < 3; ++c) {
-      const int64_t x = std::clamp<int64_t>(int64_t(reference_[v][c]) + r[c], 0, params_.snap->lattice_max);
-      e[c] = double(params_.snap->snap(x, c) - (int64_t(reference_[v][c]) + m[c]));
+      const int64_t x = std::clamp<int64_t>(int64_t(p[c]) + r[c], 0, params_.snap->lattice_max);
+      e[c] = double(params_.snap->snap(x, c) - (int64_t(p[c]) + m[c]));
     }
     return error_measure(e[0], e[1], e[2]);
   }
@@ -245,8 +274,9 @@ class Search {
 
   bool spatial() const { return params_.predicted_residuals != nullptr; }
 
-  // 9.2.2: TU with cMax 2, or 3 with spatial prediction enabled.
-  double mode_bits(Choice choice) const {
+  // 9.2.2: TU with cMax 2, or 3 with spatial prediction enabled (computed once: mode_bits).
+  double mode_bits(Choice choice) const { return mode_bits_[choice]; }
+  double compute_mode_bits(Choice choice) const {
     const ContextState* ctx = &contexts_[kCtxCellMode];
     const ContextState& bin2 = contexts_[kCtxCellModeBin2];
     switch (choice) {
@@ -268,28 +298,32 @@ class Search {
     std::vector<double> bits;  // prefix sums, for the lambda grid only
   };
 
-  PerVertex per_vertex(const std::vector<Motion>& values, const Quantizer& quantizer, const bool coded[3],
-                       int prefix_offset) const {
+  // values: in the search's order (ordered_motion_ or ordered_predicted_). out: kept per thread
+  // from evaluation to evaluation (fresh sums per quantization cost page faults).
+  void per_vertex(const std::vector<Motion>& values, const Quantizer& quantizer, const Dequantizer& dequantize,
+                  const bool coded[3], int prefix_offset, PerVertex* out_buffer) const {
     const size_t count = order_.size();
-    thread_local std::vector<Values> quantized;
-    quantized.resize(count);
+    thread_local std::vector<Values> quantized_buffer;
+    quantized_buffer.resize(count);
+    Values* const quantized = quantized_buffer.data();  // not looked up per vertex
     std::vector<int64_t> histogram[3];
     for (int c = 0; c < 3; ++c) histogram[c].assign(size_t(quantizer.max_coded) + 1, 0);
     const MeshLattice* snap = params_.snap;
     for (size_t i = 0; i < count; ++i) {
-      const uint32_t v = order_[i];
-      const Motion& d = values[v];
+      const Motion& d = values[i];
       const double dd[3] = {double(d[0]), double(d[1]), double(d[2])};
       quantized[i] = quantizer.quantize(dd);
       if (snap)
         for (int c = 0; c < 3; ++c) {
-          const int64_t target = int64_t(reference_[v][c]) + motion_[v][c];
+          const int64_t target = int64_t(ordered_reference_[i][c]) + ordered_motion_[i][c];
           quantized[i][c] = snapped_value(*snap, quantizer, c, quantized[i][c], target - d[c], target);
         }
       for (int c = 0; c < 3; ++c) ++histogram[c][size_t(std::abs(quantized[i][c]))];
     }
     const Binarization binarization = choose_binarization(histogram, coded);
-    PerVertex out{binarization, ValueRates(contexts_, binarization, quantizer.max_coded, coded, prefix_offset), {}, {}, {}};
+    PerVertex& out = *out_buffer;
+    out.binarization = binarization;
+    out.rates = ValueRates(contexts_, binarization, quantizer.max_coded, coded, prefix_offset);
     // Residual contexts: each vertex's classes from the quantized values of its neighbours
     // earlier in the prediction order.
     const bool nb = prefix_offset == kCtxResidualPrefix && params_.residual_classes;
@@ -301,19 +335,20 @@ class Search {
     out.distortion.assign(count + 1, 0);
     if (params_.lambda_grid) out.bits.assign(count + 1, 0);
     for (size_t i = 0; i < count; ++i) {
-      const uint32_t v = order_[i];
-      const Motion r = quantizer.dequantize(quantized[i]);
-      const Motion& d = values[v];
-      double e[3];
-      for (int c = 0; c < 3; ++c) {
-        e[c] = double(r[c] - d[c]);
-        if (snap) {
-          const int64_t target = int64_t(reference_[v][c]) + motion_[v][c];
+      const Motion r = dequantize(quantized[i]);
+      const Motion& d = values[i];
+      double dist;
+      if (!snap) {
+        dist = error_measure(double(r[0] - d[0]), double(r[1] - d[1]), double(r[2] - d[2]));
+      } else {
+        double e[3];
+        for (int c = 0; c < 3; ++c) {
+          const int64_t target = int64_t(ordered_reference_[i][c]) + ordered_motion_[i][c];
           const int64_t x = std::clamp<int64_t>(target - d[c] + r[c], 0, snap->lattice_max);
           e[c] = double(snap->snap(x, c) - target);
         }
+        dist = error_measure(e[0], e[1], e[2]);
       }
-      const double dist = error_measure(e[0], e[1], e[2]);
       double bits = 0;
       if (nb) {
         const int64_t n = earlier_first_[i + 1] - earlier_first_[i];
@@ -328,7 +363,6 @@ class Search {
       out.cost[i + 1] = out.cost[i] + dist + params_.lambda * bits;
       if (params_.lambda_grid) out.bits[i + 1] = out.bits[i] + bits;
     }
-    return out;
   }
 
   Evaluation evaluate(const Quantizer& quantizer) const {
@@ -337,16 +371,20 @@ class Search {
 
     // Direct coding of every vertex, and predicted coding estimated from the open-loop residuals:
     // their distortion and J, summed along the order.
-    const PerVertex direct = per_vertex(motion_, quantizer, coded, kCtxMvPrefix);
+    const Dequantizer dequantize(quantizer);
+    thread_local PerVertex direct_buffer, predicted_buffer;
+    per_vertex(ordered_motion_, quantizer, dequantize, coded, kCtxMvPrefix, &direct_buffer);
+    const PerVertex& direct = direct_buffer;
     Evaluation e;
     e.binarization = direct.binarization;
     const ValueRates& rates = direct.rates;
     auto vector_bits = [&](const Values& q) { return rates.bits(0, q[0]) + rates.bits(1, q[1]) + rates.bits(2, q[2]); };
     const std::vector<double>& direct_cost = direct.cost;
     const std::vector<double>& direct_distortion = direct.distortion;
-    std::optional<PerVertex> predicted;
+    const PerVertex* predicted = nullptr;
     if (spatial()) {
-      predicted = per_vertex(*params_.predicted_residuals, quantizer, coded, kCtxResidualPrefix);
+      per_vertex(ordered_predicted_, quantizer, dequantize, coded, kCtxResidualPrefix, &predicted_buffer);
+      predicted = &predicted_buffer;
       e.residual_binarization = predicted->binarization;
     }
 
@@ -354,29 +392,32 @@ class Search {
     // The tree-sized buffers are kept per thread from evaluation to evaluation: fresh ones per
     // quantization cost more in page faults (the freed heap given back each time) than the
     // search's sweeps. Every node's entry is written before it is read.
-    thread_local std::vector<double> best, best_distortion;
+    thread_local std::vector<double> best_buffer, best_distortion_buffer;
     // A mean replacement's distortion summed along the order up to mean_reached (its end when
     // the sum was not cut short): a cell whose one child holds all its vertices goes on from it.
-    thread_local std::vector<double> mean_distortion;
-    thread_local std::vector<uint32_t> mean_reached;
-    for (auto* v : {&best, &best_distortion, &mean_distortion}) v->resize(nodes_.size());
-    mean_reached.resize(nodes_.size());
+    thread_local std::vector<double> mean_distortion_buffer;
+    thread_local std::vector<uint32_t> mean_reached_buffer;
+    for (auto* v : {&best_buffer, &best_distortion_buffer, &mean_distortion_buffer}) v->resize(nodes_.size());
+    mean_reached_buffer.resize(nodes_.size());
+    // The buffers by pointer: the sweep does not look the thread's storage up at every node.
+    double* const best = best_buffer.data();
+    double* const best_distortion = best_distortion_buffer.data();
+    double* const mean_distortion = mean_distortion_buffer.data();
+    uint32_t* const mean_reached = mean_reached_buffer.data();
     e.choice.assign(nodes_.size(), kZero);
     const bool grid = params_.lambda_grid != nullptr;
     thread_local std::vector<NodeOptions> options;
     if (grid) options.assign(nodes_.size(), NodeOptions{});
     for (size_t n = nodes_.size(); n-- > 0;) {
       const Node& node = nodes_[n];
-      const int ctx_depth = std::min(node.depth, kDepthContexts - 1);
-      const ContextState& nonzero_ctx = contexts_[kCtxCellNonzero + ctx_depth];
-      const ContextState& split_ctx = contexts_[kCtxSplit + ctx_depth];
-      const double leaf_bits = bin_bits(nonzero_ctx, 1) + (node.splittable ? bin_bits(split_ctx, 0) : 0);
+      const FlagBits& flags = flag_bits_[std::min(node.depth, kDepthContexts - 1)];
+      const double leaf_bits = flags.leaf[node.splittable ? 1 : 0];
 
       Choice choice = kZero;
       double distortion = zero_prefix_[node.end] - zero_prefix_[node.begin];
-      double cost = distortion + lambda * bin_bits(nonzero_ctx, 0);
+      double cost = distortion + lambda * flags.zero;
       NodeOptions* opts = grid ? &options[n] : nullptr;
-      if (opts) opts->add(distortion, bin_bits(nonzero_ctx, 0));
+      if (opts) opts->add(distortion, flags.zero);
       auto consider = [&](Choice c, double c_cost, double c_distortion) {
         if (c_cost < cost) {
           cost = c_cost;
@@ -387,7 +428,7 @@ class Search {
       // The split's J, known before the leaf options are (the children come first in the sweep).
       double split_cost = INFINITY, split_distortion = 0;
       if (node.splittable) {
-        split_cost = lambda * (bin_bits(nonzero_ctx, 1) + bin_bits(split_ctx, 1));
+        split_cost = lambda * flags.split;
         for (int32_t child : node.child)
           if (child >= 0) {
             split_cost += best[size_t(child)];
@@ -424,8 +465,21 @@ class Search {
           d = mean_distortion[child];
           i = mean_reached[child];
         }
-        const Motion r = quantizer.dequantize(q);
-        for (; i < node.end && !hopeless(d + lambda * bits); ++i) d += vertex_error(order_[i], r);
+        const Motion r = dequantize(q);
+        if (plain_euclidean(r)) {
+          // The errors a block at a time (the square roots two by two), summed in order as
+          // below; the sum is checked a block at a time, which changes where a hopeless sum
+          // stops but not what is chosen (the sum only grows).
+          const double rx = double(r[0]), ry = double(r[1]), rz = double(r[2]);
+          while (i < node.end && !hopeless(d + lambda * bits)) {
+            const uint32_t stop = std::min<uint32_t>(node.end, i + kBlock);
+            double error[kBlock];
+            euclidean_errors(rx, ry, rz, i, stop, error);
+            for (uint32_t k = 0; k < stop - i; ++k) d += error[k];
+            i = stop;
+          }
+        }
+        for (; i < node.end && !hopeless(d + lambda * bits); ++i) d += vertex_error_at(i, r);
         mean_distortion[n] = d;
         mean_reached[n] = i;
         if (i == node.end) consider(kMean, d + lambda * bits, d);
@@ -437,22 +491,28 @@ class Search {
         for (int k = 0; k < 8; ++k) {
           const Values q = quantizer.quantize(fits_[size_t(node.fit)].data[k]);
           bits += vector_bits(q);
-          corner[k] = quantizer.dequantize(q);
+          corner[k] = dequantize(q);
         }
         const int s = geometry_.root_log2 - node.depth;
         double d = 0;
         uint32_t i = node.begin;
-        for (; i < node.end && !hopeless(d + lambda * bits); ++i) {
-          const uint32_t v = order_[i];
-          const int64_t u[3] = {reference_[v][0] - node.origin[0], reference_[v][1] - node.origin[1],
-                                reference_[v][2] - node.origin[2]};
-          d += vertex_error(v, trilinear_motion(corner, u, s));
+        // A block of errors at a time, then their sum in order (as for the mean).
+        while (i < node.end && !hopeless(d + lambda * bits)) {
+          const uint32_t stop = std::min<uint32_t>(node.end, i + kBlock);
+          double error[kBlock];
+          for (uint32_t j = i; j < stop; ++j) {
+            const LatticePoint& p = ordered_reference_[j];
+            const int64_t u[3] = {p[0] - node.origin[0], p[1] - node.origin[1], p[2] - node.origin[2]};
+            error[j - i] = vertex_error_at(j, trilinear_motion(corner, u, s));
+          }
+          for (uint32_t k = 0; k < stop - i; ++k) d += error[k];
+          i = stop;
         }
         if (i == node.end) consider(kTrilinear, d + lambda * bits, d);
         if (opts) opts->add(d, bits);
       }
       if (node.splittable) {
-        if (opts) opts->split_bits = bin_bits(nonzero_ctx, 1) + bin_bits(split_ctx, 1);
+        if (opts) opts->split_bits = flags.split;
         consider(kSplit, split_cost, split_distortion);
       }
       best[n] = cost;
@@ -461,96 +521,13 @@ class Search {
     }
     e.cost = best[0];
     e.distortion = best_distortion[0];
-    if (grid) e.grid = grid_search(options);
+    if (grid) e.grid = grid_search(nodes_, options, *params_.lambda_grid);
     return e;
   }
 
-  // The bottom-up search again at every grid lambda, from the options the search recorded:
-  // one sweep per lambda over arrays the size of the tree.
-  std::vector<RdGridPoint> grid_search(const std::vector<NodeOptions>& options) const {
-    const std::vector<double>& lambdas = *params_.lambda_grid;
-    std::vector<RdGridPoint> out(lambdas.size());
-    thread_local std::vector<double> bits, distortion;
-    bits.resize(nodes_.size());
-    distortion.resize(nodes_.size());
-    for (size_t j = 0; j < lambdas.size(); ++j) {
-      const double lambda = lambdas[j];
-      for (size_t n = nodes_.size(); n-- > 0;) {
-        const NodeOptions& o = options[n];
-        double best_bits = o.option[0].bits, best_distortion = o.option[0].distortion;
-        double cost = best_distortion + lambda * best_bits;
-        for (int k = 1; k < o.count; ++k) {
-          const double c = o.option[k].distortion + lambda * o.option[k].bits;
-          if (c < cost) {
-            cost = c;
-            best_bits = o.option[k].bits;
-            best_distortion = o.option[k].distortion;
-          }
-        }
-        if (o.split_bits >= 0) {
-          double split_bits = o.split_bits, split_distortion = 0;
-          for (int32_t child : nodes_[n].child)
-            if (child >= 0) {
-              split_bits += bits[size_t(child)];
-              split_distortion += distortion[size_t(child)];
-            }
-          if (split_distortion + lambda * split_bits < cost) {
-            best_bits = split_bits;
-            best_distortion = split_distortion;
-          }
-        }
-        bits[n] = best_bits;
-        distortion[n] = best_distortion;
-      }
-      out[j] = {bits[0], distortion[0]};
-    }
-    return out;
-  }
-
   CellPlan build_plan(size_t n, const std::vector<uint8_t>& choice, const Quantizer& quantizer) const {
-    const Node& node = nodes_[n];
-    CellPlan plan;
-    // A cell lists its vertices in increasing index order (8.4.2); the search's order within
-    // this range has been permuted further by the partitions of the cells below.
-    plan.vertices.assign(order_.begin() + node.begin, order_.begin() + node.end);
-    std::sort(plan.vertices.begin(), plan.vertices.end());
-    switch (Choice(choice[n])) {
-      case kZero: break;
-      case kSplit:
-        plan.nonzero = true;
-        plan.split = true;
-        for (int32_t child : node.child)
-          plan.children.push_back(child >= 0 ? build_plan(size_t(child), choice, quantizer) : CellPlan{});
-        break;
-      case kDirect:
-        plan.mode = CellMode::direct;
-        for (uint32_t v : plan.vertices) {
-          const double d[3] = {double(motion_[v][0]), double(motion_[v][1]), double(motion_[v][2])};
-          plan.values.push_back(quantizer.quantize(d));
-        }
-        break;
-      case kMean:
-        plan.mode = CellMode::mean;
-        plan.values.push_back(quantizer.quantize(node.mean));
-        break;
-      case kTrilinear:
-        plan.mode = CellMode::trilinear;
-        for (int k = 0; k < 8; ++k) plan.values.push_back(quantizer.quantize(fits_[size_t(node.fit)].data[k]));
-        break;
-      case kPredicted:
-        // The residuals are coded after the octree (8.4.7), in code_predicted_vertices.
-        plan.mode = CellMode::predicted;
-        plan.nonzero = true;
-        break;
-    }
-    if (choice[n] != kZero && choice[n] != kSplit && choice[n] != kPredicted)
-      for (const Values& q : plan.values) plan.nonzero |= q != Values{0, 0, 0};
-    return plan;
+    return build_cell_plan({nodes_, order_, fits_, motion_}, n, choice, quantizer);
   }
-
-  struct Fit {
-    double data[8][3];
-  };
 
   const std::vector<LatticePoint>& reference_;
   const std::vector<Motion>& motion_;
@@ -562,6 +539,18 @@ class Search {
   std::vector<Node> nodes_;
   std::vector<Fit> fits_;
   std::vector<double> zero_prefix_;
+  std::vector<Motion> ordered_motion_;          // motion_[ order_[ i ] ]
+  std::vector<Motion> ordered_predicted_;       // ( *params_.predicted_residuals )[ order_[ i ] ]
+  std::vector<LatticePoint> ordered_reference_;  // reference_[ order_[ i ] ]
+  std::vector<double> ordered_x_, ordered_y_, ordered_z_;  // ordered_motion_'s components
+  bool exact_doubles_ = false;  // no snap, no squared error, every motion component below 2^50
+  struct FlagBits {
+    double zero;     // cell_nonzero_flag 0
+    double leaf[2];  // cell_nonzero_flag 1 and, where the cell may split (leaf[ 1 ]), split 0
+    double split;    // cell_nonzero_flag 1, split 1
+  };
+  FlagBits flag_bits_[kDepthContexts];
+  double mode_bits_[kSplit + 1] = {};
   // With residual contexts: the places in order_ of each vertex's neighbours earlier in the
   // prediction order, earlier_[ earlier_first_[ i ] .. earlier_first_[ i + 1 ] ) for order_[ i ].
   std::vector<uint32_t> earlier_first_, earlier_;

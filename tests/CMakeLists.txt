@@ -141,3 +141,5 @@ else()
                   "the tests of the Assimp reader on real files (assimp_models_test) are left out. "
                   "Install them with: apt-get install assimp-testmodels")
 endif()
+d3dmc_test(enc_input_test ${PROJECT_SOURCE_DIR}/encoder/enc_input.cpp)
+target_link_libraries(enc_input_test PRIVATE d3dmc_encoder d3dmc_formats d3dmc_meshio ZLIB::ZLIB)
