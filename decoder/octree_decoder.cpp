@@ -49,10 +49,10 @@ inline int64_t lerp(int64_t a, int64_t b, int64_t u, int s) {
 // has_residual when it is decoded in a predicted cell. What only some streams need is kept by
 // rank beside it (RankedExtras).
 struct alignas(32) VertexState {
-  int32_t motion[3];
-  int32_t known;
-  int32_t level[3];
-  int32_t has_residual;
+  int32_t motion[3] = {0, 0, 0};
+  int32_t known = 0;
+  int32_t level[3] = {0, 0, 0};
+  int32_t has_residual = 0;
 };
 
 // By rank too, where a stream needs them: the dequantized residual of a vertex decoded in a
@@ -131,12 +131,14 @@ class OctreeDecoder {
     w_.child.resize(count);
     w_.rank.resize(count);
     output_.resize(count);
-    // Every vertex lies in one leaf, which sets its record: nothing to clear from mesh to mesh.
+    // The records start empty (unknown, no residual): a leaf sets those of the vertices it
+    // reconstructs, and the vertices of predicted cells keep theirs until they are decoded. One
+    // sequential clearing costs less than a scattered store for each predicted vertex.
     if (header_.spatial_prediction) {
-      w_.vertices.resize(count);
+      w_.vertices.assign(count, VertexState{});
       rank_ = topology_->rank.data();
       if (header_.residual_prediction_weight > 0) {
-        w_.ranked_residual.resize(count);
+        w_.ranked_residual.assign(count, {0, 0, 0});
         extras_.residual = w_.ranked_residual.data();
       }
       if (header_.affine_prediction_ridge > 0 && !affine_key_) {
@@ -253,7 +255,6 @@ class OctreeDecoder {
     if (vertices_) {
       const uint32_t i = rank_[vertex];
       vertices_[i] = VertexState{{out[0] - r[0], out[1] - r[1], out[2] - r[2]}, 1, {0, 0, 0}, 0};
-      if (extras_.residual) extras_.residual[i] = {0, 0, 0};
       if (extras_.reference) extras_.reference[i] = r;
     }
   }
@@ -311,13 +312,10 @@ class OctreeDecoder {
     if (leaves_) report_leaf(depth, origin, int(mode), end - begin);
     switch (mode) {
       case CellMode::predicted:
-        // 8.4.7: decoded after the octree, in PredictionOrder; nothing is known of them yet.
-        for (uint32_t i = begin; i < end; ++i) {
-          const uint32_t rank = rank_[order[i]];
-          vertices_[rank] = VertexState{{0, 0, 0}, 0, {0, 0, 0}, 0};
-          if (extras_.residual) extras_.residual[rank] = {0, 0, 0};
-          if (extras_.reference) extras_.reference[rank] = reference_[order[i]];
-        }
+        // 8.4.7: decoded after the octree, in PredictionOrder; nothing is known of them yet
+        // (their records are empty).
+        if (extras_.reference)
+          for (uint32_t i = begin; i < end; ++i) extras_.reference[rank_[order[i]]] = reference_[order[i]];
         break;
       case CellMode::direct:
         for (uint32_t i = begin; i < end; ++i)
