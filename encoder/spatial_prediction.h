@@ -25,7 +25,8 @@ inline int64_t rounded_mean(int64_t sum, int64_t n) {
 std::vector<Motion> open_loop_residuals(const Neighbourhood& neighbourhood, const std::vector<Motion>& motion);
 
 // The same with affine prediction (8.4.7.1, version 1.4) at affine_prediction_ridge ridge (0: none),
-// the fit taken over those neighbours' reference positions and motion.
+// the fit taken over those neighbours' motion and their positions in `reference`, the fit's
+// geometry (the reference mesh, or with the key geometry of version 1.7 the GOM's I-mesh).
 std::vector<Motion> open_loop_residuals(const Neighbourhood& neighbourhood, const std::vector<LatticePoint>& reference,
                                         const std::vector<Motion>& motion, int ridge);
 

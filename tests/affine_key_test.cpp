@@ -71,9 +71,13 @@ TEST(AffineKey, RidgesGomsAndTemporalReferencesDecodeToTheReconstruction) {
   overrides.affine_ridge = [](uint32_t mesh) { return int((mesh * 5 / 2) % 4); };
   const enc::EncodeResult result = encode(frames, "all", 4, &overrides);
   ASSERT_EQ(result.stream[5], kAffineKeyGeometryVersionMinor);
-  int intra = 0;
-  for (const auto& m : result.meshes) intra += m.intra;
+  int intra = 0, extrapolated = 0;
+  for (const auto& m : result.meshes) {
+    intra += m.intra;
+    extrapolated += m.temporal_weight != 0;
+  }
   EXPECT_GE(intra, 3) << "GOMs of 4 meshes";
+  EXPECT_GE(extrapolated, 1) << "a P-mesh predicted from its extrapolated reference, the fit still on KeyPos";
   expect_reconstruction(result, "ridges forced");
 }
 
