@@ -17,7 +17,7 @@ namespace d3dmc::dec {
 struct AffineNeighbours {
   int count = 0;
   int32_t reference[9][3];  // the fit's geometry: RefPos[ u ], or KeyPos[ u ] (version 1.7)
-  int32_t motion[9][3];     // Position[ u ] - RefPos[ u ]
+  int32_t motion[9][4];     // Position[ u ] - RefPos[ u ], and a fourth lane the gather fills (unused)
   uint32_t index[9];        // u, as the caller numbers vertices
 };
 

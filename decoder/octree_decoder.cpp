@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <cstddef>
+#include <cstring>
 #include <vector>
 
 #include "affine_prediction.h"
@@ -9,6 +11,10 @@
 #include "coverage.h"
 #include "rounded_division.h"
 #include "syntax.h"
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace d3dmc::dec {
 
@@ -53,6 +59,50 @@ struct alignas(32) VertexState {
   int32_t known = 0;
   int32_t level[3] = {0, 0, 0};
   int32_t has_residual = 0;
+};
+
+// The records of a vertex's neighbours summed field by field in 32-bit lanes (two vector
+// additions a neighbour where the machine has SSE2), over at most 64 neighbours at a time:
+// motion below 2^24 and levels below 2^15 cannot overflow them. Exact either way.
+static_assert(sizeof(VertexState) == 8 * sizeof(int32_t) && offsetof(VertexState, known) == 12 &&
+                  offsetof(VertexState, level) == 16 && offsetof(VertexState, has_residual) == 28,
+              "a record is 8 lanes: motion, known, level, has_residual");
+inline constexpr uint32_t kRecordLaneBlock = 64;
+class RecordLanes {
+ public:
+  // Adds u, and copies its motion and known (the first 4 lanes) to row.
+  D3DMC_ALWAYS_INLINE void add(const VertexState& u, int32_t row[4]) {
+#if defined(__SSE2__)
+    const __m128i lo = _mm_load_si128(reinterpret_cast<const __m128i*>(&u));
+    const __m128i hi = _mm_load_si128(reinterpret_cast<const __m128i*>(&u) + 1);
+    lo_ = _mm_add_epi32(lo_, lo);
+    hi_ = _mm_add_epi32(hi_, hi);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(row), lo);
+#else
+    int32_t record[8];
+    std::memcpy(record, &u, sizeof record);
+    for (int l = 0; l < 8; ++l) lanes_[l] += record[l];
+    std::memcpy(row, record, 4 * sizeof(int32_t));
+#endif
+  }
+  // Adds the lanes to total and clears them.
+  void flush(int64_t total[8]) {
+#if defined(__SSE2__)
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(lanes_), lo_);
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(lanes_ + 4), hi_);
+    lo_ = hi_ = _mm_setzero_si128();
+#endif
+    for (int l = 0; l < 8; ++l) {
+      total[l] += lanes_[l];
+      lanes_[l] = 0;
+    }
+  }
+
+ private:
+#if defined(__SSE2__)
+  __m128i lo_ = _mm_setzero_si128(), hi_ = _mm_setzero_si128();
+#endif
+  int32_t lanes_[8] = {0, 0, 0, 0, 0, 0, 0, 0};
 };
 
 // By rank too, where a stream needs them: the dequantized residual of a vertex decoded in a
@@ -384,32 +434,34 @@ class OctreeDecoder {
       // The neighbours decoded before v (n), and among them those of predicted cells (count),
       // their mv_residual magnitudes (context classes, 9.3.2) and dequantized residuals
       // (residual prediction): unknown ones add zeros.
-      int64_t n = 0, count = 0;
-      int64_t sum[3] = {0, 0, 0}, magnitude_sum[3] = {0, 0, 0}, residual_sum[3] = {0, 0, 0};
       AffineNeighbours fit;
       uint64_t fitted = 0;  // bit j: the j-th neighbour is in the fit (first 64 neighbours)
-      for (uint32_t k = first[i]; k < first[i + 1]; ++k) {
-        const VertexState& u = state[neighbours[k]];
-        if (ridge > 0) {
+      int64_t total[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+      int64_t residual_sum[3] = {0, 0, 0};
+      RecordLanes lanes;
+      for (uint32_t block = first[i]; block < first[i + 1]; block += kRecordLaneBlock) {
+        const uint32_t block_end = std::min(first[i + 1], block + kRecordLaneBlock);
+        for (uint32_t k = block; k < block_end; ++k) {
+          const VertexState& u = state[neighbours[k]];
           // 8.4.7.1: the first known neighbours, in increasing index. Each is written to the
           // next row and counted if known, without a branch on it (the ninth row takes the rest).
-          if (ranked_reference)
-            for (int c = 0; c < 3; ++c) fit.reference[fit.count][c] = ranked_reference[neighbours[k]][c];
-          for (int c = 0; c < 3; ++c) fit.motion[fit.count][c] = u.motion[c];
-          fit.index[fit.count] = neighbours[k];
-          const int take = u.known & int(fit.count < kAffineMaxNeighbours);
-          fitted |= uint64_t(take) << ((k - first[i]) & 63);
-          fit.count += take;
+          lanes.add(u, fit.motion[fit.count]);
+          if (ridge > 0) {
+            if (ranked_reference)
+              for (int c = 0; c < 3; ++c) fit.reference[fit.count][c] = ranked_reference[neighbours[k]][c];
+            fit.index[fit.count] = neighbours[k];
+            const int take = u.known & int(fit.count < kAffineMaxNeighbours);
+            fitted |= uint64_t(take) << ((k - first[i]) & 63);
+            fit.count += take;
+          }
+          if (ranked_residual)
+            for (int c = 0; c < 3; ++c) residual_sum[c] += ranked_residual[neighbours[k]][c];
         }
-        n += u.known;
-        count += u.has_residual;
-        for (int c = 0; c < 3; ++c) {
-          sum[c] += u.motion[c];
-          magnitude_sum[c] += u.level[c];
-        }
-        if (ranked_residual)
-          for (int c = 0; c < 3; ++c) residual_sum[c] += ranked_residual[neighbours[k]][c];
+        lanes.flush(total);
       }
+      // n neighbours decoded before v, count of them in predicted cells.
+      const int64_t n = total[3], count = total[7];
+      const int64_t sum[3] = {total[0], total[1], total[2]}, magnitude_sum[3] = {total[4], total[5], total[6]};
       if (n == 0) D3DMC_COVER("predicted:no_neighbour");
       if (n >= 6) D3DMC_COVER("predicted:six_neighbours");
       std::array<int64_t, 3> d{0, 0, 0};

@@ -41,14 +41,17 @@ inline constexpr int kContextCount =
 // mv_residual from its n neighbours decoded before it in predicted cells and the sum of the
 // magnitudes of their mv_residual in c: 0 without such a neighbour, else by their mean
 // magnitude: below 1, below 2.5, below 6, or more.
+// The thresholds are nested (sum >= 6 n implies 2 sum >= 5 n implies sum >= n), so the class is
+// one more than the thresholds passed, counted without a branch: the decoder and the RD search
+// take it for every component of every predicted vertex, and its outcome is hard to predict.
 inline constexpr int residual_context_class(int64_t n, int64_t sum) {
-  return n == 0 ? 0 : 2 * sum < 2 * n ? 1 : 2 * sum < 5 * n ? 2 : sum < 6 * n ? 3 : 4;
+  return int(n != 0) * (1 + int(sum >= n) + int(2 * sum >= 5 * n) + int(sum >= 6 * n));
 }
-// The first context of the mv_residual prefixes of component c in a context class.
+// The first context of the mv_residual prefixes of component c in a context class: class 0's
+// are kCtxResidualPrefix, and those of classes 1 .. 4 follow them, 3 components a class.
+static_assert(kCtxResidualClassPrefix == kCtxResidualPrefix + 3 * kMvPrefixContextsPerComponent);
 inline constexpr int residual_prefix_context(int context_class, int c) {
-  return (context_class == 0 ? kCtxResidualPrefix
-                             : kCtxResidualClassPrefix + 3 * kMvPrefixContextsPerComponent * (context_class - 1)) +
-         kMvPrefixContextsPerComponent * c;
+  return kCtxResidualPrefix + 3 * kMvPrefixContextsPerComponent * context_class + kMvPrefixContextsPerComponent * c;
 }
 
 inline constexpr int kContextSetCount = 7;

@@ -28,6 +28,16 @@ TEST(ResidualContexts, ClassesFollowTheMeanMagnitudeOfTheNeighbours) {
   EXPECT_EQ(residual_prefix_context(0, 1), kCtxResidualPrefix + kMvPrefixContextsPerComponent);
   EXPECT_EQ(residual_prefix_context(1, 0), 107);
   EXPECT_EQ(residual_prefix_context(4, 2) + kMvPrefixContextsPerComponent, kContextCount);
+  // Every count and magnitude sum a vertex can have against 9.3.2's thresholds on the mean, and
+  // the classes' prefixes in consecutive rows of 3 components.
+  for (int64_t n = 0; n <= 64; ++n)
+    for (int64_t sum = 0; sum <= 8 * 64 + 9; ++sum) {
+      const int expected = n == 0 ? 0 : 2 * sum < 2 * n ? 1 : 2 * sum < 5 * n ? 2 : sum < 6 * n ? 3 : 4;
+      ASSERT_EQ(residual_context_class(n, sum), expected) << n << " neighbours, sum " << sum;
+    }
+  for (int k = 0; k < kResidualContextClasses; ++k)
+    for (int c = 0; c < 3; ++c)
+      EXPECT_EQ(residual_prefix_context(k, c), kCtxResidualPrefix + (3 * k + c) * kMvPrefixContextsPerComponent);
 }
 
 TEST(ResidualPrediction, EveryWeightDecodesToTheReconstruction) {
