@@ -24,7 +24,13 @@ PredictionTopology build_prediction_topology(uint32_t vertex_count, const std::v
   uint32_t out = 0;
   for (uint32_t v = 0; v < vertex_count; ++v) {
     const auto begin = t.neighbours.begin() + t.first[v], end = t.neighbours.begin() + t.first[v + 1];
-    std::sort(begin, end);
+    // A vertex has few neighbours: an insertion sort.
+    for (auto it = begin + (begin != end); it < end; ++it) {
+      const uint32_t x = *it;
+      auto at = it;
+      for (; at != begin && *(at - 1) > x; --at) *at = *(at - 1);
+      *at = x;
+    }
     const auto last = std::unique(begin, end);
     t.first[v] = out;
     for (auto it = begin; it != last; ++it) t.neighbours[out++] = *it;

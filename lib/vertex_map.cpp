@@ -39,19 +39,27 @@ VertexMapModel::VertexMapModel(const std::vector<LatticePoint>& points, const st
       adjacency_[fill[t[c]]++] = t[(c + 2) % 3];
     }
   // Points with equal positions form a group; a group's vertex list has room for one vertex per point.
-  std::vector<uint32_t> order(n);
-  std::iota(order.begin(), order.end(), 0u);
-  std::sort(order.begin(), order.end(), [&](uint32_t a, uint32_t b) {
-    return points[a] != points[b] ? points[a] < points[b] : a < b;
+  // The points sorted by position, then index: a key of plain integers compares without a call.
+  // x and y in one unsigned word, each offset by 2^31 so that unsigned order is signed order.
+  struct Keyed {
+    uint64_t xy;
+    int32_t z;
+    uint32_t point;
+  };
+  const auto biased = [](int32_t c) { return uint64_t(uint32_t(c) ^ 0x80000000u); };
+  std::vector<Keyed> order(n);
+  for (size_t p = 0; p < n; ++p) order[p] = {biased(points[p][0]) << 32 | biased(points[p][1]), points[p][2], uint32_t(p)};
+  std::sort(order.begin(), order.end(), [](const Keyed& a, const Keyed& b) {
+    return a.xy != b.xy ? a.xy < b.xy : a.z != b.z ? a.z < b.z : a.point < b.point;
   });
   group_of_.resize(n);
   group_vertices_.resize(n);
   for (size_t i = 0; i < n; ++i) {
-    if (i == 0 || points[order[i]] != points[order[i - 1]]) {
+    if (i == 0 || order[i].xy != order[i - 1].xy || order[i].z != order[i - 1].z) {
       group_start_.push_back(uint32_t(i));
       group_size_.push_back(0);
     }
-    group_of_[order[i]] = uint32_t(group_start_.size() - 1);
+    group_of_[order[i].point] = uint32_t(group_start_.size() - 1);
   }
 }
 
@@ -65,7 +73,13 @@ const std::vector<uint32_t>& VertexMapModel::candidates(uint32_t j) {
   scratch_.clear();
   for (uint32_t i = adjacency_start_[j]; i < adjacency_start_[j + 1]; ++i)
     if (adjacency_[i] < j) scratch_.push_back(adjacency_[i]);
-  std::sort(scratch_.begin(), scratch_.end(), [](uint32_t a, uint32_t b) { return a > b; });
+  // Decreasing point index; the lists are a point's few neighbours, so an insertion sort.
+  for (size_t i = 1; i < scratch_.size(); ++i) {
+    const uint32_t x = scratch_[i];
+    size_t at = i;
+    for (; at > 0 && scratch_[at - 1] < x; --at) scratch_[at] = scratch_[at - 1];
+    scratch_[at] = x;
+  }
   candidates_.clear();
   for (uint32_t k : scratch_) {
     const uint32_t v = map_[k];
