@@ -11,6 +11,7 @@
 #include <sstream>
 #include <string>
 #include <vector>
+#include <unistd.h>
 
 #include "run_command.h"
 
@@ -31,7 +32,8 @@ class CliConventions : public testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("d3dmc_conv_" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("d3dmc_conv_" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+            std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <unistd.h>
 
 #include "meshio_test_util.h"
 #include "animation_io.h"
@@ -31,7 +32,7 @@ class CliFormats : public testing::Test {
     std::random_device random;
     dir_ = fs::temp_directory_path() /
            ("d3dmc_formats_cli_" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
-            std::to_string(random()));
+            std::to_string(getpid()));
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }

@@ -32,7 +32,8 @@ class CliOutput : public testing::Test {
  protected:
   void SetUp() override {
     dir_ = fs::temp_directory_path() /
-           ("d3dmc_out_" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
+           ("d3dmc_out_" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+            std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     stream_ = (dir_ / "s.d3dmc").string();

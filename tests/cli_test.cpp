@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 using d3dmc::test::CommandResult;
@@ -22,7 +23,8 @@ namespace {
 class Cli : public testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("d3dmc_cli_" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()));
+    dir_ = fs::temp_directory_path() / ("d3dmc_cli_" + std::string(testing::UnitTest::GetInstance()->current_test_info()->name()) + "_" +
+                                        std::to_string(getpid()));
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

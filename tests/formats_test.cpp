@@ -15,6 +15,7 @@
 #include <random>
 #include <string>
 #include <vector>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 using namespace d3dmc::meshio;
@@ -68,7 +69,7 @@ class FormatsTest : public ::testing::Test {
   void SetUp() override {
     std::random_device random;
     folder_ = fs::temp_directory_path() / ("d3dmc_formats_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
-                                           "_" + std::to_string(random()));
+                                           "_" + std::to_string(getpid()));
     fs::create_directories(folder_);
   }
   void TearDown() override {

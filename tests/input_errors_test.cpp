@@ -41,7 +41,7 @@ class InputErrorsTest : public ::testing::Test {
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     std::random_device random;
-    folder_ = fs::temp_directory_path() / ("d3dmc_input_" + std::string(info->name()) + "_" + std::to_string(random()));
+    folder_ = fs::temp_directory_path() / ("d3dmc_input_" + std::string(info->name()) + "_" + std::to_string(getpid()));
     fs::create_directories(folder_);
   }
   void TearDown() override {

@@ -24,6 +24,7 @@
 #include <random>
 #include <string>
 #include <vector>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 using d3dmc::meshio::format_pattern;
@@ -48,7 +49,7 @@ class MeshIoTest : public ::testing::Test {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     std::random_device random;
     folder_ = fs::temp_directory_path() /
-              ("d3dmc_meshio_" + std::string(info->name()) + "_" + std::to_string(random()) + std::to_string(random()));
+              ("d3dmc_meshio_" + std::string(info->name()) + "_" + std::to_string(getpid()));
     fs::create_directories(folder_);
   }
 
