@@ -265,9 +265,15 @@ class OctreeDecoder {
   // of a corner_mv, -1 for mean_mv (for the trace).
   D3DMC_ALWAYS_INLINE int64_t decode_level(SyntaxElement se, int c, int64_t index, ContextState* prefix,
                                            int unary_cutoff, int eg_order) {
-    const uint64_t position = cabac_.bin_count();
+    return decode_level(cabac_, se, c, index, prefix, unary_cutoff, eg_order);
+  }
+  // The same with the engine given: a pass that decodes many elements keeps it in a local,
+  // which the context updates (byte stores) cannot alias, and writes it back at its end.
+  D3DMC_ALWAYS_INLINE int64_t decode_level(CabacDecoder& engine, SyntaxElement se, int c, int64_t index,
+                                           ContextState* prefix, int unary_cutoff, int eg_order) {
+    const uint64_t position = engine.bin_count();
     int64_t q = 0;
-    if (D3DMC_UNLIKELY(!decode_uegk(cabac_, prefix, unary_cutoff, eg_order, &q))) prefix_failure(se);
+    if (D3DMC_UNLIKELY(!decode_uegk(engine, prefix, unary_cutoff, eg_order, &q))) prefix_failure(se);
     if (D3DMC_UNLIKELY(trace_.on())) trace_level(position, se, q, c, index);
     if (D3DMC_UNLIKELY(q < -max_coded_ || q > max_coded_)) range_failure(se, q);
     if (q == max_coded_ || q == -max_coded_) D3DMC_COVER("uegk:magnitude_max");
@@ -428,6 +434,7 @@ class OctreeDecoder {
     const LatticePoint* const ranked_reference = extras_.reference;
     const int unary_cutoff = header_.residual_unary_cutoff, eg_order = header_.residual_eg_order;
     const bool coded[3] = {header_.mv_range[0] > 0, header_.mv_range[1] > 0, header_.mv_range[2] > 0};
+    CabacDecoder engine = cabac_;
     for (uint32_t i = 0; i < count_vertices; ++i) {
       if (state[i].known) continue;
       const uint32_t v = order[i];
@@ -476,7 +483,7 @@ class OctreeDecoder {
         }
         if (coded[c]) {
           ContextState* prefix = &contexts_[size_t(residual_prefix_context(context_class, c))];
-          const int64_t q = decode_level(SyntaxElement::mv_residual, c, v, prefix, unary_cutoff, eg_order);
+          const int64_t q = decode_level(engine, SyntaxElement::mv_residual, c, v, prefix, unary_cutoff, eg_order);
           residual[c] = int32_t(dequantize(c, q));
           level[c] = int32_t(q < 0 ? -q : q);
         }
@@ -535,6 +542,7 @@ class OctreeDecoder {
       s.has_residual = 1;
       if (ranked_residual) extras_.residual[i] = {residual[0], residual[1], residual[2]};
     }
+    cabac_ = engine;
   }
 
   void report_leaf(int depth, const LatticePoint& origin, int mode, uint32_t vertex_count) const {
