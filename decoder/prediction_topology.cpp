@@ -20,20 +20,26 @@ PredictionTopology build_prediction_topology(uint32_t vertex_count, const std::v
     for (int k = 0; k < 3; ++k)
       for (int j = 0; j < 3; ++j)
         if (f[j] != f[k]) t.neighbours[fill[f[k]]++] = f[j];
-  // Sort and remove repeats (an edge shared by two faces is listed twice), compacting in place.
+  // Remove repeats (an edge shared by two faces is listed twice) by marking the neighbours
+  // taken, then sort the few that are left, compacting in place.
+  std::vector<uint32_t> taken_by(vertex_count, 0);  // v + 1 once taken as a neighbour of v
   uint32_t out = 0;
   for (uint32_t v = 0; v < vertex_count; ++v) {
-    const auto begin = t.neighbours.begin() + t.first[v], end = t.neighbours.begin() + t.first[v + 1];
-    // A vertex has few neighbours: an insertion sort.
-    for (auto it = begin + (begin != end); it < end; ++it) {
-      const uint32_t x = *it;
-      auto at = it;
-      for (; at != begin && *(at - 1) > x; --at) *at = *(at - 1);
-      *at = x;
+    const uint32_t begin = t.first[v], end = t.first[v + 1], list = out;
+    for (uint32_t k = begin; k < end; ++k) {
+      const uint32_t w = t.neighbours[k];
+      if (taken_by[w] == v + 1) continue;
+      taken_by[w] = v + 1;
+      t.neighbours[out++] = w;
     }
-    const auto last = std::unique(begin, end);
-    t.first[v] = out;
-    for (auto it = begin; it != last; ++it) t.neighbours[out++] = *it;
+    // Increasing order, by insertion: a vertex has few neighbours.
+    for (uint32_t i = list + 1; i < out; ++i) {
+      const uint32_t x = t.neighbours[i];
+      uint32_t at = i;
+      for (; at > list && t.neighbours[at - 1] > x; --at) t.neighbours[at] = t.neighbours[at - 1];
+      t.neighbours[at] = x;
+    }
+    t.first[v] = list;
   }
   t.first[vertex_count] = out;
   t.neighbours.resize(out);
