@@ -15,6 +15,8 @@ endfunction()
 
 d3dmc_test(meshio_test)
 target_link_libraries(meshio_test PRIVATE d3dmc_meshio OpenMeshCore)
+d3dmc_test(sequence_listing_test)
+target_link_libraries(sequence_listing_test PRIVATE d3dmc_meshio)
 
 d3dmc_test(bit_reader_test)
 target_link_libraries(bit_reader_test PRIVATE d3dmc_decoder d3dmc_encoder)

@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <string>
 
@@ -22,5 +26,29 @@ inline std::string error_of(const std::function<void()>& action) {
   ADD_FAILURE() << "expected a MeshIoError";
   return {};
 }
+
+// Gives each test its own scratch folder (named by the test and the process), removed afterwards.
+class ScratchFolderTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    folder_ = std::filesystem::temp_directory_path() /
+              ("d3dmc_meshio_" + std::string(info->name()) + "_" + std::to_string(getpid()));
+    std::filesystem::create_directories(folder_);
+  }
+  void TearDown() override {
+    std::error_code ignored;
+    std::filesystem::remove_all(folder_, ignored);
+  }
+
+  std::string path(const std::string& name) const { return (folder_ / name).string(); }
+  std::string write_text(const std::string& name, const std::string& text) const {
+    const std::string file = path(name);
+    std::ofstream(file, std::ios::binary) << text;
+    return file;
+  }
+
+  std::filesystem::path folder_;
+};
 
 }  // namespace d3dmc::test
