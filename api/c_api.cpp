@@ -46,6 +46,7 @@ void set_info(d3dmc_decoder* handle, const d3dmc::StreamInfo& info) {
   handle->info.residual_prediction = info.residual_prediction;
   handle->info.affine_prediction = info.affine_prediction;
   handle->info.affine_key_geometry = info.affine_key_geometry;
+  handle->info.texcoords = info.texcoords;
   handle->have_info = true;
 }
 
@@ -126,6 +127,10 @@ int d3dmc_decoder_next(d3dmc_decoder* decoder, d3dmc_frame* frame) {
   frame->lattice = f.lattice.empty() ? nullptr : f.lattice[0].data();
   frame->faces = f.face_count() == 0 ? nullptr : (*f.faces)[0].data();
   frame->hash_checked = f.hash_checked;
+  const bool uv = f.texcoords && !f.texcoords->uv.empty();
+  frame->texcoord_count = uv ? uint32_t(f.texcoords->uv.size()) : 0;
+  frame->texcoords = uv ? f.texcoords->uv[0].data() : nullptr;
+  frame->texcoord_corners = uv && !f.texcoords->corners.empty() ? f.texcoords->corners[0].data() : nullptr;
   return D3DMC_FRAME;
 }
 

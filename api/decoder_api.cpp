@@ -65,6 +65,7 @@ StreamInfo info_of(const dec::SequenceHeader& header) {
   info.residual_prediction = header.residual_prediction_enabled;
   info.affine_prediction = header.affine_prediction_enabled;
   info.affine_key_geometry = header.affine_key_geometry;
+  info.texcoords = header.texcoord_enabled;
   return info;
 }
 
@@ -75,6 +76,22 @@ void to_frame(dec::DecodedFrame&& decoded, const dec::DecoderOptions& options, c
   frame->time = decoded.frame.mesh_time;
   frame->intra = *delivered == 0 || decoded.frame.faces.get() != *last_faces;
   *last_faces = decoded.frame.faces.get();
+  if (!decoded.frame.texcoords) {
+    frame->texcoords = nullptr;
+  } else if (!frame->texcoords || frame->intra) {  // once per GOM: the frames share them
+    auto t = std::make_shared<TexCoords>();
+    const TexCoordSet& set = *decoded.frame.texcoords;
+    t->bits = set.bits;
+    t->origin[0] = set.origin[0];
+    t->origin[1] = set.origin[1];
+    t->step = set.step;
+    t->values = set.values;
+    t->corners = set.corners;
+    t->uv.resize(set.values.size());
+    for (size_t i = 0; i < set.values.size(); ++i)
+      for (int c = 0; c < 2; ++c) t->uv[i][c] = set.origin[c] + set.step * set.values[i][c];
+    frame->texcoords = std::move(t);
+  }
   frame->lattice = std::move(decoded.frame.positions);
   frame->faces = std::move(decoded.frame.faces);
   frame->hash_checked = decoded.hash == dec::HashCheck::match;

@@ -81,6 +81,11 @@ std::vector<std::string> required_points() {
            // from those of its previous fit in the GOM, and KeyPos of a GOM after the first
            "version:1.7", "tools:affine_key_geometry_on", "tools:affine_key_geometry_off",
            "affine_key:neighbours_changed", "affine_key:ridge_changed", "affine_key:later_gom",
+           // version 1.8: texture coordinates; a vertex with several values (a seam), a reuse among
+           // several, lattice extremes, and a GOM without them in a stream with the flag
+           "version:1.8", "tools:texcoord_on", "tools:texcoord_off", "texcoord:reuse", "texcoord:reuse_choice",
+           "texcoord:seam", "texcoord:none_in_gom", "texcoord:bits_max", "texcoord:coordinate_0",
+           "texcoord:coordinate_max",
            // rules of clauses 7 to 10 that only a non-conforming stream (or a level) reaches
            "intra_order_mode:1_single_vertex", "rule:i_mesh_alignment_bit", "rule:cabac_alignment_bit",
            "rule:cabac_init_p_mesh", "rule:cabac_init_vertex_map", "rule:end_of_mesh_flag_0",

@@ -81,6 +81,13 @@ meshio::Mesh to_mesh(const LatticeFrame& frame, const dec::SequenceHeader& seque
     for (int c = 0; c < 3; ++c)
       mesh.positions[i][c] = sequence.lattice_origin[c] + sequence.lattice_step * frame.positions[i][c];
   if (frame.faces) mesh.faces.assign(frame.faces->begin(), frame.faces->end());
+  if (frame.texcoords) {  // 8.3.5: each value on its lattice
+    const TexCoordSet& t = *frame.texcoords;
+    mesh.texcoords.resize(t.values.size());
+    for (size_t i = 0; i < t.values.size(); ++i)
+      for (int c = 0; c < 2; ++c) mesh.texcoords[i][c] = t.origin[c] + t.step * t.values[i][c];
+    mesh.face_texcoords.assign(t.corners.begin(), t.corners.end());
+  }
   return mesh;
 }
 

@@ -315,7 +315,7 @@ class StreamDecoder {
         meshes_in_gom_ = 0;
         contexts_ = initial_contexts();  // 9.3.1.2
         header_history_ = PHeaderHistory{};  // 8.4.1: nothing to inherit from before the I-mesh
-        hasher_.set_connectivity(uint32_t(frame.positions.size()), frame.faces.get());
+        hasher_.set_connectivity(uint32_t(frame.positions.size()), frame.faces.get(), frame.texcoords.get());
         if (sequence_.spatial_prediction_enabled) {  // 8.4.7, once per GOM
           topology_ = build_prediction_topology(uint32_t(frame.positions.size()), *frame.faces);
           if (sequence_.affine_prediction_enabled && sequence_.affine_key_geometry) {
@@ -357,6 +357,7 @@ class StreamDecoder {
           if (uint64_t(reference_.mesh_index) + 1 >= sequence_.frame_count) D3DMC_COVER("order:p_mesh_index_after_payload");
           throw;
         }
+        frame.texcoords = reference_.texcoords;  // 8.3.5: static over the GOM
         last_mesh_time_ = frame.mesh_time;
         if (frame.mesh_index >= sequence_.frame_count)
           throw SyntaxFailure{ErrorClass::out_of_range, "more meshes than frame_count"};
@@ -463,7 +464,12 @@ class StreamDecoder {
             sequence_.affine_prediction_enabled = read_u(SyntaxElement::affine_prediction_enabled_flag) != 0;
             if (sequence_.version_minor >= kAffineKeyGeometryVersionMinor) {
               sequence_.affine_key_geometry = read_u(SyntaxElement::affine_key_geometry_flag) != 0;
-              read_u(SyntaxElement::reserved_zero_1bit);
+              if (sequence_.version_minor >= kTexCoordVersionMinor) {
+                sequence_.texcoord_enabled = read_u(SyntaxElement::texcoord_enabled_flag) != 0;
+                D3DMC_COVER(std::string("tools:texcoord_") + (sequence_.texcoord_enabled ? "on" : "off"));
+              } else {
+                read_u(SyntaxElement::reserved_zero_1bit);
+              }
               D3DMC_COVER(std::string("tools:affine_key_geometry_") + (sequence_.affine_key_geometry ? "on" : "off"));
             } else {
               read_u(SyntaxElement::reserved_zero_2bits);

@@ -29,6 +29,7 @@ struct SequenceHeader {
   bool residual_prediction_enabled = false;
   bool affine_prediction_enabled = false;  // 1.4
   bool affine_key_geometry = false;        // 1.7: the affine fit on the I-mesh's positions
+  bool texcoord_enabled = false;           // 1.8: every I-mesh with faces carries texcoord_data( )
 };
 
 // absent: no frame_hash unit follows the frame; match: one does and its frame_md5 is the frame's

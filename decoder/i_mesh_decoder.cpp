@@ -7,6 +7,7 @@
 #include "draco_decode.h"
 #include "draco_header.h"
 #include "syntax.h"
+#include "texcoord_decoder.h"
 #include "vertex_map_decoder.h"
 
 namespace d3dmc::dec {
@@ -247,6 +248,10 @@ void decode_i_mesh(BitReader& reader, const SequenceHeader& sequence, const Deco
       fail(ErrorClass::out_of_range, "alignment_zero_bit is 1");
     }
   }
+  // 7.3.4.2 (version 1.8): the corners' texture coordinates, byte aligned after the I-mesh syntax.
+  if (sequence.texcoord_enabled && face_count > 0)
+    frame->texcoords = decode_texcoords(reader, trace, vertex_count, *frame->faces);
+  if (sequence.texcoord_enabled && face_count == 0) D3DMC_COVER("texcoord:point_cloud");
   if (reader.bits_left() != 0)
     fail(ErrorClass::trailing_data, std::to_string(reader.bits_left() / 8) + " bytes after the I-mesh syntax");
 }

@@ -15,4 +15,5 @@ set(D3DMC_DECODER_SOURCES
   p_mesh_decoder.cpp
   prediction_topology.cpp
   stream_source.cpp
+  texcoord_decoder.cpp
   vertex_map_decoder.cpp)

@@ -4,6 +4,7 @@ add_library(d3dmc_encoder STATIC
   cabac_encoder.cpp
   stream_writer.cpp
   intra_coder.cpp
+  texcoord_coder.cpp
   vertex_map_coder.cpp
   octree_plan.cpp
   fixed_planner.cpp

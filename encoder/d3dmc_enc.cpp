@@ -89,6 +89,10 @@ const char* kUsage =
     "                         Assimp animation is baked at; MDD and VRML key times are rounded to it\n"
     "  --times FILE           one mesh time per frame, in ticks of the time scale (uneven timing)\n"
     "  --no-hash              write no frame_hash units\n"
+    "  --no-texcoords         drop the input's texture coordinates (OBJ vt); by default they are\n"
+    "                         carried with every I-mesh (stream version 1.8)\n"
+    "  --texcoord-bits N      texture coordinate lattice, 1..24 bits over the larger UV extent\n"
+    "                         (default 16: off by at most extent / 131070)\n"
     "  --draco-speed N        Draco encoder speed 0..10 (default 0: the smallest I-meshes)\n"
     "  --outliers P           coordinates so far from the rest that a lattice over them would put\n"
     "                         the other vertices on a few points (further from the median than\n"
@@ -340,6 +344,8 @@ int main(int argc, char** argv) {
         config.time_scale = uint32_t(fps);
       } else if (arg == "--times") times_path = value();
       else if (arg == "--no-hash") config.frame_hash = false;
+      else if (arg == "--no-texcoords") config.texcoords = false;
+      else if (arg == "--texcoord-bits") config.texcoord_bits = to_int(arg, value());
       else if (arg == "--draco-speed") config.draco_speed = to_int(arg, value());
       else if (arg == "--outliers") {
         const std::string policy = value();

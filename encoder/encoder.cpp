@@ -17,6 +17,7 @@
 #include "neighbourhood.h"
 #include "p_mesh_coder.h"
 #include "stream_writer.h"
+#include "texcoord_coder.h"
 #include "trace_format.h"
 #include "vertex_map_coder.h"
 
@@ -56,6 +57,8 @@ void validate_options(const EncoderConfig& config) {
   if (config.time_scale == 0) throw EncodeError("the time scale must be positive");
   if (config.draco_speed < 0 || config.draco_speed > 10) throw EncodeError("the Draco speed must be 0 to 10");
   if (config.gom_length < 0) throw EncodeError("the GOM length must not be negative");
+  if (config.texcoord_bits < 1 || config.texcoord_bits > kMaxTexCoordBits)
+    throw EncodeError("texture coordinate bits must be 1 to " + std::to_string(kMaxTexCoordBits));
   if (!(config.intra_screen >= 0) || !std::isfinite(config.intra_screen))
     throw EncodeError("the intra screen must be a finite number >= 0");
   if (config.overrides && config.overrides->permutation_mode == IntraOrderMode::edgebreaker_mapped && !config.tools.order_map)
@@ -193,6 +196,7 @@ struct SequenceEncoder::State {
   bool residual_context = false, residual_prediction = false, affine_prediction = false;
   bool affine_key_geometry = false;    // version 1.7: the fit on the GOM's I-mesh (KeyPos)
   std::vector<LatticePoint> key_positions;  // the GOM's I-mesh as decoded, with affine_key_geometry
+  bool texcoords = false;  // version 1.8: texcoord_data( ) after every I-mesh with faces
   IMeshSettings intra_settings;
   PMeshSetup p_setup;
   bool intra_switch = false;
@@ -274,6 +278,8 @@ void SequenceEncoder::State::start(const meshio::Mesh& first) {
   if (config.tools.compact_header && config.tools.lean_header && version_minor >= 1)
     version_minor = std::max(version_minor, kCompactHeaderVersionMinor);
   if (affine_key_geometry) version_minor = std::max(version_minor, kAffineKeyGeometryVersionMinor);
+  texcoords = config.texcoords && !first.faces.empty() && first.face_texcoords.size() == first.faces.size();
+  if (texcoords) version_minor = std::max(version_minor, kTexCoordVersionMinor);
   stream = std::make_unique<StreamWriter>(trace, version_minor);
   {
     std::ostringstream text;
@@ -305,7 +311,8 @@ void SequenceEncoder::State::start(const meshio::Mesh& first) {
           element(SyntaxElement::affine_prediction_enabled_flag, affine_prediction);
           if (version_minor >= kAffineKeyGeometryVersionMinor) {
             element(SyntaxElement::affine_key_geometry_flag, affine_key_geometry);
-            element(SyntaxElement::reserved_zero_1bit, 0);
+            if (version_minor >= kTexCoordVersionMinor) element(SyntaxElement::texcoord_enabled_flag, texcoords);
+            else element(SyntaxElement::reserved_zero_1bit, 0);
           } else {
             element(SyntaxElement::reserved_zero_2bits, 0);
           }
@@ -438,17 +445,25 @@ void SequenceEncoder::State::code(const meshio::Mesh& input, const meshio::Mesh*
     if (reason != IntraReason::cost) least_intra_cost = intra_choice->cost;
     const IntraCoded& intra = intra_choice->intra;
     const int shift = intra_choice->shift;
-    const std::vector<uint8_t> payload =
+    std::vector<uint8_t> payload =
         i_mesh_payload(intra, uint32_t(i), recon.mesh_time, uint32_t(intra.source_vertex.size()),
                        version_minor >= 1 ? shift : -1, stream->next_payload_bit(), payload_trace, &stats.order_bytes);
+    std::shared_ptr<const TexCoordSet> texcoord_set;
+    if (texcoords && !intra.faces.empty()) {  // 7.3.4.2: after the I-mesh syntax, byte aligned
+      const size_t before = payload.size();
+      texcoord_set = append_texcoord_data(&payload, stream->next_payload_bit(), payload_trace, input, config.texcoord_bits,
+                                          intra.faces, intra.source_vertex);
+      stats.texcoord_bytes = payload.size() - before;
+    }
     stream->add_unit(UnitType::i_mesh, payload, text.str());
     source_vertex = intra.source_vertex;
     recon.positions = std::move(intra_choice->reconstruction);
     stats.intra_shift = shift;
     recon.faces = std::make_shared<const std::vector<Triangle>>(intra.faces);
+    recon.texcoords = std::move(texcoord_set);
     contexts = initial_contexts();  // 9.3.1.2
     header_history = PHeaderHistory{};
-    hasher.set_connectivity(uint32_t(recon.positions.size()), recon.faces.get());
+    hasher.set_connectivity(uint32_t(recon.positions.size()), recon.faces.get(), recon.texcoords.get());
     if (config.tools.spatial_prediction)  // 8.4.7, once per GOM
       neighbourhood = build_neighbourhood(uint32_t(recon.positions.size()), *recon.faces);
     if (affine_key_geometry) key_positions = recon.positions;  // 8.4.7.1: KeyPos
@@ -458,13 +473,14 @@ void SequenceEncoder::State::code(const meshio::Mesh& input, const meshio::Mesh*
     stats.intra = true;
     stats.intra_reason = reason;
     stats.order_mode = intra.mode;
-    stats.bits_intra = 8.0 * double(intra.draco.size() + stats.order_bytes);
+    stats.bits_intra = 8.0 * double(intra.draco.size() + stats.order_bytes + stats.texcoord_bytes);
   } else {
     contexts = p_contexts;
     header_history = p_coded.header_history;
     stream->add_unit(UnitType::p_mesh, p_coded.payload, p_coded.trace);
     recon.positions = std::move(p_coded.reconstruction);
     recon.faces = reference.faces;
+    recon.texcoords = reference.texcoords;
     stats.mv_quant_bits = p_coded.mv_quant_bits;
     stats.bits_structure = p_coded.bits_structure;
     stats.bits_modes = p_coded.bits_modes;

@@ -122,6 +122,10 @@ struct EncoderConfig {
   uint32_t time_scale = 30;       // ticks per second
   std::vector<uint32_t> mesh_times;  // per frame, in ticks, increasing; empty: 0, 1, 2, ...
   bool frame_hash = true;         // write a frame_hash unit after every mesh
+  // Version 1.8: carry the input's texture coordinates (per face corner) with every I-mesh, when
+  // the first frame has them; false drops them (a smaller stream of an earlier version).
+  bool texcoords = true;
+  int texcoord_bits = 16;         // their lattice: 2^texcoord_bits values over the larger UV extent (1..24)
   bool measure_quality = true;    // EncodeResult::quality: d_m, Hausdorff, D_A, KG against the input
   int draco_speed = 0;            // Draco encoder speed, 0 (smallest, decodes as fast) .. 10
   OutlierPolicy outliers = OutlierPolicy::refuse;  // coordinates that would collapse the lattice (outliers.h)
@@ -161,6 +165,7 @@ struct MeshStats {
   IntraOrderMode order_mode = IntraOrderMode::sequential;
   int intra_shift = 0;        // I-mesh: intra_lattice_shift
   uint64_t order_bytes = 0;   // I-mesh: bytes spent on the vertex_permutation or the vertex map
+  uint64_t texcoord_bytes = 0;  // I-mesh: bytes of texcoord_data( ) (version 1.8)
   int mv_quant_bits = 0;
   uint32_t leaf_cells = 0;    // coded leaf cells, all-zero ones included
   uint32_t zero_cells = 0;

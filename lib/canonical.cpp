@@ -29,12 +29,21 @@ class WordSink {
   size_t used_ = 0;
 };
 
-void put_connectivity(WordSink& sink, uint32_t vertex_count, const std::vector<Triangle>* faces) {
+void put_connectivity(WordSink& sink, uint32_t vertex_count, const std::vector<Triangle>* faces,
+                      const TexCoordSet* texcoords) {
   sink.put(vertex_count);
-  sink.put(faces ? uint32_t(faces->size()) : 0);
+  // 8.6.1: bit 31 of the NumFaces word is HasTexCoords (face_count is below 2^26).
+  sink.put((faces ? uint32_t(faces->size()) : 0) | (texcoords ? uint32_t{1} << 31 : 0));
   if (faces)
     for (const Triangle& t : *faces)
       for (uint32_t v : t) sink.put(v);
+  if (texcoords) {
+    sink.put(uint32_t(texcoords->values.size()));
+    for (const TexCoordPoint& p : texcoords->values)
+      for (int32_t c : p) sink.put(uint32_t(c));
+    for (const Triangle& t : texcoords->corners)
+      for (uint32_t i : t) sink.put(i);
+  }
 }
 
 void put_frame(WordSink& sink, const LatticeFrame& frame) {
@@ -51,7 +60,7 @@ std::vector<uint8_t> canonical_record(const LatticeFrame& frame) {
   out.reserve(16 + 12 * (frame.positions.size() + (frame.faces ? frame.faces->size() : 0)));
   {
     WordSink sink(nullptr, &out);
-    put_connectivity(sink, uint32_t(frame.positions.size()), frame.faces.get());
+    put_connectivity(sink, uint32_t(frame.positions.size()), frame.faces.get(), frame.texcoords.get());
     put_frame(sink, frame);
   }
   return out;
@@ -59,24 +68,27 @@ std::vector<uint8_t> canonical_record(const LatticeFrame& frame) {
 
 void hash_record(const LatticeFrame& frame, Md5* md5) {
   WordSink sink(md5, nullptr);
-  put_connectivity(sink, uint32_t(frame.positions.size()), frame.faces.get());
+  put_connectivity(sink, uint32_t(frame.positions.size()), frame.faces.get(), frame.texcoords.get());
   put_frame(sink, frame);
 }
 
-void FrameHasher::set_connectivity(uint32_t vertex_count, const std::vector<Triangle>* faces) {
+void FrameHasher::set_connectivity(uint32_t vertex_count, const std::vector<Triangle>* faces,
+                                   const TexCoordSet* texcoords) {
   hashed_ = false;
   faces_ = faces;
+  texcoords_ = texcoords;
   vertex_count_ = vertex_count;
 }
 
 Md5Digest FrameHasher::frame_md5(const LatticeFrame& frame) const {
-  if (frame.faces.get() != faces_ || frame.positions.size() != vertex_count_) return d3dmc::frame_md5(frame);
+  if (frame.faces.get() != faces_ || frame.texcoords.get() != texcoords_ || frame.positions.size() != vertex_count_)
+    return d3dmc::frame_md5(frame);
   // The frame holds the faces: they are those of set_connectivity( ), still alive.
   if (!hashed_) {
     after_connectivity_ = Md5();
     {
       WordSink sink(&after_connectivity_, nullptr);
-      put_connectivity(sink, vertex_count_, faces_);
+      put_connectivity(sink, vertex_count_, faces_, texcoords_);
     }
     hashed_ = true;
   }

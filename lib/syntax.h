@@ -8,7 +8,7 @@ namespace d3dmc {
 
 inline constexpr uint32_t kStreamMagic = 0x44334D43;  // "D3MC"
 inline constexpr int kVersionMajor = 1;
-inline constexpr int kVersionMinor = 7;  // the highest this code reads and writes
+inline constexpr int kVersionMinor = 8;  // the highest this code reads and writes
 
 enum class Descriptor { U, UV, UE, SE, F64, B8, AE, F1 };
 
@@ -100,6 +100,10 @@ inline constexpr int kAffineRidge[4] = {0, 16, 4, 1};
 // 7.3.3 (version 1.7): affine_key_geometry_flag, by which the fit's reference offsets are those of
 // the I-mesh of the GOM (KeyPos) rather than those of the reference mesh.
 inline constexpr int kAffineKeyGeometryVersionMinor = 7;
+// 7.3.3 (version 1.8): texcoord_enabled_flag, in place of reserved_zero_1bit, by which every
+// I-mesh with faces carries texcoord_data( ) (7.3.4.2), the texture coordinates of its corners.
+inline constexpr int kTexCoordVersionMinor = 8;
+inline constexpr int kMaxTexCoordBits = 24;
 
 // 7.3.5 (version 1.5): the P-mesh header codes mv_range_shared_flag, then one shared mv_range or
 // the three, and octree_depth_reduction in place of mv_range[ 3 ] and octree_max_depth.

@@ -110,9 +110,16 @@ WeldMap weld_by_position(std::vector<Mesh>& frames) {
     map.welded[v] = it->second;
   }
   std::vector<std::array<uint32_t, 3>> faces;
-  for (const auto& face : map.faces) {
+  // Texture coordinates per corner follow the faces kept (their indices do not change).
+  const bool textured = frames.front().face_texcoords.size() == map.faces.size() && !map.faces.empty();
+  std::vector<std::array<uint32_t, 3>> face_texcoords;
+  for (size_t f = 0; f < map.faces.size(); ++f) {
+    const auto& face = map.faces[f];
     const std::array<uint32_t, 3> w{map.welded[face[0]], map.welded[face[1]], map.welded[face[2]]};
-    if (w[0] != w[1] && w[1] != w[2] && w[0] != w[2]) faces.push_back(w);
+    if (w[0] != w[1] && w[1] != w[2] && w[0] != w[2]) {
+      faces.push_back(w);
+      if (textured) face_texcoords.push_back(frames.front().face_texcoords[f]);
+    }
   }
   for (Mesh& frame : frames) {
     std::vector<std::array<double, 3>> positions;
@@ -120,6 +127,7 @@ WeldMap weld_by_position(std::vector<Mesh>& frames) {
     for (uint32_t v : kept) positions.push_back(frame.positions[v]);
     frame.positions = std::move(positions);
     frame.faces = faces;
+    if (textured) frame.face_texcoords = face_texcoords;
   }
   return map;
 }

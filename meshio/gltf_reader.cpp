@@ -9,6 +9,7 @@
 //  - Frames at start + i / fps for i = 0 .. floor(duration x fps), start and duration those of
 //    the animation's key times.
 // Images are not decoded; normals, texture coordinates and materials are not read.
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 
@@ -33,6 +34,7 @@ struct Primitive {
   std::vector<std::vector<double>> targets;   // morph target POSITION deltas
   std::vector<double> default_weights;
   std::vector<double> joints, weights;        // 4 per vertex (JOINTS_0, WEIGHTS_0)
+  std::vector<double> texcoords;              // 2 per vertex (TEXCOORD_0), empty without
   std::vector<std::array<uint32_t, 3>> faces;
   size_t vertex_count() const { return positions.size() / 3; }
 };
@@ -77,6 +79,12 @@ Primitive read_primitive(const std::string& path, const tinygltf::Model& model, 
         fail(path + ": " + name + " triangle " + std::to_string(i / 3) + " refers to vertex " +
              std::to_string(indices[i + size_t(k)]) + " of " + std::to_string(vertices));
     out.faces.push_back({indices[i], indices[i + 1], indices[i + 2]});
+  }
+  const auto texcoord = primitive.attributes.find("TEXCOORD_0");
+  if (texcoord != primitive.attributes.end()) {
+    out.texcoords = read_accessor(path, model, texcoord->second, 2, "TEXCOORD_0 of " + name);
+    if (out.texcoords.size() != vertices * 2)
+      fail(path + ": " + name + ": TEXCOORD_0 has another count than POSITION");
   }
   for (size_t t = 0; t < primitive.targets.size(); ++t) {
     const auto target = primitive.targets[t].find("POSITION");
@@ -313,6 +321,16 @@ Animation read_gltf(const std::string& path, const AnimationOptions& options) {
     for (const auto& f : p.faces) topology.faces.push_back({f[0] + first, f[1] + first, f[2] + first});
   }
   if (topology.positions.size() > max_vertex_count) fail(path + ": too many vertices");
+  // TEXCOORD_0 per vertex of the file, so per corner once welding merges vertices at a seam;
+  // kept only where every primitive has it.
+  const bool textured = std::all_of(primitives.begin(), primitives.end(), [](const Primitive& p) { return !p.texcoords.empty(); });
+  if (textured) {
+    for (const Primitive& p : primitives)
+      for (size_t v = 0; v < p.vertex_count(); ++v) topology.texcoords.push_back({p.texcoords[2 * v], p.texcoords[2 * v + 1]});
+    topology.face_texcoords = topology.faces;
+  } else if (std::any_of(primitives.begin(), primitives.end(), [](const Primitive& p) { return !p.texcoords.empty(); })) {
+    animation.notes.push_back("TEXCOORD_0 dropped: not every primitive has it");
+  }
 
   for (size_t f = 0; f < frames; ++f) {
     const double t = start + double(f) / options.fps;
@@ -337,6 +355,8 @@ Animation read_gltf(const std::string& path, const AnimationOptions& options) {
     }
     Mesh frame;
     frame.faces = topology.faces;
+    frame.texcoords = topology.texcoords;
+    frame.face_texcoords = topology.face_texcoords;
     frame.positions.reserve(topology.positions.size());
     for (const Primitive& p : primitives) {
       std::vector<double> weights = poses[p.node].weights_animated ? poses[p.node].weights : p.default_weights;

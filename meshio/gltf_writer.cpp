@@ -3,6 +3,9 @@
 // on target k (frame 0: all 0), interpolated linearly, so that a viewer shows frame k at its time
 // and blends between neighbours. Positions are floats (glTF has no double), so a decoded
 // frame comes back within float rounding. .glb is binary, .gltf text with the buffer embedded.
+// Texture coordinates of the first frame are TEXCOORD_0; glTF has one per vertex, so a vertex
+// whose corners have several (a seam) is split into one glTF vertex per texture coordinate, the
+// copies after the frame's own vertices.
 #include <cerrno>
 #include <fstream>
 
@@ -78,11 +81,53 @@ class BufferBuilder {
   tinygltf::Model& model_;
 };
 
-std::vector<float> floats_of(const std::vector<std::array<double, 3>>& positions) {
+std::vector<float> floats_of(const std::vector<std::array<double, 3>>& positions, const std::vector<uint32_t>& source) {
   std::vector<float> out;
-  out.reserve(positions.size() * 3);
-  for (const auto& p : positions)
-    for (double c : p) out.push_back(static_cast<float>(c));
+  out.reserve(source.size() * 3);
+  for (uint32_t v : source)
+    for (double c : positions[v]) out.push_back(static_cast<float>(c));
+  return out;
+}
+
+// The glTF vertices of a mesh: source[ i ] is the mesh vertex glTF vertex i copies, `uv` its
+// TEXCOORD_0 (empty without texture coordinates), `indices` the faces over glTF vertices.
+struct Split {
+  std::vector<uint32_t> source;
+  std::vector<float> uv;
+  std::vector<uint32_t> indices;
+};
+
+Split split_at_seams(const Mesh& mesh) {
+  Split out;
+  for (uint32_t v = 0; v < uint32_t(mesh.positions.size()); ++v) out.source.push_back(v);
+  const bool textured = !mesh.faces.empty() && mesh.face_texcoords.size() == mesh.faces.size();
+  if (!textured) {
+    for (const auto& f : mesh.faces) out.indices.insert(out.indices.end(), f.begin(), f.end());
+    return out;
+  }
+  std::vector<int64_t> first_uv(mesh.positions.size(), -1);
+  std::map<std::pair<uint32_t, uint32_t>, uint32_t> copies;  // (vertex, texcoord) -> glTF vertex
+  out.uv.assign(2 * mesh.positions.size(), 0.0f);
+  for (size_t f = 0; f < mesh.faces.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t v = mesh.faces[f][k], t = mesh.face_texcoords[f][k];
+      const auto& uv = mesh.texcoords[t];
+      uint32_t index = v;
+      if (first_uv[v] < 0) {
+        first_uv[v] = t;
+        out.uv[2 * v] = float(uv[0]);
+        out.uv[2 * v + 1] = float(uv[1]);
+      } else if (mesh.texcoords[size_t(first_uv[v])] != uv) {
+        auto [it, added] = copies.try_emplace({v, t}, uint32_t(out.source.size()));
+        if (added) {
+          out.source.push_back(v);
+          out.uv.push_back(float(uv[0]));
+          out.uv.push_back(float(uv[1]));
+        }
+        index = it->second;
+      }
+      out.indices.push_back(index);
+    }
   return out;
 }
 
@@ -95,7 +140,8 @@ void write_gltf(const std::string& path, const std::vector<Mesh>& frames, const 
   model.asset.generator = "d3dmc";
   BufferBuilder buffer(model);
   const Mesh& base = frames.front();
-  const std::vector<float> base_positions = floats_of(base.positions);
+  const Split split = split_at_seams(base);
+  const std::vector<float> base_positions = floats_of(base.positions, split.source);
 
   tinygltf::Primitive primitive;
   primitive.mode = TINYGLTF_MODE_TRIANGLES;
@@ -103,19 +149,20 @@ void write_gltf(const std::string& path, const std::vector<Mesh>& frames, const 
       buffer.add_floats(base_positions, TINYGLTF_TYPE_VEC3, 3, true, TINYGLTF_TARGET_ARRAY_BUFFER);
   if (options.normals) {
     std::vector<float> normals;
-    for (const auto& n : compute_normals(base))
-      for (double c : n) normals.push_back(static_cast<float>(c));
+    const std::vector<std::array<double, 3>> vertex_normals = compute_normals(base);
+    for (uint32_t v : split.source)
+      for (double c : vertex_normals[v]) normals.push_back(static_cast<float>(c));
     primitive.attributes["NORMAL"] = buffer.add_floats(normals, TINYGLTF_TYPE_VEC3, 3, false, TINYGLTF_TARGET_ARRAY_BUFFER);
   }
-  std::vector<uint32_t> indices;
-  for (const auto& f : base.faces) indices.insert(indices.end(), f.begin(), f.end());
-  if (!indices.empty()) primitive.indices = buffer.add_indices(indices);
+  if (!split.uv.empty())
+    primitive.attributes["TEXCOORD_0"] = buffer.add_floats(split.uv, TINYGLTF_TYPE_VEC2, 2, false, TINYGLTF_TARGET_ARRAY_BUFFER);
+  if (!split.indices.empty()) primitive.indices = buffer.add_indices(split.indices);
   for (size_t k = 1; k < frames.size(); ++k) {
     std::vector<float> delta;
     delta.reserve(base_positions.size());
-    for (size_t v = 0; v < frames[k].positions.size(); ++v)
+    for (size_t i = 0; i < split.source.size(); ++i)
       for (int a = 0; a < 3; ++a)
-        delta.push_back(static_cast<float>(frames[k].positions[v][size_t(a)] - double(base_positions[3 * v + size_t(a)])));
+        delta.push_back(static_cast<float>(frames[k].positions[split.source[i]][size_t(a)] - double(base_positions[3 * i + size_t(a)])));
     std::map<std::string, int> target;
     target["POSITION"] = buffer.add_floats(delta, TINYGLTF_TYPE_VEC3, 3, true, TINYGLTF_TARGET_ARRAY_BUFFER);
     primitive.targets.push_back(target);

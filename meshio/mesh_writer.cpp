@@ -157,13 +157,31 @@ void write_obj(const std::string& path, const Mesh& mesh, const WriteOptions& op
       file.flush_if_full();
     }
   }
-  for (const auto& face : mesh.faces) {
+  // Texture coordinates per corner: vt lines, f v/vt (v/vt/vn with normals).
+  const bool textured = !mesh.faces.empty() && mesh.face_texcoords.size() == mesh.faces.size();
+  if (textured) {
+    for (const auto& uv : mesh.texcoords) {
+      out += "vt";
+      for (double coordinate : uv) {
+        out += ' ';
+        append_shortest(out, coordinate);
+      }
+      out += '\n';
+      file.flush_if_full();
+    }
+  }
+  for (size_t f = 0; f < mesh.faces.size(); ++f) {
     out += 'f';
-    for (uint32_t corner : face) {
+    for (int k = 0; k < 3; ++k) {
+      const uint32_t corner = mesh.faces[f][k];
       out += ' ';
       append_decimal(out, uint64_t{corner} + 1);
+      if (textured) {
+        out += '/';
+        append_decimal(out, uint64_t{mesh.face_texcoords[f][k]} + 1);
+      }
       if (options.normals) {
-        out += "//";
+        out += textured ? "/" : "//";
         append_decimal(out, uint64_t{corner} + 1);
       }
     }
@@ -201,6 +219,25 @@ void write_ply(const std::string& path, const Mesh& mesh, const WriteOptions& op
           fail(path + ": vertex " + std::to_string(v) + " has a coordinate beyond the range of a float");
   const std::vector<std::array<double, 3>> normals =
       options.normals ? vertex_normals(mesh) : std::vector<std::array<double, 3>>{};
+  // Texture coordinates as vertex properties s and t, where every corner of a vertex has the
+  // same one (no seam); a mesh with seams is written without them (OBJ and glTF keep them).
+  std::vector<std::array<double, 2>> vertex_uv;
+  if (!mesh.faces.empty() && mesh.face_texcoords.size() == mesh.faces.size()) {
+    std::vector<int64_t> of_vertex(mesh.positions.size(), -1);
+    bool seam = false;
+    for (size_t f = 0; f < mesh.faces.size() && !seam; ++f)
+      for (int k = 0; k < 3; ++k) {
+        int64_t& t = of_vertex[mesh.faces[f][k]];
+        const uint32_t uv = mesh.face_texcoords[f][k];
+        if (t >= 0 && mesh.texcoords[size_t(t)] != mesh.texcoords[uv]) seam = true;
+        t = uv;
+      }
+    if (!seam) {
+      vertex_uv.assign(mesh.positions.size(), {0.0, 0.0});
+      for (size_t v = 0; v < of_vertex.size(); ++v)
+        if (of_vertex[v] >= 0) vertex_uv[v] = mesh.texcoords[size_t(of_vertex[v])];
+    }
+  }
   OutputFile file(path);
   std::string& out = file.buffer();
   out += ascii ? "ply\nformat ascii 1.0\nelement vertex " : "ply\nformat binary_little_endian 1.0\nelement vertex ";
@@ -208,6 +245,7 @@ void write_ply(const std::string& path, const Mesh& mesh, const WriteOptions& op
   const std::string type = ascii || !as_float ? "double" : "float";
   out += "\nproperty " + type + " x\nproperty " + type + " y\nproperty " + type + " z";
   if (options.normals) out += "\nproperty float nx\nproperty float ny\nproperty float nz";
+  if (!vertex_uv.empty()) out += "\nproperty " + type + " s\nproperty " + type + " t";
   out += "\nelement face ";
   append_decimal(out, mesh.faces.size());
   out += "\nproperty list uchar uint vertex_indices\nend_header\n";
@@ -228,6 +266,15 @@ void write_ply(const std::string& path, const Mesh& mesh, const WriteOptions& op
           append_shortest(out, static_cast<double>(static_cast<float>(normals[v][axis])));
         } else {
           append_binary(out, normals[v][axis], true);
+        }
+      }
+    if (!vertex_uv.empty())
+      for (int axis = 0; axis < 2; ++axis) {
+        if (ascii) {
+          out += ' ';
+          append_shortest(out, vertex_uv[v][axis]);
+        } else {
+          append_binary(out, vertex_uv[v][axis], as_float);
         }
       }
     if (ascii) out += '\n';

@@ -6,7 +6,7 @@ namespace {
 
 bool is_ignored_obj_keyword(std::string_view keyword) {
   // Attributes and grouping that do not change the triangle geometry.
-  static constexpr std::string_view ignored[] = {"vt", "vn", "vp", "o", "g", "s", "usemtl", "mtllib", "l"};
+  static constexpr std::string_view ignored[] = {"vn", "vp", "o", "g", "s", "usemtl", "mtllib", "l"};
   return std::find(std::begin(ignored), std::end(ignored), keyword) != std::end(ignored);
 }
 
@@ -33,6 +33,13 @@ class ObjReader {
     }
     check_forward_references();
     if (mesh_.positions.empty()) fail(path_ + ": no vertices");
+    // Texture coordinates are kept where every face has them on every corner.
+    if (texcoords_broken_ || faces_without_texcoords_ > 0 || mesh_.face_texcoords.size() != mesh_.faces.size()) {
+      mesh_.texcoords.clear();
+      mesh_.face_texcoords.clear();
+    } else if (mesh_.faces.empty()) {
+      mesh_.texcoords.clear();
+    }
     return std::move(mesh_);
   }
 
@@ -66,6 +73,8 @@ class ObjReader {
     if (!tokens.next(keyword)) return;
     if (keyword == "v") {
       read_vertex(tokens);
+    } else if (keyword == "vt") {
+      read_texcoord(tokens);
     } else if (keyword == "f") {
       read_face(tokens);
     } else if (!is_ignored_obj_keyword(keyword)) {
@@ -100,6 +109,42 @@ class ObjReader {
     mesh_.positions.push_back(position);
   }
 
+  // "vt u [v [w]]": u and v kept (v 0 when absent), w dropped but checked.
+  void read_texcoord(Tokenizer& tokens) {
+    std::array<double, 2> uv{};
+    std::string_view token;
+    if (!tokens.next(token)) fail_here("texture coordinate needs at least 1 value, found 0");
+    for (int axis = 0; axis < 2; ++axis) {
+      if (axis == 1 && !tokens.next(token)) break;
+      uv[axis] = parse_number(token);
+      if (!std::isfinite(uv[axis])) fail_here("non-finite texture coordinate " + quote_token(token));
+    }
+    if (tokens.next(token)) parse_number(token);
+    if (mesh_.texcoords.size() >= max_vertex_count) fail_here("too many texture coordinates");
+    mesh_.texcoords.push_back(uv);
+  }
+
+  // A texture index of a face corner, resolved as vertex indices are (relative ones count back).
+  // An index that names no texture coordinate drops the mesh's (they were never validated
+  // before they were kept, so such files still read).
+  uint32_t resolve_texture(long long raw) {
+    const uint64_t defined = mesh_.texcoords.size();
+    if (raw < 0) {
+      if (static_cast<uint64_t>(-(raw + 1)) >= defined) {
+        texcoords_broken_ = true;
+        return 0;
+      }
+      return static_cast<uint32_t>(defined - static_cast<uint64_t>(-(raw + 1)) - 1);
+    }
+    const uint64_t index = static_cast<uint64_t>(raw) - 1;
+    if (index >= max_vertex_count) {
+      texcoords_broken_ = true;
+      return 0;
+    }
+    if (index >= defined) texture_forward_references_.push_back({line_number_, index});
+    return static_cast<uint32_t>(index);
+  }
+
   long long parse_index(std::string_view part, std::string_view token, const char* what) const {
     long long value = 0;
     if (parse_integer(part, value) != NumberStatus::ok) {
@@ -109,8 +154,10 @@ class ObjReader {
     return value;
   }
 
-  // Accepts "v", "v/t", "v//n" and "v/t/n"; only the vertex index is kept.
+  // Accepts "v", "v/t", "v//n" and "v/t/n"; the vertex index and the texture index (-1 where
+  // there is none, into corner_texture_) are kept.
   uint32_t parse_corner(std::string_view token) {
+    long long texture = 0;
     const size_t first_slash = token.find('/');
     const std::string_view vertex_part = token.substr(0, first_slash);
     const long long raw = parse_index(vertex_part, token, "vertex");
@@ -119,12 +166,13 @@ class ObjReader {
       const size_t second_slash = rest.find('/');
       const std::string_view texture_part = rest.substr(0, second_slash);
       if (second_slash == std::string_view::npos) {
-        parse_index(texture_part, token, "texture");
+        texture = parse_index(texture_part, token, "texture");
       } else {
-        if (!texture_part.empty()) parse_index(texture_part, token, "texture");
+        if (!texture_part.empty()) texture = parse_index(texture_part, token, "texture");
         parse_index(rest.substr(second_slash + 1), token, "normal");
       }
     }
+    corner_texture_.push_back(texture == 0 ? -1 : int64_t(resolve_texture(texture)));
 
     const uint64_t defined = mesh_.positions.size();
     if (raw < 0) {
@@ -144,6 +192,7 @@ class ObjReader {
 
   void read_face(Tokenizer& tokens) {
     corners_.clear();
+    corner_texture_.clear();
     std::string_view token;
     while (tokens.next(token)) corners_.push_back(parse_corner(token));
     if (corners_.size() < 3) fail_here("face needs at least 3 vertices, found " + std::to_string(corners_.size()));
@@ -151,6 +200,15 @@ class ObjReader {
       fail_here("degenerate face: vertex " + std::to_string(*repeated + 1) + " appears more than once");
     }
     append_fan(corners_, mesh_.faces);
+    const size_t textured = size_t(std::count_if(corner_texture_.begin(), corner_texture_.end(), [](int64_t t) { return t >= 0; }));
+    // A face with texture indices on some corners only: the mesh's are dropped (as where a
+    // face has none).
+    if (textured != corner_texture_.size()) {
+      ++faces_without_texcoords_;
+      return;
+    }
+    texture_corners_.assign(corner_texture_.begin(), corner_texture_.end());
+    append_fan(texture_corners_, mesh_.face_texcoords);
   }
 
   void check_forward_references() {
@@ -161,6 +219,8 @@ class ObjReader {
                   std::to_string(mesh_.positions.size()) + " vertices)");
       }
     }
+    for (const ForwardReference& reference : texture_forward_references_)
+      if (reference.index >= mesh_.texcoords.size()) texcoords_broken_ = true;
   }
 
   struct ForwardReference {
@@ -175,6 +235,11 @@ class ObjReader {
   Mesh mesh_;
   std::vector<uint32_t> corners_;
   std::vector<ForwardReference> forward_references_;
+  std::vector<int64_t> corner_texture_;
+  std::vector<uint32_t> texture_corners_;
+  std::vector<ForwardReference> texture_forward_references_;
+  size_t faces_without_texcoords_ = 0;
+  bool texcoords_broken_ = false;
 };
 
 }  // namespace

@@ -50,6 +50,8 @@ struct PyFrame {
   py::array_t<int32_t> lattice;
   py::array_t<uint32_t> faces;
   py::array_t<float> positions;
+  py::object texcoords = py::none();         // (values, 2) float64 u, v, or None (version 1.8)
+  py::object texcoord_corners = py::none();  // (faces, 3) uint32 indices into texcoords, or None
 };
 
 template <typename T, typename Row>
@@ -70,6 +72,13 @@ PyFrame to_python(const d3dmc::Frame& frame, const std::vector<float>& xyz) {
   const auto& faces = frame.faces ? *frame.faces : kNoFaces;
   out.faces = rows_array<uint32_t>(faces.data(), faces.size());
   out.positions = rows_array<float>(xyz.data(), frame.vertex_count());
+  if (frame.texcoords) {
+    const auto& uv = frame.texcoords->uv;
+    py::array_t<double> values({py::ssize_t(uv.size()), py::ssize_t(2)});
+    if (!uv.empty()) std::memcpy(values.mutable_data(), uv.data(), uv.size() * 2 * sizeof(double));
+    out.texcoords = values;
+    out.texcoord_corners = rows_array<uint32_t>(frame.texcoords->corners.data(), frame.texcoords->corners.size());
+  }
   return out;
 }
 
@@ -89,6 +98,7 @@ py::dict info_dict(const d3dmc::StreamInfo& info) {
   d["residual_prediction"] = int(info.residual_prediction);
   d["affine_prediction"] = int(info.affine_prediction);
   d["affine_key_geometry"] = int(info.affine_key_geometry);
+  d["texcoords"] = int(info.texcoords);
   return d;
 }
 
@@ -310,7 +320,9 @@ PYBIND11_MODULE(d3dmc, m) {
       .def_readonly("hash_checked", &PyFrame::hash_checked)
       .def_readonly("lattice", &PyFrame::lattice)
       .def_readonly("faces", &PyFrame::faces)
-      .def_readonly("positions", &PyFrame::positions);
+      .def_readonly("positions", &PyFrame::positions)
+      .def_readonly("texcoords", &PyFrame::texcoords)
+      .def_readonly("texcoord_corners", &PyFrame::texcoord_corners);
 
   py::class_<PyDecoder> decoder(m, "Decoder", "Opens a stream (a path, \"-\" for standard input, or bytes) and reads its header.");
   decoder.def(py::init<const py::object&>(), py::arg("source"))

@@ -84,6 +84,48 @@ TEST(Api, TheHeaderSaysWhichCodingToolsTheStreamEnables) {
   d3dmc_decoder_close(decoder);
   ASSERT_EQ(d3dmc_decoder_open_file((streams + "KEYAFFINE_A_1/stream.d3dmc").c_str(), &decoder), D3DMC_OK) << d3dmc_last_error();
   EXPECT_EQ(d3dmc_decoder_info(decoder)->affine_key_geometry, 1);
+  EXPECT_EQ(d3dmc_decoder_info(decoder)->texcoords, 0);
+  d3dmc_decoder_close(decoder);
+}
+
+TEST(Api, TexCoordsOfVersion18StreamsPerFaceCorner) {
+  const std::string streams = std::string(D3DMC_SOURCE_DIR) + "/conformance/streams/";
+  d3dmc::Decoder textured = d3dmc::Decoder::open_file(streams + "TEXCOORD_A_1/stream.d3dmc");
+  EXPECT_EQ(textured.info().version_minor, 8);
+  EXPECT_TRUE(textured.info().texcoords);
+  d3dmc::Frame frame;
+  size_t frames = 0;
+  std::shared_ptr<const d3dmc::TexCoords> previous;
+  while (textured.next(&frame)) {
+    ASSERT_TRUE(frame.texcoords) << "frame " << frame.index;
+    const d3dmc::TexCoords& t = *frame.texcoords;
+    ASSERT_EQ(t.corners.size(), frame.face_count());
+    ASSERT_EQ(t.uv.size(), t.values.size());
+    for (const auto& c : t.corners)
+      for (uint32_t i : c) ASSERT_LT(i, t.uv.size());
+    for (size_t i = 0; i < t.uv.size(); ++i)
+      for (int c = 0; c < 2; ++c) EXPECT_DOUBLE_EQ(t.uv[i][c], t.origin[c] + t.step * t.values[i][c]);
+    // Shared by the frames of a GOM (GOMs of 4), new at each I-mesh.
+    if (previous) EXPECT_EQ(previous.get() == frame.texcoords.get(), !frame.intra) << "frame " << frame.index;
+    previous = frame.texcoords;
+    ++frames;
+  }
+  EXPECT_EQ(frames, 12u);
+  d3dmc::Decoder plain = d3dmc::Decoder::open_file(streams + "TEXCOORD_C_1/stream.d3dmc");
+  EXPECT_EQ(plain.info().version_minor, 8);
+  EXPECT_FALSE(plain.info().texcoords);
+  ASSERT_TRUE(plain.next(&frame));
+  EXPECT_FALSE(frame.texcoords);
+  // The C API: the values and the corners' indices.
+  d3dmc_decoder* decoder = nullptr;
+  ASSERT_EQ(d3dmc_decoder_open_file((streams + "TEXCOORD_A_1/stream.d3dmc").c_str(), &decoder), D3DMC_OK) << d3dmc_last_error();
+  EXPECT_EQ(d3dmc_decoder_info(decoder)->texcoords, 1);
+  d3dmc_frame f;
+  ASSERT_EQ(d3dmc_decoder_next(decoder, &f), D3DMC_FRAME) << d3dmc_last_error();
+  ASSERT_GT(f.texcoord_count, f.vertex_count) << "the seams: more values than vertices";
+  ASSERT_NE(f.texcoords, nullptr);
+  ASSERT_NE(f.texcoord_corners, nullptr);
+  for (uint32_t i = 0; i < 3 * f.face_count; ++i) ASSERT_LT(f.texcoord_corners[i], f.texcoord_count);
   d3dmc_decoder_close(decoder);
 }
 

@@ -2,8 +2,11 @@
 // glTF, point-cache and PLY encodings as output, weld maps, and which files of a folder are frames.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <string>
 
@@ -62,14 +65,76 @@ TEST_F(CliFormats, GltfInBakedAndWeldedAndOutAsMorphTargets) {
   options.weld = false;
   const Animation back = read_gltf(path("fox.glb"), options);
   ASSERT_EQ(22u, back.frames.size());
-  for (size_t f = 0; f < 22; ++f)
-    EXPECT_LT(worst_difference(read_mesh(format_pattern(path("out/f_%02d.obj"), int(f))), back.frames[f]), 2e-5) << f;
+  // The Fox's texture coordinates (version 1.8) split its 290 vertices at their seams in glTF:
+  // every corner has the position and the texture coordinate of the OBJ frame's corner.
+  for (size_t f = 0; f < 22; ++f) {
+    const Mesh obj = read_mesh(format_pattern(path("out/f_%02d.obj"), int(f)));
+    const Mesh& glb = back.frames[f];
+    ASSERT_EQ(obj.positions.size(), 290u);
+    ASSERT_EQ(obj.face_texcoords.size(), obj.faces.size()) << f;
+    EXPECT_GT(glb.positions.size(), obj.positions.size()) << f;
+    ASSERT_EQ(glb.faces.size(), obj.faces.size()) << f;
+    ASSERT_EQ(glb.face_texcoords.size(), glb.faces.size()) << f;
+    double worst = 0, worst_uv = 0;
+    for (size_t t = 0; t < obj.faces.size(); ++t)
+      for (int k = 0; k < 3; ++k) {
+        for (int a = 0; a < 3; ++a)
+          worst = std::max(worst, std::fabs(obj.positions[obj.faces[t][k]][a] - glb.positions[glb.faces[t][k]][a]));
+        for (int a = 0; a < 2; ++a)
+          worst_uv = std::max(worst_uv, std::fabs(obj.texcoords[obj.face_texcoords[t][k]][a] -
+                                                  glb.texcoords[glb.face_texcoords[t][k]][a]));
+      }
+    EXPECT_LT(worst, 2e-5) << f;
+    EXPECT_LT(worst_uv, 1e-6) << f;  // float rounding
+  }
   // Unwelded: the file's 1728 vertices and its own faces again.
   r = run(kDecoder + " " + path("fox.d3dmc") + " -q --unweld " + path("fox.weld") + " -o " + path("raw/f_%02d.ply"));
   ASSERT_EQ(0, r.status) << r.output;
   const Mesh raw = read_mesh(path("raw/f_05.ply"));
   EXPECT_EQ(1728u, raw.positions.size());
   EXPECT_EQ(read_weld_map(path("fox.weld")).faces, raw.faces);
+}
+
+TEST_F(CliFormats, GltfTexCoordsComeBackPerCornerWithinHalfAStep) {
+  // The Fox's TEXCOORD_0 per vertex of the file, per corner once welded: decoded, every corner of
+  // the file's faces has its texture coordinate within half a step of the 16-bit lattice.
+  auto r = run(kEncoder + " " + kData + "/Fox.glb --clip Walk -o " + path("fox.d3dmc") + " --mode direct -q");
+  ASSERT_EQ(0, r.status) << r.output;
+  r = run(kDecoder + " " + path("fox.d3dmc") + " --verify -q -o " + path("out/f_%02d.obj"));
+  ASSERT_EQ(0, r.status) << r.output;
+  AnimationOptions raw_options;
+  raw_options.weld = false;
+  const Animation raw = read_gltf(kData + "/Fox.glb", raw_options);
+  const Mesh& file = raw.frames.front();
+  ASSERT_EQ(file.texcoords.size(), 1728u);
+  const Animation welded = read_gltf(kData + "/Fox.glb", AnimationOptions{});
+  ASSERT_FALSE(welded.weld.empty());
+  const Mesh obj = read_mesh(path("out/f_00.obj"));
+  ASSERT_EQ(obj.face_texcoords.size(), obj.faces.size());
+  double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
+  for (const auto& uv : file.texcoords)
+    for (int c = 0; c < 2; ++c) lo[c] = std::min(lo[c], uv[c]), hi[c] = std::max(hi[c], uv[c]);
+  const double step = std::max(hi[0] - lo[0], hi[1] - lo[1]) / 65535.0;
+  std::map<std::array<uint32_t, 3>, size_t> obj_face;
+  for (size_t t = 0; t < obj.faces.size(); ++t) obj_face[obj.faces[t]] = t;
+  double worst = 0;
+  size_t matched = 0;
+  for (const auto& face : welded.weld.faces) {
+    const std::array<uint32_t, 3> w{welded.weld.welded[face[0]], welded.weld.welded[face[1]], welded.weld.welded[face[2]]};
+    for (int r0 = 0; r0 < 3; ++r0) {
+      const auto it = obj_face.find({w[r0], w[(r0 + 1) % 3], w[(r0 + 2) % 3]});
+      if (it == obj_face.end()) continue;
+      for (int k = 0; k < 3; ++k)
+        for (int c = 0; c < 2; ++c)
+          worst = std::max(worst, std::fabs(file.texcoords[face[(r0 + k) % 3]][c] -
+                                            obj.texcoords[obj.face_texcoords[it->second][k]][c]));
+      ++matched;
+      break;
+    }
+  }
+  EXPECT_EQ(matched, obj.faces.size());
+  EXPECT_LE(worst, 0.5 * step * (1 + 1e-6));
+  EXPECT_GT(worst, 0.0);
 }
 
 TEST_F(CliFormats, Md2AndPointCacheInput) {

@@ -55,6 +55,16 @@ with d3dmc.Decoder(lean) as decoder:
 key = os.path.join(os.path.dirname(os.path.dirname(stream)), "KEYAFFINE_A_1", "stream.d3dmc")
 with d3dmc.Decoder(key) as decoder:
     assert decoder.info["version_minor"] == 7 and decoder.info["affine_key_geometry"] == 1, decoder.info
+    assert decoder.info["texcoords"] == 0, decoder.info
+    assert next(iter(decoder)).texcoords is None
+# Version 1.8: texture coordinates per face corner, (n, 2) u, v and (faces, 3) indices into them.
+textured = os.path.join(os.path.dirname(os.path.dirname(stream)), "TEXCOORD_A_1", "stream.d3dmc")
+with d3dmc.Decoder(textured) as decoder:
+    assert decoder.info["version_minor"] == 8 and decoder.info["texcoords"] == 1, decoder.info
+    for frame in decoder:
+        assert frame.texcoords.shape[1] == 2 and frame.texcoord_corners.shape == frame.faces.shape
+        assert frame.texcoord_corners.max() < frame.texcoords.shape[0]
+        assert 0.0 <= frame.texcoords.min() and frame.texcoords.max() <= 1.0, frame.texcoords
 
 with open(stream, "rb") as f:
     data = f.read()

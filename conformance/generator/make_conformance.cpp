@@ -28,6 +28,7 @@
 #include "mesh_lattice_cases.h"
 #include "lean_header_cases.h"
 #include "affine_key_cases.h"
+#include "texcoord_cases.h"
 #include "compact_header_cases.h"
 #include "prediction_tool_cases.h"
 #include "vertex_map_cases.h"
@@ -686,6 +687,7 @@ int main(int argc, char** argv) {
     for (Case& c : lean_header_cases(builders)) cases.push_back(std::move(c));
     for (Case& c : compact_header_cases(builders)) cases.push_back(std::move(c));
     for (Case& c : affine_key_cases(builders)) cases.push_back(std::move(c));
+    for (Case& c : texcoord_cases(builders)) cases.push_back(std::move(c));
     for (Case& c : errata_cases(builders)) cases.push_back(std::move(c));
     const fs::path target = check ? fs::temp_directory_path() / ("d3dmc_conformance_check_" + std::to_string(::getpid())) : fs::path(suite);
     if (check) fs::remove_all(target);

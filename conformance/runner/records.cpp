@@ -18,7 +18,11 @@ std::optional<std::string> split_records(const std::vector<uint8_t>& bytes, std:
              " frame records, fewer than the 16 of a record";
     RecordView view{bytes.data() + offset, offset, 0};
     // 64-bit arithmetic: garbage counts must not wrap around into a plausible size.
-    const uint64_t size = 16 + 12 * (uint64_t(view.vertex_count()) + uint64_t(view.face_count()));
+    uint64_t size = 16 + 12 * (uint64_t(view.vertex_count()) + uint64_t(view.face_count()));
+    if (view.has_texcoords() && size + 4 <= remaining)
+      size += 4 + 8 * uint64_t(view.word(view.texcoord_start())) + 12 * uint64_t(view.face_count());
+    else if (view.has_texcoords())
+      size += 4;
     if (size > remaining)
       return where + ": vertex_count " + std::to_string(view.vertex_count()) + " and face_count " +
              std::to_string(view.face_count()) + " need " + std::to_string(size) + " bytes, " +
@@ -50,6 +54,18 @@ std::string first_difference(const RecordView& expected, const RecordView& actua
         return frame + " face " + std::to_string(f) + ": expected " +
                triple(expected.face(f, 0), expected.face(f, 1), expected.face(f, 2)) + " got " +
                triple(actual.face(f, 0), actual.face(f, 1), actual.face(f, 2));
+  if (expected.has_texcoords() != actual.has_texcoords())
+    return field("HasTexCoords", expected.has_texcoords(), actual.has_texcoords());
+  if (expected.texcoord_count() != actual.texcoord_count())
+    return field("NumTexValues", expected.texcoord_count(), actual.texcoord_count());
+  for (size_t i = 0; i + 1 < expected.texcoord_words(); ++i)
+    if (expected.texcoord_word(i) != actual.texcoord_word(i)) {
+      const size_t values = 2 * size_t(expected.texcoord_count());
+      return frame + (i < values ? " texture coordinate value " + std::to_string(i / 2) + " component " + std::to_string(i % 2)
+                                 : " texture coordinate index of face " + std::to_string((i - values) / 3) + " corner " +
+                                       std::to_string((i - values) % 3)) +
+             ": expected " + std::to_string(expected.texcoord_word(i)) + " got " + std::to_string(actual.texcoord_word(i));
+    }
   if (expected.mesh_index() != actual.mesh_index()) return field("mesh_index", expected.mesh_index(), actual.mesh_index());
   if (expected.mesh_time() != actual.mesh_time()) return field("mesh_time", expected.mesh_time(), actual.mesh_time());
   const uint32_t vertices = expected.vertex_count();

@@ -68,6 +68,7 @@ typedef struct d3dmc_stream_info {
   int residual_prediction;
   int affine_prediction;
   int affine_key_geometry; /* version 1.7: the affine fits on the positions of the GOM's I-mesh */
+  int texcoords;           /* version 1.8: the I-meshes carry texture coordinates per face corner */
 } d3dmc_stream_info;
 
 typedef struct d3dmc_frame {
@@ -79,6 +80,11 @@ typedef struct d3dmc_frame {
   const int32_t* lattice;      /* 3 * vertex_count lattice coordinates */
   const uint32_t* faces;       /* 3 * face_count vertex indices */
   int hash_checked;            /* the stream's frame_md5 matched */
+  /* Version 1.8: corner k of face f has the texture coordinate texcoords[ 2 * texcoord_corners[ 3 f + k ] ] (u, then v);
+   * texcoord_count 0 and both NULL where the frame's GOM carries none. */
+  uint32_t texcoord_count;
+  const double* texcoords;          /* 2 * texcoord_count */
+  const uint32_t* texcoord_corners; /* 3 * face_count */
 } d3dmc_frame;
 
 const char* d3dmc_version(void); /* the library version, e.g. "1.0" */

@@ -43,6 +43,18 @@ struct StreamInfo {
   bool residual_prediction = false;
   bool affine_prediction = false;         // version 1.4 (version 1.5 adds no flag: its P-mesh header)
   bool affine_key_geometry = false;       // version 1.7: the affine fits on the GOM's I-mesh positions
+  bool texcoords = false;                 // version 1.8: the I-meshes carry texture coordinates
+};
+
+// The texture coordinates of a GOM (version 1.8), per face corner: corner k of face f has
+// uv[ corners[ f ][ k ] ]; the integer values on their lattice (clause 8.3.5) are `values`.
+struct TexCoords {
+  std::vector<std::array<double, 2>> uv;       // texcoord_origin + texcoord_step * value
+  std::vector<std::array<int32_t, 2>> values;  // the lattice values of the canonical output
+  std::vector<std::array<uint32_t, 3>> corners;
+  int bits = 0;
+  double origin[2] = {0, 0};
+  double step = 1;
 };
 
 // One decoded frame. Connectivity is shared by the frames of a group of meshes (GOM): a frame
@@ -53,6 +65,7 @@ struct Frame {
   bool intra = false;
   std::vector<std::array<int32_t, 3>> lattice;                    // positions on the lattice
   std::shared_ptr<const std::vector<std::array<uint32_t, 3>>> faces;  // triangles, vertex indices
+  std::shared_ptr<const TexCoords> texcoords;  // null where the GOM carries none (shared like faces)
   bool hash_checked = false;   // the stream's frame_md5 was compared with the frame (and matched)
   std::array<uint8_t, 16> md5{};  // MD5 of the frame's canonical record (clause 8.6), when computed
 
