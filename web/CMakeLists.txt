@@ -26,7 +26,9 @@ set(D3DMC_WASM_EXPORTS
   _malloc _free _d3dmc_wasm_open _d3dmc_wasm_error_kind _d3dmc_wasm_error_message _d3dmc_wasm_error_where
   _d3dmc_wasm_header _d3dmc_wasm_next _d3dmc_wasm_frame _d3dmc_wasm_frame_lattice _d3dmc_wasm_frame_positions
   _d3dmc_wasm_frame_faces _d3dmc_wasm_frame_md5 _d3dmc_wasm_take_trace _d3dmc_wasm_close
-  _d3dmc_wasm_frame_leaves _d3dmc_wasm_mesh_unit_bytes)
+  _d3dmc_wasm_frame_leaves _d3dmc_wasm_mesh_unit_bytes _d3dmc_wasm_frame_has_texcoords
+  _d3dmc_wasm_frame_texcoord_count _d3dmc_wasm_frame_texcoord_values _d3dmc_wasm_frame_texcoord_corners
+  _d3dmc_wasm_frame_texcoord_lattice)
 list(JOIN D3DMC_WASM_EXPORTS "," exports)
 
 add_executable(d3dmc_wasm ${D3DMC_SYNTAX_SOURCES} ${D3DMC_DECODER_SOURCES}

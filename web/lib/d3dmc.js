@@ -9,6 +9,9 @@
 //     frame.positions;   // Float32Array x y z per vertex: latticeOrigin + latticeStep * lattice
 //     frame.lattice;     // Int32Array, the lattice coordinates (the canonical output of clause 8.6)
 //     frame.faces;       // Uint32Array, 3 vertex indices per triangle (one array per GOM)
+//     frame.texcoords;   // version 1.8, null without: { count, values (Int32Array, 2 per value),
+//                        //   corners (Uint32Array, the value of each face corner), uv (Float32Array,
+//                        //   origin + step * value), origin, step } (one object per GOM)
 //   }
 //   stream.close();
 //
@@ -169,6 +172,22 @@ class D3dmcStream {
       this.faces = new Uint32Array(w.HEAPU32.buffer, w._d3dmc_wasm_frame_faces(this.handle), 3 * faceCount).slice();
     }
     frame.faces = this.faces;
+    if (frame.intra || !this.texcoordsRead) {
+      this.texcoords = null;
+      this.texcoordsRead = true;
+      if (w._d3dmc_wasm_frame_has_texcoords(this.handle)) {
+        const count = w._d3dmc_wasm_frame_texcoord_count(this.handle);
+        const values = new Int32Array(w.HEAP32.buffer, w._d3dmc_wasm_frame_texcoord_values(this.handle), 2 * count).slice();
+        const corners = new Uint32Array(w.HEAPU32.buffer, w._d3dmc_wasm_frame_texcoord_corners(this.handle), 3 * faceCount).slice();
+        const lattice = new Float64Array(w.HEAPF64.buffer, w._d3dmc_wasm_frame_texcoord_lattice(this.handle), 3);
+        const origin = [lattice[0], lattice[1]];
+        const step = lattice[2];
+        const uv = new Float32Array(2 * count);
+        for (let i = 0; i < 2 * count; i++) uv[i] = origin[i & 1] + step * values[i];
+        this.texcoords = { count, values, corners, uv, origin, step };
+      }
+    }
+    frame.texcoords = this.texcoords;
     const md5 = new Uint8Array(w.HEAPU8.buffer, w._d3dmc_wasm_frame_md5(this.handle), 16);
     if (this.options.octree) {
       const at = w._malloc(4);

@@ -44,6 +44,7 @@ struct Stream {
   uint32_t delivered = 0;
   uint64_t bins = 0;
   double header[12] = {};  // see d3dmc_wasm_header
+  double texcoord_lattice[3] = {0, 0, 1};  // see d3dmc_wasm_frame_texcoord_lattice
   double frame_info[8] = {};  // see d3dmc_wasm_frame
   std::string error_kind;  // "" until an error; then every call fails with it
   std::string error_message;
@@ -189,6 +190,30 @@ EMSCRIPTEN_KEEPALIVE const uint32_t* d3dmc_wasm_frame_faces(Stream* s) {
   return faces && !faces->empty() ? (*faces)[0].data() : nullptr;
 }
 EMSCRIPTEN_KEEPALIVE const uint8_t* d3dmc_wasm_frame_md5(Stream* s) { return s->frame.md5.data(); }
+
+// Version 1.8: the texture coordinates of the frame's GOM (clause 8.3.5): whether it has them,
+// their count, the values (2 per value), the value of every face corner (3 per face) and the
+// lattice (origin u, origin v, step).
+EMSCRIPTEN_KEEPALIVE int d3dmc_wasm_frame_has_texcoords(Stream* s) { return s->frame.frame.texcoords ? 1 : 0; }
+EMSCRIPTEN_KEEPALIVE uint32_t d3dmc_wasm_frame_texcoord_count(Stream* s) {
+  const auto& t = s->frame.frame.texcoords;
+  return t ? uint32_t(t->values.size()) : 0;
+}
+EMSCRIPTEN_KEEPALIVE const int32_t* d3dmc_wasm_frame_texcoord_values(Stream* s) {
+  const auto& t = s->frame.frame.texcoords;
+  return t && !t->values.empty() ? t->values[0].data() : nullptr;
+}
+EMSCRIPTEN_KEEPALIVE const uint32_t* d3dmc_wasm_frame_texcoord_corners(Stream* s) {
+  const auto& t = s->frame.frame.texcoords;
+  return t && !t->corners.empty() ? t->corners[0].data() : nullptr;
+}
+EMSCRIPTEN_KEEPALIVE const double* d3dmc_wasm_frame_texcoord_lattice(Stream* s) {
+  const auto& t = s->frame.frame.texcoords;
+  s->texcoord_lattice[0] = t ? t->origin[0] : 0;
+  s->texcoord_lattice[1] = t ? t->origin[1] : 0;
+  s->texcoord_lattice[2] = t ? t->step : 1;
+  return s->texcoord_lattice;
+}
 
 // The octree leaves of the frame delivered last (with kOctree; none for an I-mesh): kLeafInts
 // values per leaf. Returns the number of leaves.
