@@ -29,6 +29,8 @@ const char* kUsage =
     "                         the first frame and the others as morph targets, float positions),\n"
     "                         .pc2 or .mdd (point caches, float positions, no faces), .wrl (VRML97,\n"
     "                         an IndexedFaceSet and a CoordinateInterpolator, a key per frame)\n"
+    "                         Texture coordinates (version 1.8): OBJ vt with f v/vt, glTF TEXCOORD_0\n"
+    "                         (a vertex on a seam split), PLY s t where no vertex is on a seam\n"
     "  --ply ENCODING         PLY frames: double (default; binary, exact), float (binary), ascii\n"
     "  --normals              add vertex normals computed from the faces (OBJ, PLY, glTF)\n"
     "  --unweld MAP           write frames over the original vertices and faces of a welded input,\n"
