@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
 
     uint64_t offset = 6;
     int64_t unit = 0;
-    bool have_sequence = false, spatial = false, temporal = false, mesh_lattice = false, ended = false;
+    bool have_sequence = false, spatial = false, temporal = false, mesh_lattice = false, texcoords = false, ended = false;
     uint32_t frame_count = 0;
     std::vector<Gom> goms;
     Kind kinds[2];  // I, P
@@ -180,6 +180,8 @@ int main(int argc, char** argv) {
             spatial = payload.read_bits(1);
             temporal = payload.read_bits(1);
             if (stream_minor >= 2) mesh_lattice = payload.read_bits(1);
+            // 7.3.3: the residual, affine and key geometry flags, then texcoord_enabled_flag (1.8).
+            if (stream_minor >= kTexCoordVersionMinor) texcoords = (payload.read_bits(5) & 1) != 0;
           }
           if (payload.error()) broken(unit, offset, "the sequence_header is too short");
           std::printf("frames:          %u\n", frame_count);
@@ -188,6 +190,8 @@ int main(int argc, char** argv) {
           std::printf("time scale:      %u ticks per second\n", time_scale);
           std::printf("tools:           spatial prediction %s, temporal prediction %s, mesh lattice %s\n",
                       spatial ? "on" : "off", temporal ? "on" : "off", mesh_lattice ? "on" : "off");
+          if (stream_minor >= kTexCoordVersionMinor)
+            std::printf("texture coords:  %s\n", texcoords ? "per face corner with every I-mesh (version 1.8)" : "none");
           break;
         }
         case UnitType::i_mesh: {

@@ -100,6 +100,9 @@ TEST_F(CliFormats, GltfTexCoordsComeBackPerCornerWithinHalfAStep) {
   // the file's faces has its texture coordinate within half a step of the 16-bit lattice.
   auto r = run(kEncoder + " " + kData + "/Fox.glb --clip Walk -o " + path("fox.d3dmc") + " --mode direct -q");
   ASSERT_EQ(0, r.status) << r.output;
+  r = run(std::string(D3DMC_BINARY_DIR) + "/decoder/d3dmc-info " + path("fox.d3dmc"));
+  EXPECT_TRUE(contains(r.output, "version 1.8")) << r.output;
+  EXPECT_TRUE(contains(r.output, "texture coords:  per face corner with every I-mesh")) << r.output;
   r = run(kDecoder + " " + path("fox.d3dmc") + " --verify -q -o " + path("out/f_%02d.obj"));
   ASSERT_EQ(0, r.status) << r.output;
   AnimationOptions raw_options;
