@@ -29,6 +29,8 @@ const char* kUsage =
     "                         the first frame and the others as morph targets, float positions),\n"
     "                         .pc2 or .mdd (point caches, float positions, no faces), .wrl (VRML97,\n"
     "                         an IndexedFaceSet and a CoordinateInterpolator, a key per frame)\n"
+    "                         Texture coordinates (version 1.8): OBJ vt with f v/vt, glTF TEXCOORD_0\n"
+    "                         (a vertex on a seam split), PLY s t where no vertex is on a seam\n"
     "  --ply ENCODING         PLY frames: double (default; binary, exact), float (binary), ascii\n"
     "  --normals              add vertex normals computed from the faces (OBJ, PLY, glTF)\n"
     "  --unweld MAP           write frames over the original vertices and faces of a welded input,\n"
@@ -81,6 +83,13 @@ meshio::Mesh to_mesh(const LatticeFrame& frame, const dec::SequenceHeader& seque
     for (int c = 0; c < 3; ++c)
       mesh.positions[i][c] = sequence.lattice_origin[c] + sequence.lattice_step * frame.positions[i][c];
   if (frame.faces) mesh.faces.assign(frame.faces->begin(), frame.faces->end());
+  if (frame.texcoords) {  // 8.3.5: each value on its lattice
+    const TexCoordSet& t = *frame.texcoords;
+    mesh.texcoords.resize(t.values.size());
+    for (size_t i = 0; i < t.values.size(); ++i)
+      for (int c = 0; c < 2; ++c) mesh.texcoords[i][c] = t.origin[c] + t.step * t.values[i][c];
+    mesh.face_texcoords.assign(t.corners.begin(), t.corners.end());
+  }
   return mesh;
 }
 
