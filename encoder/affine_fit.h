@@ -27,6 +27,9 @@ struct FitNeighbours {
 // they give the correction at every ridge (the encoder weighs all of them).
 class AffineSystem {
  public:
+  // gram^-1 target with gram's diagonal raised by the ridge (8.4.7.1), for n neighbours.
+  static void solve(const int64_t gram[3][3], int n, const int64_t target[3], int ridge, int64_t solved[3]);
+
   // reference_v: the vertex's reference position; mean: the rounded mean motion of 8.4.7.
   AffineSystem(const FitNeighbours& neighbours, const int32_t* reference_v, const int64_t mean[3]);
   // ridge: affine_prediction_ridge 1..3. Writes the three components of the correction.
@@ -36,6 +39,27 @@ class AffineSystem {
   int n_;  // neighbours fitted; below 2 no correction
   int64_t target_[3] = {0, 0, 0};
   int64_t gram_[3][3] = {}, cross_[3][3] = {};
+};
+
+// The part of a vertex's fit that the neighbours' positions alone decide (which neighbours are
+// known, where they lie, the vertex's own position): their scaled offsets and, for each ridge,
+// gram^-1 target. Where only the motion changes (the candidates of one P-mesh, the references
+// of its temporal weights with the key geometry) it is set up once, and each correction is
+// then one product with the motion deviations: what AffineSystem gives, to the bit.
+struct AffineGeometry {
+  int count = 0;                              // neighbours fitted; below 2 no correction
+  uint32_t neighbour[kAffineMaxNeighbours];   // the fitted neighbours' vertex indices, in order
+  int32_t offset[kAffineMaxNeighbours][3];    // their offsets, scaled below 2^kAffineOffsetBits
+  int64_t solved[3][3];                       // gram^-1 target at ridge 1 + r, for the ridges asked for
+
+  // neighbours: the FitNeighbours whose reference positions are fitted (motion unused), with
+  // their vertex indices; ridges: bit r set for affine_prediction_ridge r (1..3) to be solved.
+  void set(const FitNeighbours& neighbours, const uint32_t* indices, const int32_t* reference_v, unsigned ridges);
+  // The motion part of the normal equations: motion[ i ], neighbour i's motion (decoded position
+  // minus reference position); mean, the rounded mean motion of 8.4.7. Zero below 2 neighbours.
+  void cross(const int64_t (*motion)[3], const int64_t mean[3], int64_t out[3][3]) const;
+  // The correction at ridge 1..3 (one of those set up) from cross's normal equations.
+  void correction(int ridge, const int64_t cross[3][3], int64_t out[3]) const;
 };
 
 // The same for one ridge.

@@ -209,8 +209,10 @@ const std::vector<LatticePoint>& fit_geometry(const PMeshParams& params, const s
   return params.key_positions ? *params.key_positions : reference;
 }
 
+// open_fits: where given, open_loop_fits of every ridge on the fit's geometry of this reference.
 Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<LatticePoint>& current,
-                  const PMeshParams& params, const ContextTable& contexts, const MeshLattice* snap) {
+                  const PMeshParams& params, const ContextTable& contexts, const MeshLattice* snap,
+                  const AffineFits* open_fits) {
   const size_t count = reference.size();
   Planned out;
   out.motion.resize(count);
@@ -268,7 +270,8 @@ Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<
       const int ridges = params.affine_prediction ? 4 : 1, weights = params.residual_prediction ? 4 : 1;
       double least = 0;
       const std::vector<std::vector<Motion>> by_ridge =
-          open_loop_residuals_by_ridge(*params.neighbourhood, fit_geometry(params, reference), motion, ridges);
+          open_fits ? open_loop_residuals_by_ridge(*params.neighbourhood, *open_fits, motion, ridges)
+                    : open_loop_residuals_by_ridge(*params.neighbourhood, fit_geometry(params, reference), motion, ridges);
       for (int ridge = 0; ridge < ridges; ++ridge) {
         const std::vector<Motion>& fitted = by_ridge[size_t(ridge)];
         for (int w = 0; w < weights; ++w) {
@@ -325,12 +328,15 @@ std::vector<LatticePoint> extrapolate(const std::vector<LatticePoint>& reference
 
 // An estimate of the bits of the motion against reference (of the open-loop residuals when
 // spatial prediction is on): the sum over vertices and components of log2( 1 + |value| ).
+// open_fits: as for plan_mesh.
 double estimated_bits(const std::vector<LatticePoint>& reference, const std::vector<LatticePoint>& current,
-                      const PMeshParams& params, int affine_ridge) {
+                      const PMeshParams& params, int affine_ridge, const AffineFits* open_fits) {
   std::vector<Motion> motion(reference.size());
   for (size_t v = 0; v < motion.size(); ++v)
     for (int c = 0; c < 3; ++c) motion[v][c] = int64_t(current[v][c]) - reference[v][c];
-  if (params.neighbourhood)
+  if (params.neighbourhood && open_fits)
+    motion = open_loop_residuals(*params.neighbourhood, *open_fits, motion, affine_ridge);
+  else if (params.neighbourhood)
     motion = open_loop_residuals(*params.neighbourhood, fit_geometry(params, reference), motion, affine_ridge);
   double sum = 0;
   for (const Motion& m : motion)
@@ -350,16 +356,22 @@ PMeshCoded code_p_mesh(const std::vector<LatticePoint>& previous, const std::vec
   const bool rdo = params.mode != Mode::fixed && !(params.overrides && params.overrides->plan);
   std::vector<LatticePoint> extrapolated;
   int temporal_weight = 0;
+  // With the key geometry, the fit's geometry is the same for every reference tried: the
+  // geometric part of the open-loop fits set up once, for the estimates and the RD search.
+  AffineFits open_fits;
+  const bool shared_fits = params.neighbourhood && params.affine_prediction && params.key_positions && rdo;
+  if (shared_fits) open_fits = open_loop_fits(*params.neighbourhood, *params.key_positions, 0xe);
+  const AffineFits* fits = shared_fits ? &open_fits : nullptr;
   if (temporal_present && rdo) {
     // An extrapolation must promise 5 % fewer bits than the reference itself: the estimate does
     // not see how the extrapolation's errors weaken mean and trilinear cells.
     // With affine prediction, estimated with its middle ridge.
     const int ridge = params.affine_prediction ? 2 : 0;
-    double least = 0.95 * estimated_bits(previous, current, params, ridge);
+    double least = 0.95 * estimated_bits(previous, current, params, ridge, fits);
     for (int w = 1; w < 4; ++w) {
       std::vector<LatticePoint> candidate =
           extrapolate(previous, *params.before_reference, kTemporalWeight[w], params.position_bits);
-      const double bits = estimated_bits(candidate, current, params, ridge);
+      const double bits = estimated_bits(candidate, current, params, ridge, fits);
       if (bits < least) {
         least = bits;
         temporal_weight = w;
@@ -367,11 +379,11 @@ PMeshCoded code_p_mesh(const std::vector<LatticePoint>& previous, const std::vec
       }
     }
   }
-  Planned planned = plan_mesh(temporal_weight != 0 ? extrapolated : previous, current, params, contexts, snap);
+  Planned planned = plan_mesh(temporal_weight != 0 ? extrapolated : previous, current, params, contexts, snap, fits);
   // Without spatial prediction the estimate does not see what the octree's cells make of an
   // extrapolation: the RD search on the reference itself decides.
   if (temporal_weight != 0 && params.neighbourhood == nullptr) {
-    Planned unextrapolated = plan_mesh(previous, current, params, contexts, snap);
+    Planned unextrapolated = plan_mesh(previous, current, params, contexts, snap, fits);
     if (unextrapolated.cost <= planned.cost) {
       planned = std::move(unextrapolated);
       temporal_weight = 0;
@@ -427,15 +439,20 @@ PMeshCoded code_p_mesh(const std::vector<LatticePoint>& previous, const std::vec
     // Residual prediction and affine prediction: the weight, then the ridge, whose coding of the
     // predicted vertices has the least J (or the ones a test stream forces).
     const std::vector<LatticePoint> octree_reconstruction = out.reconstruction;
+    const int forced_weight = overrides && overrides->residual_weight ? overrides->residual_weight(params.mesh_index) : -1;
+    const int forced_ridge = overrides && overrides->affine_ridge ? overrides->affine_ridge(params.mesh_index) : -1;
+    // Every ridge tried: the geometric part of the predicted vertices' fits, the same for each
+    // candidate (which neighbours are known does not depend on the coding), set up once.
+    AffineFits candidate_fits;
+    const bool every_ridge = params.affine_prediction && forced_ridge < 0 && rdo;
+    if (every_ridge) candidate_fits = predicted_fits(*params.neighbourhood, marks, fit_geometry(params, reference), 0xe);
     auto code_with = [&](int weight, int ridge, std::vector<LatticePoint>* reconstruction) {
       *reconstruction = octree_reconstruction;
       return code_predicted_vertices(*params.neighbourhood, marks, reference, motion, quantizer, rates, lambda,
                                      params.squared_error, params.position_bits, reconstruction, snap,
                                      params.residual_context ? &class_rates : nullptr, weight, ridge,
-                                     params.key_positions);
+                                     params.key_positions, every_ridge ? &candidate_fits : nullptr);
     };
-    const int forced_weight = overrides && overrides->residual_weight ? overrides->residual_weight(params.mesh_index) : -1;
-    const int forced_ridge = overrides && overrides->affine_ridge ? overrides->affine_ridge(params.mesh_index) : -1;
     out.residual_weight = params.residual_prediction && forced_weight >= 0 ? forced_weight : planned.residual_weight;
     out.affine_ridge = params.affine_prediction && forced_ridge >= 0 ? forced_ridge : planned.affine_ridge;
     predicted = code_with(out.residual_weight, out.affine_ridge, &out.reconstruction);

@@ -73,6 +73,93 @@ std::vector<std::vector<Motion>> open_loop_residuals_by_ridge(const Neighbourhoo
   return residual;
 }
 
+namespace {
+
+// fits[ v ] for the vertices v where wanted( v ), their neighbours u fitted where known( u, v ).
+template <typename Wanted, typename Known>
+AffineFits fits_of(const Neighbourhood& n, const std::vector<LatticePoint>& geometry, unsigned ridges, Wanted wanted,
+                   Known known) {
+  AffineFits fits(n.rank.size());
+  for (uint32_t v = 0; v < fits.size(); ++v) {
+    if (!wanted(v)) continue;
+    FitNeighbours fit;
+    uint32_t indices[kAffineMaxNeighbours];
+    const int64_t no_motion[3] = {0, 0, 0};
+    for (uint32_t k = n.first[v]; k < n.first[v + 1] && fit.count < kAffineMaxNeighbours; ++k) {
+      const uint32_t u = n.neighbours[k];
+      if (!known(u, v)) continue;
+      indices[fit.count] = u;
+      fit.add(geometry[u].data(), no_motion);
+    }
+    fits[v].set(fit, indices, geometry[v].data(), ridges);
+  }
+  return fits;
+}
+
+// The fitted neighbours' motion, gathered for AffineGeometry::correction.
+void gather_motion(const AffineGeometry& g, const std::vector<Motion>& motion, int64_t out[kAffineMaxNeighbours][3]) {
+  for (int i = 0; i < g.count; ++i)
+    for (int c = 0; c < 3; ++c) out[i][c] = motion[g.neighbour[i]][c];
+}
+
+}  // namespace
+
+AffineFits open_loop_fits(const Neighbourhood& n, const std::vector<LatticePoint>& geometry, unsigned ridges) {
+  return fits_of(n, geometry, ridges, [](uint32_t) { return true; },
+                 [&](uint32_t u, uint32_t v) { return n.rank[u] <= n.rank[v]; });
+}
+
+AffineFits predicted_fits(const Neighbourhood& n, const std::vector<uint8_t>& predicted,
+                          const std::vector<LatticePoint>& geometry, unsigned ridges) {
+  return fits_of(n, geometry, ridges, [&](uint32_t v) { return predicted[v] != 0; },
+                 [&](uint32_t u, uint32_t v) { return !predicted[u] || n.rank[u] < n.rank[v]; });
+}
+
+namespace {
+
+// The open-loop residuals of vertex v at ridges 0 .. ridges - 1 from its fit's geometry:
+// residual[ r ][ v ] for each.
+void open_loop_residual(const Neighbourhood& n, const AffineGeometry& geometry, const std::vector<Motion>& motion,
+                        uint32_t v, int first_ridge, int ridges, std::vector<Motion>* residual) {
+  int64_t sum[3] = {0, 0, 0}, count = 0;
+  for (uint32_t k = n.first[v]; k < n.first[v + 1]; ++k) {
+    const uint32_t u = n.neighbours[k];
+    if (n.rank[u] > n.rank[v]) continue;
+    ++count;
+    for (int c = 0; c < 3; ++c) sum[c] += motion[u][c];
+  }
+  int64_t mean[3];
+  for (int c = 0; c < 3; ++c) mean[c] = rounded_mean(sum[c], count);
+  if (first_ridge == 0)
+    for (int c = 0; c < 3; ++c) residual[0][v][c] = motion[v][c] - mean[c];
+  if (ridges <= 1) return;
+  int64_t fitted[kAffineMaxNeighbours][3], cross[3][3];
+  gather_motion(geometry, motion, fitted);
+  geometry.cross(fitted, mean, cross);
+  for (int ridge = std::max(1, first_ridge); ridge < ridges; ++ridge) {
+    int64_t correction[3];
+    geometry.correction(ridge, cross, correction);
+    for (int c = 0; c < 3; ++c) residual[ridge - first_ridge][v][c] = motion[v][c] - mean[c] - correction[c];
+  }
+}
+
+}  // namespace
+
+std::vector<Motion> open_loop_residuals(const Neighbourhood& n, const AffineFits& fits, const std::vector<Motion>& motion,
+                                        int ridge) {
+  if (ridge == 0) return open_loop_residuals(n, motion);
+  std::vector<Motion> residual(motion.size());
+  for (uint32_t v = 0; v < motion.size(); ++v) open_loop_residual(n, fits[v], motion, v, ridge, ridge + 1, &residual);
+  return residual;
+}
+
+std::vector<std::vector<Motion>> open_loop_residuals_by_ridge(const Neighbourhood& n, const AffineFits& fits,
+                                                              const std::vector<Motion>& motion, int ridges) {
+  std::vector<std::vector<Motion>> residual(size_t(ridges), std::vector<Motion>(motion.size()));
+  for (uint32_t v = 0; v < motion.size(); ++v) open_loop_residual(n, fits[v], motion, v, 0, ridges, residual.data());
+  return residual;
+}
+
 std::vector<Motion> weighted_residuals(const Neighbourhood& n, const std::vector<Motion>& residuals, int weight) {
   if (weight == 0) return residuals;
   std::vector<Motion> out(residuals.size());
@@ -96,7 +183,8 @@ PredictedVertices code_predicted_vertices(const Neighbourhood& n, const std::vec
                                           int position_bits,
                                           std::vector<LatticePoint>* recon, const MeshLattice* snap,
                                           const std::vector<ValueRates>* class_rates, int residual_weight,
-                                          int affine_ridge, const std::vector<LatticePoint>* key_positions) {
+                                          int affine_ridge, const std::vector<LatticePoint>* key_positions,
+                                          const AffineFits* fits) {
   const std::vector<LatticePoint>& fit_geometry = key_positions ? *key_positions : reference;
   const int64_t lattice_max = (int64_t{1} << position_bits) - 1;
   std::vector<uint8_t> known(predicted.size());
@@ -133,6 +221,7 @@ PredictedVertices code_predicted_vertices(const Neighbourhood& n, const std::vec
     }
     int64_t sum[3] = {0, 0, 0}, count = 0;
     FitNeighbours fit;
+    const bool fit_here = affine_ridge > 0 && !fits;
     for (uint32_t k = n.first[v]; k < n.first[v + 1]; ++k) {
       const uint32_t u = n.neighbours[k];
       if (!known[u]) continue;
@@ -142,11 +231,21 @@ PredictedVertices code_predicted_vertices(const Neighbourhood& n, const std::vec
         decoded[c] = int64_t((*recon)[u][c]) - reference[u][c];
         sum[c] += decoded[c];
       }
-      if (affine_ridge > 0) fit.add(fit_geometry[u].data(), decoded);
+      if (fit_here) fit.add(fit_geometry[u].data(), decoded);
     }
     int64_t prediction[3], mean[3], fitted[3] = {0, 0, 0};
     for (int c = 0; c < 3; ++c) mean[c] = rounded_mean(sum[c], count);
-    if (affine_ridge > 0) affine_fit_correction(affine_ridge, fit, fit_geometry[v].data(), mean, fitted);
+    if (fit_here) {
+      affine_fit_correction(affine_ridge, fit, fit_geometry[v].data(), mean, fitted);
+    } else if (affine_ridge > 0) {
+      const AffineGeometry& g = (*fits)[v];
+      int64_t decoded[kAffineMaxNeighbours][3];
+      for (int i = 0; i < g.count; ++i)
+        for (int c = 0; c < 3; ++c) decoded[i][c] = int64_t((*recon)[g.neighbour[i]][c]) - reference[g.neighbour[i]][c];
+      int64_t cross[3][3];
+      g.cross(decoded, mean, cross);
+      g.correction(affine_ridge, cross, fitted);
+    }
     int32_t candidates[3][2];
     int choices[3];
     for (int c = 0; c < 3; ++c) {

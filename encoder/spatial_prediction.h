@@ -7,6 +7,7 @@
 #include <array>
 #include <vector>
 
+#include "affine_fit.h"
 #include "neighbourhood.h"
 #include "octree_plan.h"
 #include "rate_model.h"
@@ -36,6 +37,26 @@ std::vector<std::vector<Motion>> open_loop_residuals_by_ridge(const Neighbourhoo
                                                               const std::vector<LatticePoint>& reference,
                                                               const std::vector<Motion>& motion, int ridges);
 
+// The geometric part of each vertex's affine fit (AffineGeometry), by vertex, for the ridges
+// whose bits are set in `ridges` (bit r for ridge r).
+using AffineFits = std::vector<AffineGeometry>;
+
+// For the open-loop residuals: each vertex's neighbours earlier in the prediction order, their
+// positions in `geometry` (the fit's geometry).
+AffineFits open_loop_fits(const Neighbourhood& neighbourhood, const std::vector<LatticePoint>& geometry, unsigned ridges);
+
+// For code_predicted_vertices with these marks: each marked vertex's neighbours known when it is
+// coded (those of no predicted cell, and the marked ones before it in the prediction order).
+AffineFits predicted_fits(const Neighbourhood& neighbourhood, const std::vector<uint8_t>& predicted,
+                          const std::vector<LatticePoint>& geometry, unsigned ridges);
+
+// open_loop_residuals and open_loop_residuals_by_ridge from fits set up by open_loop_fits on
+// the fit's geometry (every ridge asked for among those set up).
+std::vector<Motion> open_loop_residuals(const Neighbourhood& neighbourhood, const AffineFits& fits,
+                                        const std::vector<Motion>& motion, int ridge);
+std::vector<std::vector<Motion>> open_loop_residuals_by_ridge(const Neighbourhood& neighbourhood, const AffineFits& fits,
+                                                              const std::vector<Motion>& motion, int ridges);
+
 // The open-loop residuals with residual prediction (8.4.7, version 1.3): each minus weight / 4 of
 // the rounded mean of the residuals of its neighbours earlier in the prediction order.
 std::vector<Motion> weighted_residuals(const Neighbourhood& neighbourhood, const std::vector<Motion>& residuals, int weight);
@@ -57,7 +78,8 @@ struct PredictedVertices {
 // (9.3.2), which then replace rates and give PredictedVertices::classes. residual_weight:
 // residual_prediction_weight (8.4.7). affine_ridge: affine_prediction_ridge (8.4.7.1);
 // key_positions: the I-mesh's positions the fit takes its offsets from (version 1.7), or null for
-// the reference's.
+// the reference's. fits: where given, predicted_fits of these marks on the fit's geometry, for
+// affine_ridge among its ridges; the same coding, the geometric part of each fit not redone.
 PredictedVertices code_predicted_vertices(const Neighbourhood& neighbourhood, const std::vector<uint8_t>& predicted,
                                           const std::vector<LatticePoint>& reference,
                                           const std::vector<Motion>& motion, const Quantizer& quantizer,
@@ -66,6 +88,7 @@ PredictedVertices code_predicted_vertices(const Neighbourhood& neighbourhood, co
                                           std::vector<LatticePoint>* recon, const MeshLattice* snap = nullptr,
                                           const std::vector<ValueRates>* class_rates = nullptr,
                                           int residual_weight = 0, int affine_ridge = 0,
-                                          const std::vector<LatticePoint>* key_positions = nullptr);
+                                          const std::vector<LatticePoint>* key_positions = nullptr,
+                                          const AffineFits* fits = nullptr);
 
 }  // namespace d3dmc::enc

@@ -1,7 +1,9 @@
 // The encoder's shortcuts give what the long way gives, to the bit: the RD search that stops a
 // cell's distortion sum once that cell cannot win against the search that sums every vertex
-// (which the lambda grid needs), the inline rounding of the quantizer against std::llround, and
-// the open-loop residuals of every affine ridge at once against those of each ridge alone.
+// (which the lambda grid needs), the inline rounding of the quantizer against std::llround, the
+// open-loop residuals of every affine ridge at once against those of each ridge alone, and the
+// affine fits' geometry set up once and shared (by the temporal candidates' estimates and by the
+// predicted vertices' candidate codings) against each fit set up on its own.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,6 +14,7 @@
 #include "contexts.h"
 #include "neighbourhood.h"
 #include "octree_plan.h"
+#include "rate_model.h"
 #include "rd_planner.h"
 #include "spatial_prediction.h"
 
@@ -133,6 +136,58 @@ TEST(RdSearch, EveryRidgeAtOnceGivesEachRidgesResiduals) {
   const std::vector<std::vector<enc::Motion>> mean_only = enc::open_loop_residuals_by_ridge(neighbourhood, c.reference, c.motion, 1);
   ASSERT_EQ(mean_only.size(), 1u);
   EXPECT_EQ(mean_only[0], by_ridge[0]);
+}
+
+// The fits' geometry taken from positions other than the reference's (the key geometry), and
+// shared by two motion fields (as by the references of two temporal weights).
+TEST(RdSearch, SharedOpenLoopFitsGiveEachFitsResiduals) {
+  const Cloud c = cloud(4000, 5), other = cloud(4000, 6);
+  const enc::Neighbourhood neighbourhood = enc::build_neighbourhood(uint32_t(c.reference.size()), c.faces);
+  const std::vector<LatticePoint>& geometry = other.reference;
+  const enc::AffineFits fits = enc::open_loop_fits(neighbourhood, geometry, 0xe);
+  for (const std::vector<enc::Motion>* motion : {&c.motion, &other.motion}) {
+    const std::vector<std::vector<enc::Motion>> by_ridge = enc::open_loop_residuals_by_ridge(neighbourhood, fits, *motion, 4);
+    ASSERT_EQ(by_ridge, enc::open_loop_residuals_by_ridge(neighbourhood, geometry, *motion, 4));
+    for (int ridge = 0; ridge < 4; ++ridge)
+      EXPECT_EQ(enc::open_loop_residuals(neighbourhood, fits, *motion, ridge),
+                enc::open_loop_residuals(neighbourhood, geometry, *motion, ridge))
+          << ridge;
+  }
+  EXPECT_NE(enc::open_loop_residuals(neighbourhood, fits, c.motion, 2), enc::open_loop_residuals(neighbourhood, c.motion))
+      << "the fit corrects the mean";
+}
+
+// The predicted vertices coded with the fits' geometry set up once for their marks, at every
+// ridge, against the coding that sets up each vertex's fit itself: the same residuals, the same
+// reconstruction, the same J.
+TEST(RdSearch, SharedPredictedFitsCodeAsEachFitAlone) {
+  const Cloud c = cloud(3000, 7), key = cloud(3000, 8);
+  const enc::Neighbourhood neighbourhood = enc::build_neighbourhood(uint32_t(c.reference.size()), c.faces);
+  std::mt19937_64 random(9);
+  std::vector<uint8_t> marks(c.reference.size());
+  for (uint8_t& m : marks) m = random() % 3 != 0;
+  const enc::Quantizer quantizer(c.motion, 8);
+  const bool coded[3] = {true, true, true};
+  const ContextTable contexts = initial_contexts();
+  const enc::ValueRates rates(contexts, enc::Binarization{}, quantizer.max_coded, coded, kCtxResidualPrefix);
+  std::vector<LatticePoint> octree(c.reference.size());
+  for (size_t v = 0; v < octree.size(); ++v)
+    for (int k = 0; k < 3; ++k) octree[v][size_t(k)] = int32_t(c.reference[v][size_t(k)] + c.motion[v][size_t(k)] / 2);
+  for (const std::vector<LatticePoint>* key_positions : {static_cast<const std::vector<LatticePoint>*>(nullptr), &key.reference}) {
+    const enc::AffineFits fits =
+        enc::predicted_fits(neighbourhood, marks, key_positions ? *key_positions : c.reference, 0xe);
+    for (int ridge = 1; ridge < 4; ++ridge) {
+      std::vector<LatticePoint> alone = octree, shared = octree;
+      const enc::PredictedVertices a = enc::code_predicted_vertices(neighbourhood, marks, c.reference, c.motion, quantizer, rates,
+                                                                    0.5, false, 14, &alone, nullptr, nullptr, 0, ridge, key_positions);
+      const enc::PredictedVertices b = enc::code_predicted_vertices(neighbourhood, marks, c.reference, c.motion, quantizer, rates,
+                                                                    0.5, false, 14, &shared, nullptr, nullptr, 0, ridge, key_positions, &fits);
+      EXPECT_EQ(a.vertices, b.vertices) << ridge;
+      EXPECT_EQ(a.residuals, b.residuals) << ridge;
+      EXPECT_EQ(alone, shared) << ridge;
+      EXPECT_EQ(a.cost, b.cost) << ridge;
+    }
+  }
 }
 
 }  // namespace
