@@ -356,12 +356,12 @@ PMeshCoded code_p_mesh(const std::vector<LatticePoint>& previous, const std::vec
   const bool rdo = params.mode != Mode::fixed && !(params.overrides && params.overrides->plan);
   std::vector<LatticePoint> extrapolated;
   int temporal_weight = 0;
-  // With the key geometry, the fit's geometry is the same for every reference tried: the
-  // geometric part of the open-loop fits set up once, for the estimates and the RD search.
-  AffineFits open_fits;
+  // With the key geometry, the fit's geometry is the same for every reference tried and every
+  // P-mesh of the GOM: the geometric part of the open-loop fits set up once, for the estimates and
+  // the RD search (kept per thread: the P-meshes of a GOM are coded one after another).
+  thread_local OpenLoopFitCache open_fits;
   const bool shared_fits = params.neighbourhood && params.affine_prediction && params.key_positions && rdo;
-  if (shared_fits) open_fits = open_loop_fits(*params.neighbourhood, *params.key_positions, 0xe);
-  const AffineFits* fits = shared_fits ? &open_fits : nullptr;
+  const AffineFits* fits = shared_fits ? &open_fits.fits(*params.neighbourhood, *params.key_positions, 0xe) : nullptr;
   if (temporal_present && rdo) {
     // An extrapolation must promise 5 % fewer bits than the reference itself: the estimate does
     // not see how the extrapolation's errors weaken mean and trilinear cells.

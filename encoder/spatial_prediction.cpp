@@ -109,6 +109,21 @@ AffineFits open_loop_fits(const Neighbourhood& n, const std::vector<LatticePoint
                  [&](uint32_t u, uint32_t v) { return n.rank[u] <= n.rank[v]; });
 }
 
+const AffineFits& OpenLoopFitCache::fits(const Neighbourhood& n, const std::vector<LatticePoint>& geometry,
+                                          unsigned ridges) {
+  if (held_ && ridges == ridges_ && n.first == first_ && n.neighbours == neighbours_ && n.rank == rank_ &&
+      geometry == geometry_)
+    return fits_;
+  fits_ = open_loop_fits(n, geometry, ridges);
+  first_ = n.first;
+  neighbours_ = n.neighbours;
+  rank_ = n.rank;
+  geometry_ = geometry;
+  ridges_ = ridges;
+  held_ = true;
+  return fits_;
+}
+
 AffineFits predicted_fits(const Neighbourhood& n, const std::vector<uint8_t>& predicted,
                           const std::vector<LatticePoint>& geometry, unsigned ridges) {
   return fits_of(n, geometry, ridges, [&](uint32_t v) { return predicted[v] != 0; },

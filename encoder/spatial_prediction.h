@@ -45,6 +45,21 @@ using AffineFits = std::vector<AffineGeometry>;
 // positions in `geometry` (the fit's geometry).
 AffineFits open_loop_fits(const Neighbourhood& neighbourhood, const std::vector<LatticePoint>& geometry, unsigned ridges);
 
+// open_loop_fits kept from one call to the next, set up again only where the neighbourhood, the
+// geometry or the ridges differ from those it holds: with the key geometry, those of every P-mesh
+// of a GOM are the same (its I-mesh's neighbourhood and positions).
+class OpenLoopFitCache {
+ public:
+  const AffineFits& fits(const Neighbourhood& neighbourhood, const std::vector<LatticePoint>& geometry, unsigned ridges);
+
+ private:
+  bool held_ = false;
+  std::vector<uint32_t> first_, neighbours_, rank_;
+  std::vector<LatticePoint> geometry_;
+  unsigned ridges_ = 0;
+  AffineFits fits_;
+};
+
 // For code_predicted_vertices with these marks: each marked vertex's neighbours known when it is
 // coded (those of no predicted cell, and the marked ones before it in the prediction order).
 AffineFits predicted_fits(const Neighbourhood& neighbourhood, const std::vector<uint8_t>& predicted,

@@ -190,4 +190,27 @@ TEST(RdSearch, SharedPredictedFitsCodeAsEachFitAlone) {
   }
 }
 
+// The cache gives the fits of the neighbourhood and geometry asked for, whatever it held before.
+TEST(RdSearch, TheOpenLoopFitCacheFollowsItsInputs) {
+  const Cloud c = cloud(2000, 12), other = cloud(2000, 13);
+  const enc::Neighbourhood first = enc::build_neighbourhood(uint32_t(c.reference.size()), c.faces);
+  std::vector<Triangle> faces;
+  for (uint32_t v = 3; v < c.reference.size(); ++v) faces.push_back({v - 3, v - 1, v});
+  const enc::Neighbourhood second = enc::build_neighbourhood(uint32_t(c.reference.size()), faces);
+  ASSERT_NE(first.neighbours, second.neighbours);
+  enc::OpenLoopFitCache cache;
+  const std::pair<const enc::Neighbourhood*, const std::vector<LatticePoint>*> inputs[] = {
+      {&first, &c.reference}, {&first, &c.reference}, {&first, &other.reference}, {&second, &other.reference},
+      {&first, &c.reference}};
+  for (const auto& [neighbourhood, geometry] : inputs) {
+    const enc::AffineFits& fits = cache.fits(*neighbourhood, *geometry, 0xe);
+    for (int ridge = 1; ridge < 4; ++ridge) {
+      ASSERT_EQ(enc::open_loop_residuals(*neighbourhood, fits, c.motion, ridge),
+                enc::open_loop_residuals(*neighbourhood, *geometry, c.motion, ridge))
+          << ridge;
+    }
+  }
+}
+
 }  // namespace
+
