@@ -10,6 +10,7 @@ add_library(d3dmc_encoder STATIC
   rate_model.cpp
   rd_planner.cpp
   rd_cell_plan.cpp
+  rd_trilinear.cpp
   rate_control.cpp
   neighbourhood.cpp
   spatial_prediction.cpp

@@ -36,13 +36,19 @@ class Search {
       ordered_predicted_.resize(order_.size());
       for (size_t i = 0; i < order_.size(); ++i) ordered_predicted_[i] = (*params.predicted_residuals)[order_[i]];
     }
-    exact_doubles_ = !params.snap && !params.squared_error;
+    exact_motion_ = !params.snap;
     ordered_x_.resize(order_.size());
     ordered_y_.resize(order_.size());
     ordered_z_.resize(order_.size());
+    for (auto* p : {&ordered_px_, &ordered_py_, &ordered_pz_}) p->resize(order_.size());
+    for (size_t i = 0; i < order_.size(); ++i) {
+      ordered_px_[i] = double(ordered_reference_[i][0]);
+      ordered_py_[i] = double(ordered_reference_[i][1]);
+      ordered_pz_[i] = double(ordered_reference_[i][2]);
+    }
     for (size_t i = 0; i < order_.size(); ++i) {
       const Motion& m = ordered_motion_[i];
-      for (int c = 0; c < 3; ++c) exact_doubles_ = exact_doubles_ && std::abs(m[c]) < (int64_t{1} << 50);
+      for (int c = 0; c < 3; ++c) exact_motion_ = exact_motion_ && std::abs(m[c]) < (int64_t{1} << 50);
       ordered_x_[i] = double(m[0]);
       ordered_y_[i] = double(m[1]);
       ordered_z_[i] = double(m[2]);
@@ -195,21 +201,22 @@ class Search {
 
   static constexpr uint32_t kBlock = rd::kBlock;
 
-  // Whether the errors against motion r are Euclidean distances that euclidean_errors may take
-  // from the motion as doubles: no mesh lattice, no squared error, and every difference exact.
-  bool plain_euclidean(const Motion& r) const {
+  // Whether the errors against motion r may be taken from the motion as doubles (euclidean_errors,
+  // squared_errors): no mesh lattice, and every difference exact.
+  bool doubles_exact(const Motion& r) const {
     constexpr int64_t kExact = int64_t{1} << 50;
-    return exact_doubles_ && std::abs(r[0]) < kExact && std::abs(r[1]) < kExact && std::abs(r[2]) < kExact;
+    return exact_motion_ && std::abs(r[0]) < kExact && std::abs(r[1]) < kExact && std::abs(r[2]) < kExact;
   }
 
-  // error[ k ] = the Euclidean distance of motion r from the motion at place begin + k of the
-  // order, for the places begin .. end (at most kBlock): as vertex_error_at computes it (each
-  // difference of integers below 2^51 is exact as a difference of doubles; sqrt is exact IEEE).
-  void euclidean_errors(double rx, double ry, double rz, uint32_t begin, uint32_t end, double* error) const {
+  // error[ k ] = the distortion of motion r against the motion at place begin + k of the order,
+  // for the places begin .. end (at most kBlock): as vertex_error_at computes it (each difference
+  // of integers below 2^51 is exact as a difference of doubles; sqrt is exact IEEE).
+  void plain_errors(double rx, double ry, double rz, uint32_t begin, uint32_t end, double* error) const {
     const double* mx = ordered_x_.data() + begin;
     const double* my = ordered_y_.data() + begin;
     const double* mz = ordered_z_.data() + begin;
-    rd::euclidean_errors(rx, ry, rz, mx, my, mz, end - begin, error);
+    if (params_.squared_error) rd::squared_errors(rx, ry, rz, mx, my, mz, end - begin, error);
+    else rd::euclidean_errors(rx, ry, rz, mx, my, mz, end - begin, error);
   }
 
   // The distortion of the vertex at place i of the search's order reconstructed with motion r
@@ -466,7 +473,7 @@ class Search {
           i = mean_reached[child];
         }
         const Motion r = dequantize(q);
-        if (plain_euclidean(r)) {
+        if (doubles_exact(r)) {
           // The errors a block at a time (the square roots two by two), summed in order as
           // below; the sum is checked a block at a time, which changes where a hopeless sum
           // stops but not what is chosen (the sum only grows).
@@ -474,7 +481,7 @@ class Search {
           while (i < node.end && !hopeless(d + lambda * bits)) {
             const uint32_t stop = std::min<uint32_t>(node.end, i + kBlock);
             double error[kBlock];
-            euclidean_errors(rx, ry, rz, i, stop, error);
+            plain_errors(rx, ry, rz, i, stop, error);
             for (uint32_t k = 0; k < stop - i; ++k) d += error[k];
             i = stop;
           }
@@ -494,13 +501,27 @@ class Search {
           corner[k] = dequantize(q);
         }
         const int s = geometry_.root_log2 - node.depth;
+        // Four vertices at a time in doubles where that is exact (trilinear_errors).
+        const bool fast = exact_motion_ && trilinear_exact_in_doubles(corner, s);
+        TrilinearCell cell;
+        if (fast) {
+          for (int k = 0; k < 8; ++k)
+            for (int c = 0; c < 3; ++c) cell.corner[k][c] = double(corner[k][c]);
+          for (int c = 0; c < 3; ++c) cell.origin[c] = double(node.origin[c]);
+          cell.s = s;
+          cell.squared = params_.squared_error;
+        }
         double d = 0;
         uint32_t i = node.begin;
         // A block of errors at a time, then their sum in order (as for the mean).
         while (i < node.end && !hopeless(d + lambda * bits)) {
           const uint32_t stop = std::min<uint32_t>(node.end, i + kBlock);
           double error[kBlock];
-          for (uint32_t j = i; j < stop; ++j) {
+          uint32_t j = i;
+          if (fast)
+            j += trilinear_errors(cell, ordered_px_.data() + i, ordered_py_.data() + i, ordered_pz_.data() + i,
+                                  ordered_x_.data() + i, ordered_y_.data() + i, ordered_z_.data() + i, stop - i, error);
+          for (; j < stop; ++j) {
             const LatticePoint& p = ordered_reference_[j];
             const int64_t u[3] = {p[0] - node.origin[0], p[1] - node.origin[1], p[2] - node.origin[2]};
             error[j - i] = vertex_error_at(j, trilinear_motion(corner, u, s));
@@ -543,7 +564,8 @@ class Search {
   std::vector<Motion> ordered_predicted_;       // ( *params_.predicted_residuals )[ order_[ i ] ]
   std::vector<LatticePoint> ordered_reference_;  // reference_[ order_[ i ] ]
   std::vector<double> ordered_x_, ordered_y_, ordered_z_;  // ordered_motion_'s components
-  bool exact_doubles_ = false;  // no snap, no squared error, every motion component below 2^50
+  std::vector<double> ordered_px_, ordered_py_, ordered_pz_;  // ordered_reference_'s
+  bool exact_motion_ = false;  // no snap, every motion component below 2^50
   struct FlagBits {
     double zero;     // cell_nonzero_flag 0
     double leaf[2];  // cell_nonzero_flag 1 and, where the cell may split (leaf[ 1 ]), split 0

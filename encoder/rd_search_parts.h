@@ -2,6 +2,7 @@
 // sweeps share, the coding plan of a searched tree and the search at a grid of lambdas.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -106,5 +107,45 @@ inline void euclidean_errors(double rx, double ry, double rz, const double* mx, 
 #endif
   for (; k < count; ++k) error[k] = euclidean(rx - mx[k], ry - my[k], rz - mz[k]);
 }
+
+// The same squared: x x + y y + z z, in that order.
+inline void squared_errors(double rx, double ry, double rz, const double* mx, const double* my, const double* mz,
+                           uint32_t count, double* error) {
+  uint32_t k = 0;
+#if defined(__SSE2__)
+  const __m128d x0 = _mm_set1_pd(rx), y0 = _mm_set1_pd(ry), z0 = _mm_set1_pd(rz);
+  for (; k + 2 <= count; k += 2) {
+    const __m128d x = _mm_sub_pd(x0, _mm_loadu_pd(mx + k));
+    const __m128d y = _mm_sub_pd(y0, _mm_loadu_pd(my + k));
+    const __m128d z = _mm_sub_pd(z0, _mm_loadu_pd(mz + k));
+    _mm_storeu_pd(error + k, _mm_add_pd(_mm_add_pd(_mm_mul_pd(x, x), _mm_mul_pd(y, y)), _mm_mul_pd(z, z)));
+  }
+#endif
+  for (; k < count; ++k) {
+    const double x = rx - mx[k], y = ry - my[k], z = rz - mz[k];
+    error[k] = x * x + y * y + z * z;
+  }
+}
+
+// A trilinear cell's dequantized corners and origin as doubles, and its size 2^s; squared: the
+// errors are squared distances (RdParams::squared_error).
+struct TrilinearCell {
+  double corner[8][3];
+  double origin[3];
+  int s;
+  bool squared;
+};
+
+// Whether trilinear_motion's integer steps with these corners are exact in doubles (every value
+// an integer of magnitude below 2^52), so that trilinear_errors gives what it gives.
+bool trilinear_exact_in_doubles(const Motion corner[8], int s);
+
+// error[ k ] = the Euclidean distance (or its square) of the cell's trilinear motion at the
+// reference position (px[ k ], py[ k ], pz[ k ]) from the motion (mx[ k ], my[ k ], mz[ k ]), as
+// the search computes it from trilinear_motion, for k below the count returned (a multiple of 4, at most count;
+// 0 where the processor has no 4-wide doubles). Only where trilinear_exact_in_doubles holds and
+// every motion component is below 2^50.
+uint32_t trilinear_errors(const TrilinearCell& cell, const double* px, const double* py, const double* pz,
+                          const double* mx, const double* my, const double* mz, uint32_t count, double* error);
 
 }  // namespace d3dmc::enc::rd

@@ -3,7 +3,8 @@
 // (which the lambda grid needs), the inline rounding of the quantizer against std::llround, the
 // open-loop residuals of every affine ridge at once against those of each ridge alone, and the
 // affine fits' geometry set up once and shared (by the temporal candidates' estimates and by the
-// predicted vertices' candidate codings) against each fit set up on its own.
+// predicted vertices' candidate codings) against each fit set up on its own, and the trilinear
+// cells' errors four at a time in doubles against trilinear_motion's integers.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -16,6 +17,7 @@
 #include "octree_plan.h"
 #include "rate_model.h"
 #include "rd_planner.h"
+#include "rd_search_parts.h"
 #include "spatial_prediction.h"
 
 using namespace d3dmc;
@@ -210,6 +212,56 @@ TEST(RdSearch, TheOpenLoopFitCacheFollowsItsInputs) {
           << ridge;
     }
   }
+}
+
+// Random cells of every size, corners of either sign and vertices anywhere in them: the errors in
+// doubles are those of trilinear_motion's integers, squared or not, to the bit.
+TEST(RdSearch, TrilinearErrorsFourAtATimeAreTrilinearMotionsErrors) {
+  std::mt19937_64 random(21);
+  uint32_t computed = 0;
+  for (int s : {0, 1, 2, 5, 9, 14})
+    for (int64_t spread : {int64_t{40}, int64_t{5000}, int64_t{1} << 24})
+      for (bool squared : {false, true})
+        for (int trial = 0; trial < 8; ++trial) {
+          enc::Motion corner[8];
+          for (enc::Motion& m : corner)
+            for (int64_t& x : m) x = int64_t(random() % uint64_t(2 * spread + 1)) - spread;
+          ASSERT_TRUE(enc::rd::trilinear_exact_in_doubles(corner, s));
+          enc::rd::TrilinearCell cell;
+          for (int k = 0; k < 8; ++k)
+            for (int c = 0; c < 3; ++c) cell.corner[k][c] = double(corner[k][size_t(c)]);
+          const LatticePoint origin{int32_t(random() % 4096), int32_t(random() % 4096), int32_t(random() % 4096)};
+          for (int c = 0; c < 3; ++c) cell.origin[c] = double(origin[size_t(c)]);
+          cell.s = s;
+          cell.squared = squared;
+          constexpr uint32_t kCount = 19;
+          double p[3][kCount], m[3][kCount], fast[kCount];
+          int64_t u[kCount][3], motion[kCount][3];
+          for (uint32_t k = 0; k < kCount; ++k)
+            for (int c = 0; c < 3; ++c) {
+              u[k][c] = int64_t(random() % (uint64_t{1} << s));
+              motion[k][c] = int64_t(random() % uint64_t(2 * spread + 1)) - spread;
+              p[c][k] = double(origin[size_t(c)] + u[k][c]);
+              m[c][k] = double(motion[k][c]);
+            }
+          const uint32_t done = enc::rd::trilinear_errors(cell, p[0], p[1], p[2], m[0], m[1], m[2], kCount, fast);
+          ASSERT_LE(done, kCount);
+          computed += done;
+          for (uint32_t k = 0; k < done; ++k) {
+            const enc::Motion r = enc::trilinear_motion(corner, u[k], s);
+            const double x = double(r[0] - motion[k][0]), y = double(r[1] - motion[k][1]), z = double(r[2] - motion[k][2]);
+            const double expected = squared ? x * x + y * y + z * z : std::sqrt(x * x + y * y + z * z);
+            ASSERT_EQ(fast[k], expected) << "s " << s << " spread " << spread << " vertex " << k;
+          }
+        }
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (__builtin_cpu_supports("avx2")) {
+    EXPECT_GT(computed, 0u) << "the four-wide path was taken";
+  }
+#endif
+  enc::Motion wide[8] = {};
+  wide[3][1] = int64_t{1} << 45;
+  EXPECT_FALSE(enc::rd::trilinear_exact_in_doubles(wide, 3)) << "beyond doubles' exact integers";
 }
 
 }  // namespace
