@@ -36,10 +36,16 @@ class ValueRates {
     return ones_at_cutoff_[c] + double(exp_golomb_bits(uint64_t(m) - uint64_t(cutoff_), eg_order_)) + 1;
   }
   // Bits of value's order-k Exp-Golomb code (9.2.3).
+  // The length is Floor( Log2( x ) ) of x = ( value >> k ) + 1 >= 1: the position of its
+  // highest one (the RD search asks for it for every value past the unary cut-off).
   static int exp_golomb_bits(uint64_t value, int k) {
     const uint64_t x = (value >> k) + 1;
+#if defined(__GNUC__)
+    const int length = x == 0 ? 0 : 63 - __builtin_clzll(x);
+#else
     int length = 0;
     while ((x >> length) > 1) ++length;
+#endif
     return 2 * length + 1 + k;
   }
 

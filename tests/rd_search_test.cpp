@@ -264,5 +264,24 @@ TEST(RdSearch, TrilinearErrorsFourAtATimeAreTrilinearMotionsErrors) {
   EXPECT_FALSE(enc::rd::trilinear_exact_in_doubles(wide, 3)) << "beyond doubles' exact integers";
 }
 
+// The Exp-Golomb code lengths from the highest one, against the count of halvings.
+TEST(RdSearch, ExpGolombLengthsAsCounted) {
+  auto counted = [](uint64_t value, int k) {
+    const uint64_t x = (value >> k) + 1;
+    int length = 0;
+    while ((x >> length) > 1) ++length;
+    return 2 * length + 1 + k;
+  };
+  std::mt19937_64 random(31);
+  for (int k = 0; k < 8; ++k) {
+    for (uint64_t value = 0; value < 5000; ++value) ASSERT_EQ(enc::ValueRates::exp_golomb_bits(value, k), counted(value, k));
+    for (int trial = 0; trial < 1000; ++trial) {
+      const uint64_t value = random() >> (random() % 64);
+      ASSERT_EQ(enc::ValueRates::exp_golomb_bits(value, k), counted(value, k)) << value;
+    }
+    ASSERT_EQ(enc::ValueRates::exp_golomb_bits(~uint64_t{0}, k), counted(~uint64_t{0}, k));
+  }
+}
+
 }  // namespace
 
