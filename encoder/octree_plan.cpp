@@ -5,6 +5,10 @@
 #include <algorithm>
 #include <cmath>
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
+
 namespace d3dmc::enc {
 
 Quantizer::Quantizer(const std::vector<Motion>& motion, int mv_quant_bits, int range_scale, bool uniform_step)
@@ -56,6 +60,49 @@ void solve8(double a[8][8], double b[8][3]) {
       b[row][c] = sum / a[row][row];
     }
 }
+
+#if defined(__x86_64__) && defined(__GNUC__)
+// fit_trilinear's sums four elements at a time: each element summed in the same order of the
+// same products (w[ r ] w[ k ], w[ r ] dm[ c ]) as one at a time, and so to the bit. Row r of a
+// from the quad holding a[ r ][ r ] on (what it adds below the diagonal is left out); the
+// corners summed by component.
+__attribute__((target("avx2"))) void fit_sums_avx2(const std::vector<LatticePoint>& reference,
+                                                   const std::vector<Motion>& motion, const uint32_t* vertices,
+                                                   size_t count, const LatticePoint& origin, double inverse_size,
+                                                   const double mean[3], double a[8][8], double corners[8][3]) {
+  alignas(32) double upper[8][8] = {};
+  alignas(32) double cross[3][8] = {};
+  for (size_t i = 0; i < count; ++i) {
+    const uint32_t v = vertices[i];
+    double t[3];
+    alignas(32) double w[8];
+    for (int c = 0; c < 3; ++c) t[c] = double(reference[v][c] - origin[c]) * inverse_size;
+    const double wx[2] = {1 - t[0], t[0]}, wy[2] = {1 - t[1], t[1]}, wz[2] = {1 - t[2], t[2]};
+    for (int k = 0; k < 8; ++k) w[k] = wx[k & 1] * wy[(k >> 1) & 1] * wz[k >> 2];
+    const __m256d low = _mm256_load_pd(w), high = _mm256_load_pd(w + 4);
+    for (int r = 0; r < 8; ++r) {
+      const __m256d wr = _mm256_set1_pd(w[r]);
+      if (r < 4) _mm256_store_pd(upper[r], _mm256_add_pd(_mm256_load_pd(upper[r]), _mm256_mul_pd(wr, low)));
+      _mm256_store_pd(upper[r] + 4, _mm256_add_pd(_mm256_load_pd(upper[r] + 4), _mm256_mul_pd(wr, high)));
+    }
+    for (int c = 0; c < 3; ++c) {
+      const __m256d dm = _mm256_set1_pd(double(motion[v][c]) - mean[c]);
+      _mm256_store_pd(cross[c], _mm256_add_pd(_mm256_load_pd(cross[c]), _mm256_mul_pd(low, dm)));
+      _mm256_store_pd(cross[c] + 4, _mm256_add_pd(_mm256_load_pd(cross[c] + 4), _mm256_mul_pd(high, dm)));
+    }
+  }
+  for (int r = 0; r < 8; ++r) {
+    for (int k = r; k < 8; ++k) a[r][k] = upper[r][k];
+    for (int c = 0; c < 3; ++c) corners[r][c] = cross[c][r];
+  }
+}
+
+bool fit_avx2() {
+  static const bool available = __builtin_cpu_supports("avx2");
+  return available;
+}
+#endif
+
 }  // namespace
 
 void fit_trilinear(const std::vector<LatticePoint>& reference, const std::vector<Motion>& motion,
@@ -69,7 +116,14 @@ void fit_trilinear(const std::vector<LatticePoint>& reference, const std::vector
   double a[8][8] = {};
   for (int r = 0; r < 8; ++r)
     for (int c = 0; c < 3; ++c) corners[r][c] = 0;
-  for (size_t i = 0; i < count; ++i) {
+  bool summed = false;
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (fit_avx2()) {
+    fit_sums_avx2(reference, motion, vertices, count, origin, inverse_size, mean, a, corners);
+    summed = true;
+  }
+#endif
+  for (size_t i = 0; !summed && i < count; ++i) {
     const uint32_t v = vertices[i];
     double t[3], w[8];
     for (int c = 0; c < 3; ++c) t[c] = double(reference[v][c] - origin[c]) * inverse_size;
