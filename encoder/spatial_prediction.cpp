@@ -272,6 +272,20 @@ PredictedVertices code_predicted_vertices(const Neighbourhood& n, const std::vec
       candidates[c][1] = q > 0 ? q - 1 : q < 0 ? q + 1 : q;
       choices[c] = q != 0 ? 2 : 1;
     }
+    // Each component's candidates: their reconstruction, squared error and bits, which every
+    // combination only adds up, in the order c = 0, 1, 2 (the same sums to the bit).
+    int32_t point[3][2];
+    double square[3][2], rate[3][2];
+    for (int c = 0; c < 3; ++c)
+      for (int k = 0; k < choices[c]; ++k) {
+        const int32_t q = candidates[c][k];
+        const int64_t d = prediction[c] + (quantizer.range[c] > 0 ? quantizer.dequantize(q, c) : 0);
+        const int64_t x = std::clamp<int64_t>(reference[v][c] + d, 0, lattice_max);
+        point[c][k] = snap ? snap->snap(x, c) : int32_t(x);
+        const double err = double(point[c][k] - reference[v][c] - motion[v][c]);
+        square[c][k] = err * err;
+        rate[c][k] = component_rates[c]->bits(c, q);
+      }
     // The combination of candidates with the least J (at most 8).
     double best_cost = INFINITY;
     Values best{0, 0, 0};
@@ -279,22 +293,16 @@ PredictedVertices code_predicted_vertices(const Neighbourhood& n, const std::vec
     for (int a = 0; a < choices[0]; ++a)
       for (int b = 0; b < choices[1]; ++b)
         for (int e = 0; e < choices[2]; ++e) {
-          const Values q{candidates[0][a], candidates[1][b], candidates[2][e]};
-          LatticePoint p;
           double error2 = 0;
-          for (int c = 0; c < 3; ++c) {
-            const int64_t d = prediction[c] + (quantizer.range[c] > 0 ? quantizer.dequantize(q[c], c) : 0);
-            const int64_t x = std::clamp<int64_t>(reference[v][c] + d, 0, lattice_max);
-            p[c] = snap ? snap->snap(x, c) : int32_t(x);
-            const double err = double(p[c] - reference[v][c] - motion[v][c]);
-            error2 += err * err;
-          }
-          const double cost = (squared_error ? error2 : std::sqrt(error2)) + lambda * (component_rates[0]->bits(0, q[0]) + component_rates[1]->bits(1, q[1]) +
-                                                                               component_rates[2]->bits(2, q[2]));
+          error2 += square[0][a];
+          error2 += square[1][b];
+          error2 += square[2][e];
+          const double cost =
+              (squared_error ? error2 : std::sqrt(error2)) + lambda * (rate[0][a] + rate[1][b] + rate[2][e]);
           if (cost < best_cost) {
             best_cost = cost;
-            best = q;
-            best_point = p;
+            best = {candidates[0][a], candidates[1][b], candidates[2][e]};
+            best_point = {point[0][a], point[1][b], point[2][e]};
           }
         }
     (*recon)[v] = best_point;
