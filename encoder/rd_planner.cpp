@@ -313,9 +313,8 @@ class Search {
     thread_local std::vector<Values> quantized_buffer;
     quantized_buffer.resize(count);
     Values* const quantized = quantized_buffer.data();  // not looked up per vertex
-    std::vector<int64_t> histogram[3];
-    for (int c = 0; c < 3; ++c) histogram[c].assign(size_t(quantizer.max_coded) + 1, 0);
     const MeshLattice* snap = params_.snap;
+    int32_t largest[3] = {0, 0, 0};
     for (size_t i = 0; i < count; ++i) {
       const Motion& d = values[i];
       const double dd[3] = {double(d[0]), double(d[1]), double(d[2])};
@@ -325,8 +324,14 @@ class Search {
           const int64_t target = int64_t(ordered_reference_[i][c]) + ordered_motion_[i][c];
           quantized[i][c] = snapped_value(*snap, quantizer, c, quantized[i][c], target - d[c], target);
         }
-      for (int c = 0; c < 3; ++c) ++histogram[c][size_t(std::abs(quantized[i][c]))];
+      for (int c = 0; c < 3; ++c) largest[c] = std::max(largest[c], std::abs(quantized[i][c]));
     }
+    // The histograms up to the largest magnitude, not to MaxCodedMv (up to 2^15 bins each, cleared
+    // at every quantization): choose_binarization leaves the empty bins above it out anyway.
+    thread_local std::vector<int64_t> histogram[3];
+    for (int c = 0; c < 3; ++c) histogram[c].assign(size_t(largest[c]) + 1, 0);
+    for (size_t i = 0; i < count; ++i)
+      for (int c = 0; c < 3; ++c) ++histogram[c][size_t(std::abs(quantized[i][c]))];
     const Binarization binarization = choose_binarization(histogram, coded);
     PerVertex& out = *out_buffer;
     out.binarization = binarization;
