@@ -9,6 +9,7 @@
 #include "cabac_encoder.h"
 #include "fixed_planner.h"
 #include "octree_plan.h"
+#include "p_mesh_tree_writer.h"
 #include "rate_model.h"
 #include "rd_planner.h"
 #include "spatial_prediction.h"
@@ -35,106 +36,6 @@ void collect_values(const CellPlan& plan, std::vector<int64_t> histogram[3]) {
   }
   for (const Values& q : plan.values) count_magnitudes(q, histogram);
 }
-
-// Codes a plan in the order of 7.3.7, counting what each kind of bin costs.
-class TreeWriter {
- public:
-  TreeWriter(CabacEncoder& cabac, ContextTable& contexts, Tracer& trace, const Quantizer& quantizer, int max_depth,
-             const Binarization& binarization, const Binarization& residual_binarization, bool spatial,
-             PMeshCoded* stats)
-      : cabac_(cabac), contexts_(contexts), trace_(trace), quantizer_(quantizer), max_depth_(max_depth),
-        binarization_(binarization), residual_binarization_(residual_binarization), spatial_(spatial),
-        stats_(*stats) {}
-
-  // 7.3.10 predicted_vertices( ).
-  void predicted(const PredictedVertices& p) {
-    for (size_t i = 0; i < p.vertices.size(); ++i)
-      vector(SyntaxElement::mv_residual, p.residuals[i], trace_.on() ? "[" + std::to_string(p.vertices[i]) + "]" : "",
-             p.classes.empty() ? nullptr : &p.classes[i]);
-  }
-
-  void cell(const CellPlan& plan, int depth) {
-    if (plan.vertices.empty()) return;
-    flag(SyntaxElement::cell_nonzero_flag, kCtxCellNonzero + std::min(depth, kDepthContexts - 1), plan.nonzero, depth);
-    if (!plan.nonzero) {
-      ++stats_.leaf_cells;
-      ++stats_.zero_cells;
-      return;
-    }
-    if (depth < max_depth_ && plan.vertices.size() >= 2)
-      flag(SyntaxElement::split_flag, kCtxSplit + std::min(depth, kDepthContexts - 1), plan.split, depth);
-    if (plan.split) {
-      for (const CellPlan& child : plan.children) cell(child, depth + 1);
-      return;
-    }
-    ++stats_.leaf_cells;
-    ++stats_.mode_cells[int(plan.mode)];
-    const uint64_t position = cabac_.bin_count();
-    ContextState* mode_ctx = &contexts_[kCtxCellMode];
-    ContextState* bin2_ctx = spatial_ ? &contexts_[kCtxCellModeBin2] : nullptr;
-    const int mode = int(plan.mode);
-    stats_.bits_modes += bin_bits(mode_ctx[0], mode > 0);
-    if (mode > 0) stats_.bits_modes += bin_bits(mode_ctx[1], mode > 1);
-    if (mode > 1 && bin2_ctx) stats_.bits_modes += bin_bits(*bin2_ctx, mode > 2);
-    encode_cell_mode_bins(cabac_, mode_ctx, bin2_ctx, mode);
-    trace_.element(position, SyntaxElement::cell_mode, int(plan.mode));
-    switch (plan.mode) {
-      case CellMode::direct:
-        for (size_t i = 0; i < plan.vertices.size(); ++i)
-          vector(SyntaxElement::direct_mv, plan.values[i], trace_.on() ? "[" + std::to_string(plan.vertices[i]) + "]" : "");
-        break;
-      case CellMode::mean: vector(SyntaxElement::mean_mv, plan.values[0], ""); break;
-      case CellMode::trilinear:
-        for (int k = 0; k < 8; ++k)
-          vector(SyntaxElement::corner_mv, plan.values[k], trace_.on() ? "[" + std::to_string(k) + "]" : "");
-        break;
-      case CellMode::predicted: break;  // residuals after the octree
-    }
-  }
-
- private:
-  void flag(SyntaxElement se, int ctx_idx, bool value, int depth) {
-    const uint64_t position = cabac_.bin_count();
-    stats_.bits_structure += bin_bits(contexts_[ctx_idx], value);
-    cabac_.encode_decision(contexts_[ctx_idx], value);
-    if (trace_.on()) trace_.element(position, se, value, "[d" + std::to_string(depth) + "]");
-  }
-
-  // classes: an mv_residual's context class per component (9.3.2), or null for class 0.
-  void vector(SyntaxElement se, const Values& q, const std::string& indices,
-              const std::array<uint8_t, 3>* classes = nullptr) {
-    const bool residual = se == SyntaxElement::mv_residual;
-    const Binarization& binarization_ = residual ? residual_binarization_ : this->binarization_;
-    for (int c = 0; c < 3; ++c) {
-      if (quantizer_.range[c] == 0) continue;
-      ContextState* prefix = &contexts_[residual ? residual_prefix_context(classes ? (*classes)[c] : 0, c)
-                                                 : kCtxMvPrefix + kMvPrefixContextsPerComponent * c];
-      const int64_t magnitude = std::abs(q[c]);
-      for (int64_t i = 0; i < std::min<int64_t>(magnitude + 1, binarization_.unary_cutoff); ++i)
-        stats_.bits_vectors += bin_bits(prefix[i], i < magnitude);
-      if (magnitude >= binarization_.unary_cutoff) {
-        const uint64_t x = (uint64_t(magnitude - binarization_.unary_cutoff) >> binarization_.eg_order) + 1;
-        int length = 0;
-        while ((x >> length) > 1) ++length;
-        stats_.bits_vectors += 2 * length + 1 + binarization_.eg_order;
-      }
-      stats_.bits_vectors += magnitude != 0;
-      const uint64_t position = cabac_.bin_count();
-      encode_uegk(cabac_, prefix, binarization_.unary_cutoff, binarization_.eg_order, q[c]);
-      if (trace_.on()) trace_.element(position, se, q[c], indices + "[" + std::to_string(c) + "]");
-    }
-  }
-
-  CabacEncoder& cabac_;
-  ContextTable& contexts_;
-  Tracer& trace_;
-  const Quantizer& quantizer_;
-  const int max_depth_;
-  const Binarization binarization_;
-  const Binarization residual_binarization_;
-  const bool spatial_;
-  PMeshCoded& stats_;
-};
 
 // log2( 1 + m ), the bits estimate of a magnitude m: tabulated for the small magnitudes most
 // motions and residuals have (the estimates sum it over every vertex for each candidate).
@@ -209,8 +110,10 @@ const std::vector<LatticePoint>& fit_geometry(const PMeshParams& params, const s
   return params.key_positions ? *params.key_positions : reference;
 }
 
+// open_fits: where given, open_loop_fits of every ridge on the fit's geometry of this reference.
 Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<LatticePoint>& current,
-                  const PMeshParams& params, const ContextTable& contexts, const MeshLattice* snap) {
+                  const PMeshParams& params, const ContextTable& contexts, const MeshLattice* snap,
+                  const AffineFits* open_fits) {
   const size_t count = reference.size();
   Planned out;
   out.motion.resize(count);
@@ -268,7 +171,8 @@ Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<
       const int ridges = params.affine_prediction ? 4 : 1, weights = params.residual_prediction ? 4 : 1;
       double least = 0;
       const std::vector<std::vector<Motion>> by_ridge =
-          open_loop_residuals_by_ridge(*params.neighbourhood, fit_geometry(params, reference), motion, ridges);
+          open_fits ? open_loop_residuals_by_ridge(*params.neighbourhood, *open_fits, motion, ridges)
+                    : open_loop_residuals_by_ridge(*params.neighbourhood, fit_geometry(params, reference), motion, ridges);
       for (int ridge = 0; ridge < ridges; ++ridge) {
         const std::vector<Motion>& fitted = by_ridge[size_t(ridge)];
         for (int w = 0; w < weights; ++w) {
@@ -325,12 +229,15 @@ std::vector<LatticePoint> extrapolate(const std::vector<LatticePoint>& reference
 
 // An estimate of the bits of the motion against reference (of the open-loop residuals when
 // spatial prediction is on): the sum over vertices and components of log2( 1 + |value| ).
+// open_fits: as for plan_mesh.
 double estimated_bits(const std::vector<LatticePoint>& reference, const std::vector<LatticePoint>& current,
-                      const PMeshParams& params, int affine_ridge) {
+                      const PMeshParams& params, int affine_ridge, const AffineFits* open_fits) {
   std::vector<Motion> motion(reference.size());
   for (size_t v = 0; v < motion.size(); ++v)
     for (int c = 0; c < 3; ++c) motion[v][c] = int64_t(current[v][c]) - reference[v][c];
-  if (params.neighbourhood)
+  if (params.neighbourhood && open_fits)
+    motion = open_loop_residuals(*params.neighbourhood, *open_fits, motion, affine_ridge);
+  else if (params.neighbourhood)
     motion = open_loop_residuals(*params.neighbourhood, fit_geometry(params, reference), motion, affine_ridge);
   double sum = 0;
   for (const Motion& m : motion)
@@ -350,16 +257,22 @@ PMeshCoded code_p_mesh(const std::vector<LatticePoint>& previous, const std::vec
   const bool rdo = params.mode != Mode::fixed && !(params.overrides && params.overrides->plan);
   std::vector<LatticePoint> extrapolated;
   int temporal_weight = 0;
+  // With the key geometry, the fit's geometry is the same for every reference tried and every
+  // P-mesh of the GOM: the geometric part of the open-loop fits set up once, for the estimates and
+  // the RD search (kept per thread: the P-meshes of a GOM are coded one after another).
+  thread_local OpenLoopFitCache open_fits;
+  const bool shared_fits = params.neighbourhood && params.affine_prediction && params.key_positions && rdo;
+  const AffineFits* fits = shared_fits ? &open_fits.fits(*params.neighbourhood, *params.key_positions, 0xe) : nullptr;
   if (temporal_present && rdo) {
     // An extrapolation must promise 5 % fewer bits than the reference itself: the estimate does
     // not see how the extrapolation's errors weaken mean and trilinear cells.
     // With affine prediction, estimated with its middle ridge.
     const int ridge = params.affine_prediction ? 2 : 0;
-    double least = 0.95 * estimated_bits(previous, current, params, ridge);
+    double least = 0.95 * estimated_bits(previous, current, params, ridge, fits);
     for (int w = 1; w < 4; ++w) {
       std::vector<LatticePoint> candidate =
           extrapolate(previous, *params.before_reference, kTemporalWeight[w], params.position_bits);
-      const double bits = estimated_bits(candidate, current, params, ridge);
+      const double bits = estimated_bits(candidate, current, params, ridge, fits);
       if (bits < least) {
         least = bits;
         temporal_weight = w;
@@ -367,11 +280,11 @@ PMeshCoded code_p_mesh(const std::vector<LatticePoint>& previous, const std::vec
       }
     }
   }
-  Planned planned = plan_mesh(temporal_weight != 0 ? extrapolated : previous, current, params, contexts, snap);
+  Planned planned = plan_mesh(temporal_weight != 0 ? extrapolated : previous, current, params, contexts, snap, fits);
   // Without spatial prediction the estimate does not see what the octree's cells make of an
   // extrapolation: the RD search on the reference itself decides.
   if (temporal_weight != 0 && params.neighbourhood == nullptr) {
-    Planned unextrapolated = plan_mesh(previous, current, params, contexts, snap);
+    Planned unextrapolated = plan_mesh(previous, current, params, contexts, snap, fits);
     if (unextrapolated.cost <= planned.cost) {
       planned = std::move(unextrapolated);
       temporal_weight = 0;
@@ -427,15 +340,20 @@ PMeshCoded code_p_mesh(const std::vector<LatticePoint>& previous, const std::vec
     // Residual prediction and affine prediction: the weight, then the ridge, whose coding of the
     // predicted vertices has the least J (or the ones a test stream forces).
     const std::vector<LatticePoint> octree_reconstruction = out.reconstruction;
+    const int forced_weight = overrides && overrides->residual_weight ? overrides->residual_weight(params.mesh_index) : -1;
+    const int forced_ridge = overrides && overrides->affine_ridge ? overrides->affine_ridge(params.mesh_index) : -1;
+    // Every ridge tried: the geometric part of the predicted vertices' fits, the same for each
+    // candidate (which neighbours are known does not depend on the coding), set up once.
+    AffineFits candidate_fits;
+    const bool every_ridge = params.affine_prediction && forced_ridge < 0 && rdo;
+    if (every_ridge) candidate_fits = predicted_fits(*params.neighbourhood, marks, fit_geometry(params, reference), 0xe);
     auto code_with = [&](int weight, int ridge, std::vector<LatticePoint>* reconstruction) {
       *reconstruction = octree_reconstruction;
       return code_predicted_vertices(*params.neighbourhood, marks, reference, motion, quantizer, rates, lambda,
                                      params.squared_error, params.position_bits, reconstruction, snap,
                                      params.residual_context ? &class_rates : nullptr, weight, ridge,
-                                     params.key_positions);
+                                     params.key_positions, every_ridge ? &candidate_fits : nullptr);
     };
-    const int forced_weight = overrides && overrides->residual_weight ? overrides->residual_weight(params.mesh_index) : -1;
-    const int forced_ridge = overrides && overrides->affine_ridge ? overrides->affine_ridge(params.mesh_index) : -1;
     out.residual_weight = params.residual_prediction && forced_weight >= 0 ? forced_weight : planned.residual_weight;
     out.affine_ridge = params.affine_prediction && forced_ridge >= 0 ? forced_ridge : planned.affine_ridge;
     predicted = code_with(out.residual_weight, out.affine_ridge, &out.reconstruction);

@@ -1,7 +1,11 @@
 // The encoder's shortcuts give what the long way gives, to the bit: the RD search that stops a
 // cell's distortion sum once that cell cannot win against the search that sums every vertex
-// (which the lambda grid needs), the inline rounding of the quantizer against std::llround, and
-// the open-loop residuals of every affine ridge at once against those of each ridge alone.
+// (which the lambda grid needs), the inline rounding of the quantizer against std::llround, the
+// open-loop residuals of every affine ridge at once against those of each ridge alone, and the
+// affine fits' geometry set up once and shared (by the temporal candidates' estimates and by the
+// predicted vertices' candidate codings) against each fit set up on its own, and the trilinear
+// cells' errors four at a time in doubles against trilinear_motion's integers, and the trilinear
+// fit's sums four at a time against the sums one element at a time.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -12,7 +16,9 @@
 #include "contexts.h"
 #include "neighbourhood.h"
 #include "octree_plan.h"
+#include "rate_model.h"
 #include "rd_planner.h"
+#include "rd_search_parts.h"
 #include "spatial_prediction.h"
 
 using namespace d3dmc;
@@ -135,4 +141,210 @@ TEST(RdSearch, EveryRidgeAtOnceGivesEachRidgesResiduals) {
   EXPECT_EQ(mean_only[0], by_ridge[0]);
 }
 
+// The fits' geometry taken from positions other than the reference's (the key geometry), and
+// shared by two motion fields (as by the references of two temporal weights).
+TEST(RdSearch, SharedOpenLoopFitsGiveEachFitsResiduals) {
+  const Cloud c = cloud(4000, 5), other = cloud(4000, 6);
+  const enc::Neighbourhood neighbourhood = enc::build_neighbourhood(uint32_t(c.reference.size()), c.faces);
+  const std::vector<LatticePoint>& geometry = other.reference;
+  const enc::AffineFits fits = enc::open_loop_fits(neighbourhood, geometry, 0xe);
+  for (const std::vector<enc::Motion>* motion : {&c.motion, &other.motion}) {
+    const std::vector<std::vector<enc::Motion>> by_ridge = enc::open_loop_residuals_by_ridge(neighbourhood, fits, *motion, 4);
+    ASSERT_EQ(by_ridge, enc::open_loop_residuals_by_ridge(neighbourhood, geometry, *motion, 4));
+    for (int ridge = 0; ridge < 4; ++ridge)
+      EXPECT_EQ(enc::open_loop_residuals(neighbourhood, fits, *motion, ridge),
+                enc::open_loop_residuals(neighbourhood, geometry, *motion, ridge))
+          << ridge;
+  }
+  EXPECT_NE(enc::open_loop_residuals(neighbourhood, fits, c.motion, 2), enc::open_loop_residuals(neighbourhood, c.motion))
+      << "the fit corrects the mean";
+}
+
+// The predicted vertices coded with the fits' geometry set up once for their marks, at every
+// ridge, against the coding that sets up each vertex's fit itself: the same residuals, the same
+// reconstruction, the same J.
+TEST(RdSearch, SharedPredictedFitsCodeAsEachFitAlone) {
+  const Cloud c = cloud(3000, 7), key = cloud(3000, 8);
+  const enc::Neighbourhood neighbourhood = enc::build_neighbourhood(uint32_t(c.reference.size()), c.faces);
+  std::mt19937_64 random(9);
+  std::vector<uint8_t> marks(c.reference.size());
+  for (uint8_t& m : marks) m = random() % 3 != 0;
+  const enc::Quantizer quantizer(c.motion, 8);
+  const bool coded[3] = {true, true, true};
+  const ContextTable contexts = initial_contexts();
+  const enc::ValueRates rates(contexts, enc::Binarization{}, quantizer.max_coded, coded, kCtxResidualPrefix);
+  std::vector<LatticePoint> octree(c.reference.size());
+  for (size_t v = 0; v < octree.size(); ++v)
+    for (int k = 0; k < 3; ++k) octree[v][size_t(k)] = int32_t(c.reference[v][size_t(k)] + c.motion[v][size_t(k)] / 2);
+  for (const std::vector<LatticePoint>* key_positions : {static_cast<const std::vector<LatticePoint>*>(nullptr), &key.reference}) {
+    const enc::AffineFits fits =
+        enc::predicted_fits(neighbourhood, marks, key_positions ? *key_positions : c.reference, 0xe);
+    for (int ridge = 1; ridge < 4; ++ridge) {
+      std::vector<LatticePoint> alone = octree, shared = octree;
+      const enc::PredictedVertices a = enc::code_predicted_vertices(neighbourhood, marks, c.reference, c.motion, quantizer, rates,
+                                                                    0.5, false, 14, &alone, nullptr, nullptr, 0, ridge, key_positions);
+      const enc::PredictedVertices b = enc::code_predicted_vertices(neighbourhood, marks, c.reference, c.motion, quantizer, rates,
+                                                                    0.5, false, 14, &shared, nullptr, nullptr, 0, ridge, key_positions, &fits);
+      EXPECT_EQ(a.vertices, b.vertices) << ridge;
+      EXPECT_EQ(a.residuals, b.residuals) << ridge;
+      EXPECT_EQ(alone, shared) << ridge;
+      EXPECT_EQ(a.cost, b.cost) << ridge;
+    }
+  }
+}
+
+// The cache gives the fits of the neighbourhood and geometry asked for, whatever it held before.
+TEST(RdSearch, TheOpenLoopFitCacheFollowsItsInputs) {
+  const Cloud c = cloud(2000, 12), other = cloud(2000, 13);
+  const enc::Neighbourhood first = enc::build_neighbourhood(uint32_t(c.reference.size()), c.faces);
+  std::vector<Triangle> faces;
+  for (uint32_t v = 3; v < c.reference.size(); ++v) faces.push_back({v - 3, v - 1, v});
+  const enc::Neighbourhood second = enc::build_neighbourhood(uint32_t(c.reference.size()), faces);
+  ASSERT_NE(first.neighbours, second.neighbours);
+  enc::OpenLoopFitCache cache;
+  const std::pair<const enc::Neighbourhood*, const std::vector<LatticePoint>*> inputs[] = {
+      {&first, &c.reference}, {&first, &c.reference}, {&first, &other.reference}, {&second, &other.reference},
+      {&first, &c.reference}};
+  for (const auto& [neighbourhood, geometry] : inputs) {
+    const enc::AffineFits& fits = cache.fits(*neighbourhood, *geometry, 0xe);
+    for (int ridge = 1; ridge < 4; ++ridge) {
+      ASSERT_EQ(enc::open_loop_residuals(*neighbourhood, fits, c.motion, ridge),
+                enc::open_loop_residuals(*neighbourhood, *geometry, c.motion, ridge))
+          << ridge;
+    }
+  }
+}
+
+// Random cells of every size, corners of either sign and vertices anywhere in them: the errors in
+// doubles are those of trilinear_motion's integers, squared or not, to the bit.
+TEST(RdSearch, TrilinearErrorsFourAtATimeAreTrilinearMotionsErrors) {
+  std::mt19937_64 random(21);
+  uint32_t computed = 0;
+  for (int s : {0, 1, 2, 5, 9, 14})
+    for (int64_t spread : {int64_t{40}, int64_t{5000}, int64_t{1} << 24})
+      for (bool squared : {false, true})
+        for (int trial = 0; trial < 8; ++trial) {
+          enc::Motion corner[8];
+          for (enc::Motion& m : corner)
+            for (int64_t& x : m) x = int64_t(random() % uint64_t(2 * spread + 1)) - spread;
+          ASSERT_TRUE(enc::rd::trilinear_exact_in_doubles(corner, s));
+          enc::rd::TrilinearCell cell;
+          for (int k = 0; k < 8; ++k)
+            for (int c = 0; c < 3; ++c) cell.corner[k][c] = double(corner[k][size_t(c)]);
+          const LatticePoint origin{int32_t(random() % 4096), int32_t(random() % 4096), int32_t(random() % 4096)};
+          for (int c = 0; c < 3; ++c) cell.origin[c] = double(origin[size_t(c)]);
+          cell.s = s;
+          cell.squared = squared;
+          constexpr uint32_t kCount = 19;
+          double p[3][kCount], m[3][kCount], fast[kCount];
+          int64_t u[kCount][3], motion[kCount][3];
+          for (uint32_t k = 0; k < kCount; ++k)
+            for (int c = 0; c < 3; ++c) {
+              u[k][c] = int64_t(random() % (uint64_t{1} << s));
+              motion[k][c] = int64_t(random() % uint64_t(2 * spread + 1)) - spread;
+              p[c][k] = double(origin[size_t(c)] + u[k][c]);
+              m[c][k] = double(motion[k][c]);
+            }
+          const uint32_t done = enc::rd::trilinear_errors(cell, p[0], p[1], p[2], m[0], m[1], m[2], kCount, fast);
+          ASSERT_LE(done, kCount);
+          computed += done;
+          for (uint32_t k = 0; k < done; ++k) {
+            const enc::Motion r = enc::trilinear_motion(corner, u[k], s);
+            const double x = double(r[0] - motion[k][0]), y = double(r[1] - motion[k][1]), z = double(r[2] - motion[k][2]);
+            const double expected = squared ? x * x + y * y + z * z : std::sqrt(x * x + y * y + z * z);
+            ASSERT_EQ(fast[k], expected) << "s " << s << " spread " << spread << " vertex " << k;
+          }
+        }
+#if defined(__x86_64__) && defined(__GNUC__)
+  if (__builtin_cpu_supports("avx2")) {
+    EXPECT_GT(computed, 0u) << "the four-wide path was taken";
+  }
+#endif
+  enc::Motion wide[8] = {};
+  wide[3][1] = int64_t{1} << 45;
+  EXPECT_FALSE(enc::rd::trilinear_exact_in_doubles(wide, 3)) << "beyond doubles' exact integers";
+}
+
+// The Exp-Golomb code lengths from the highest one, against the count of halvings.
+TEST(RdSearch, ExpGolombLengthsAsCounted) {
+  auto counted = [](uint64_t value, int k) {
+    const uint64_t x = (value >> k) + 1;
+    int length = 0;
+    while ((x >> length) > 1) ++length;
+    return 2 * length + 1 + k;
+  };
+  std::mt19937_64 random(31);
+  for (int k = 0; k < 8; ++k) {
+    for (uint64_t value = 0; value < 5000; ++value) ASSERT_EQ(enc::ValueRates::exp_golomb_bits(value, k), counted(value, k));
+    for (int trial = 0; trial < 1000; ++trial) {
+      const uint64_t value = random() >> (random() % 64);
+      ASSERT_EQ(enc::ValueRates::exp_golomb_bits(value, k), counted(value, k)) << value;
+    }
+    ASSERT_EQ(enc::ValueRates::exp_golomb_bits(~uint64_t{0}, k), counted(~uint64_t{0}, k));
+  }
+}
+
+// fit_trilinear as its sums are written down, one element after another.
+void fit_trilinear_long_way(const std::vector<LatticePoint>& reference, const std::vector<enc::Motion>& motion,
+                            const uint32_t* vertices, size_t count, const LatticePoint& origin, int s, double corners[8][3]) {
+  const double inverse_size = 1 / double(int64_t{1} << s);
+  double mean[3] = {0, 0, 0};
+  for (size_t i = 0; i < count; ++i)
+    for (int c = 0; c < 3; ++c) mean[c] += double(motion[vertices[i]][size_t(c)]);
+  for (double& m : mean) m /= double(count);
+  double a[8][8] = {}, b[8][3] = {};
+  for (size_t i = 0; i < count; ++i) {
+    const uint32_t v = vertices[i];
+    double t[3], w[8];
+    for (int c = 0; c < 3; ++c) t[c] = double(reference[v][size_t(c)] - origin[size_t(c)]) * inverse_size;
+    for (int k = 0; k < 8; ++k)
+      w[k] = ((k & 1) ? t[0] : 1 - t[0]) * (((k >> 1) & 1) ? t[1] : 1 - t[1]) * ((k >> 2) ? t[2] : 1 - t[2]);
+    for (int r = 0; r < 8; ++r) {
+      for (int k = r; k < 8; ++k) a[r][k] += w[r] * w[k];
+      for (int c = 0; c < 3; ++c) b[r][c] += w[r] * (double(motion[v][size_t(c)]) - mean[c]);
+    }
+  }
+  double trace = 0;
+  for (int r = 0; r < 8; ++r) {
+    for (int k = 0; k < r; ++k) a[r][k] = a[k][r];
+    trace += a[r][r];
+  }
+  for (int r = 0; r < 8; ++r) a[r][r] += 1e-6 * trace / 8 + 1e-12;
+  for (int col = 0; col < 8; ++col) {
+    int pivot = col;
+    for (int r = col + 1; r < 8; ++r)
+      if (std::fabs(a[r][col]) > std::fabs(a[pivot][col])) pivot = r;
+    std::swap(a[col], a[pivot]);
+    std::swap(b[col], b[pivot]);
+    for (int r = col + 1; r < 8; ++r) {
+      const double f = a[r][col] / a[col][col];
+      for (int k = col; k < 8; ++k) a[r][k] -= f * a[col][k];
+      for (int c = 0; c < 3; ++c) b[r][c] -= f * b[col][c];
+    }
+  }
+  for (int row = 7; row >= 0; --row)
+    for (int c = 0; c < 3; ++c) {
+      double sum = b[row][c];
+      for (int k = row + 1; k < 8; ++k) sum -= a[row][k] * b[k][c];
+      b[row][c] = sum / a[row][row];
+    }
+  for (int k = 0; k < 8; ++k)
+    for (int c = 0; c < 3; ++c) corners[k][c] = b[k][c] + mean[c];
+}
+
+// The trilinear fit (its sums four at a time where the processor allows) against the long way.
+TEST(RdSearch, TheTrilinearFitSumsAsOneElementAtATime) {
+  const Cloud c = cloud(3000, 11);
+  std::vector<uint32_t> vertices(c.reference.size());
+  for (uint32_t v = 0; v < vertices.size(); ++v) vertices[v] = v;
+  for (size_t count : {size_t(9), size_t(100), size_t(3000)}) {
+    double fast[8][3], slow[8][3];
+    enc::fit_trilinear(c.reference, c.motion, vertices.data(), count, LatticePoint{0, 0, 0}, 12, fast);
+    fit_trilinear_long_way(c.reference, c.motion, vertices.data(), count, LatticePoint{0, 0, 0}, 12, slow);
+    for (int k = 0; k < 8; ++k)
+      for (int j = 0; j < 3; ++j) ASSERT_EQ(fast[k][j], slow[k][j]) << count << " " << k << " " << j;
+  }
+}
+
 }  // namespace
+
