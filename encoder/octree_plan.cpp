@@ -106,7 +106,8 @@ bool fit_avx2() {
 }  // namespace
 
 void fit_trilinear(const std::vector<LatticePoint>& reference, const std::vector<Motion>& motion,
-                   const uint32_t* vertices, size_t count, const LatticePoint& origin, int s, double corners[8][3]) {
+                   const uint32_t* vertices, size_t count, const LatticePoint& origin, int s, double corners[8][3],
+                   bool vectorized) {
   const double size = double(int64_t{1} << s);
   const double inverse_size = 1 / size;  // exact: size is a power of two, and so x / size == x * inverse_size
   double mean[3] = {0, 0, 0};
@@ -117,8 +118,9 @@ void fit_trilinear(const std::vector<LatticePoint>& reference, const std::vector
   for (int r = 0; r < 8; ++r)
     for (int c = 0; c < 3; ++c) corners[r][c] = 0;
   bool summed = false;
+  (void)vectorized;
 #if defined(__x86_64__) && defined(__GNUC__)
-  if (fit_avx2()) {
+  if (vectorized && fit_avx2()) {
     fit_sums_avx2(reference, motion, vertices, count, origin, inverse_size, mean, a, corners);
     summed = true;
   }

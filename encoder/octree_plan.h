@@ -100,9 +100,12 @@ inline Motion trilinear_motion(const Motion corner[8], const int64_t u[3], int s
 }
 
 // Least-squares corner vectors (the paper's o = (W^T W)^-1 W^T d), regularized towards the
-// cell's mean so that corners no vertex weighs stay near the data.
+// cell's mean so that corners no vertex weighs stay near the data. vectorized: the sums four
+// elements at a time where the processor has AVX2, the same to the bit as one at a time (false:
+// one at a time, which the tests compare them with).
 void fit_trilinear(const std::vector<LatticePoint>& reference, const std::vector<Motion>& motion,
-                   const uint32_t* vertices, size_t count, const LatticePoint& origin, int s, double corners[8][3]);
+                   const uint32_t* vertices, size_t count, const LatticePoint& origin, int s, double corners[8][3],
+                   bool vectorized = true);
 
 // The reconstruction a conforming decoder makes of a plan (8.4.4-8.4.6 mirrored); the vertices
 // of predicted cells are left for code_predicted_vertices (8.4.7). snap: the P-mesh's mesh

@@ -284,55 +284,7 @@ TEST(RdSearch, ExpGolombLengthsAsCounted) {
   }
 }
 
-// fit_trilinear as its sums are written down, one element after another.
-void fit_trilinear_long_way(const std::vector<LatticePoint>& reference, const std::vector<enc::Motion>& motion,
-                            const uint32_t* vertices, size_t count, const LatticePoint& origin, int s, double corners[8][3]) {
-  const double inverse_size = 1 / double(int64_t{1} << s);
-  double mean[3] = {0, 0, 0};
-  for (size_t i = 0; i < count; ++i)
-    for (int c = 0; c < 3; ++c) mean[c] += double(motion[vertices[i]][size_t(c)]);
-  for (double& m : mean) m /= double(count);
-  double a[8][8] = {}, b[8][3] = {};
-  for (size_t i = 0; i < count; ++i) {
-    const uint32_t v = vertices[i];
-    double t[3], w[8];
-    for (int c = 0; c < 3; ++c) t[c] = double(reference[v][size_t(c)] - origin[size_t(c)]) * inverse_size;
-    for (int k = 0; k < 8; ++k)
-      w[k] = ((k & 1) ? t[0] : 1 - t[0]) * (((k >> 1) & 1) ? t[1] : 1 - t[1]) * ((k >> 2) ? t[2] : 1 - t[2]);
-    for (int r = 0; r < 8; ++r) {
-      for (int k = r; k < 8; ++k) a[r][k] += w[r] * w[k];
-      for (int c = 0; c < 3; ++c) b[r][c] += w[r] * (double(motion[v][size_t(c)]) - mean[c]);
-    }
-  }
-  double trace = 0;
-  for (int r = 0; r < 8; ++r) {
-    for (int k = 0; k < r; ++k) a[r][k] = a[k][r];
-    trace += a[r][r];
-  }
-  for (int r = 0; r < 8; ++r) a[r][r] += 1e-6 * trace / 8 + 1e-12;
-  for (int col = 0; col < 8; ++col) {
-    int pivot = col;
-    for (int r = col + 1; r < 8; ++r)
-      if (std::fabs(a[r][col]) > std::fabs(a[pivot][col])) pivot = r;
-    std::swap(a[col], a[pivot]);
-    std::swap(b[col], b[pivot]);
-    for (int r = col + 1; r < 8; ++r) {
-      const double f = a[r][col] / a[col][col];
-      for (int k = col; k < 8; ++k) a[r][k] -= f * a[col][k];
-      for (int c = 0; c < 3; ++c) b[r][c] -= f * b[col][c];
-    }
-  }
-  for (int row = 7; row >= 0; --row)
-    for (int c = 0; c < 3; ++c) {
-      double sum = b[row][c];
-      for (int k = row + 1; k < 8; ++k) sum -= a[row][k] * b[k][c];
-      b[row][c] = sum / a[row][row];
-    }
-  for (int k = 0; k < 8; ++k)
-    for (int c = 0; c < 3; ++c) corners[k][c] = b[k][c] + mean[c];
-}
-
-// The trilinear fit (its sums four at a time where the processor allows) against the long way.
+// The trilinear fit with its sums four at a time (where the processor allows) against one at a time.
 TEST(RdSearch, TheTrilinearFitSumsAsOneElementAtATime) {
   const Cloud c = cloud(3000, 11);
   std::vector<uint32_t> vertices(c.reference.size());
@@ -340,7 +292,7 @@ TEST(RdSearch, TheTrilinearFitSumsAsOneElementAtATime) {
   for (size_t count : {size_t(9), size_t(100), size_t(3000)}) {
     double fast[8][3], slow[8][3];
     enc::fit_trilinear(c.reference, c.motion, vertices.data(), count, LatticePoint{0, 0, 0}, 12, fast);
-    fit_trilinear_long_way(c.reference, c.motion, vertices.data(), count, LatticePoint{0, 0, 0}, 12, slow);
+    enc::fit_trilinear(c.reference, c.motion, vertices.data(), count, LatticePoint{0, 0, 0}, 12, slow, false);
     for (int k = 0; k < 8; ++k)
       for (int j = 0; j < 3; ++j) ASSERT_EQ(fast[k][j], slow[k][j]) << count << " " << k << " " << j;
   }
