@@ -201,8 +201,8 @@ class Search {
 
   static constexpr uint32_t kBlock = rd::kBlock;
 
-  // Whether the errors against motion r may be taken from the motion as doubles (euclidean_errors,
-  // squared_errors): no mesh lattice, and every difference exact.
+  // Whether the errors against motion r may be taken from the motion as doubles (rd::distances):
+  // no mesh lattice, and every difference exact.
   bool doubles_exact(const Motion& r) const {
     constexpr int64_t kExact = int64_t{1} << 50;
     return exact_motion_ && std::abs(r[0]) < kExact && std::abs(r[1]) < kExact && std::abs(r[2]) < kExact;
@@ -215,8 +215,8 @@ class Search {
     const double* mx = ordered_x_.data() + begin;
     const double* my = ordered_y_.data() + begin;
     const double* mz = ordered_z_.data() + begin;
-    if (params_.squared_error) rd::squared_errors(rx, ry, rz, mx, my, mz, end - begin, error);
-    else rd::euclidean_errors(rx, ry, rz, mx, my, mz, end - begin, error);
+    if (params_.squared_error) rd::distances<true>(rx, ry, rz, mx, my, mz, end - begin, error);
+    else rd::distances<false>(rx, ry, rz, mx, my, mz, end - begin, error);
   }
 
   // The distortion of the vertex at place i of the search's order reconstructed with motion r

@@ -91,10 +91,12 @@ CellPlan build_cell_plan(const PlanTree& tree, size_t n, const std::vector<uint8
 // The sweeps' block of vertices: their errors are computed together, then summed in order.
 inline constexpr uint32_t kBlock = 16;
 
-// error[ k ] = the Euclidean distance of (rx, ry, rz) from (mx[ k ], my[ k ], mz[ k ]), k < count,
-// as euclidean computes it: two at a time where SSE2 is there (sqrt is exact IEEE either way).
-inline void euclidean_errors(double rx, double ry, double rz, const double* mx, const double* my, const double* mz,
-                             uint32_t count, double* error) {
+// error[ k ] = the squared distance of (rx, ry, rz) from (mx[ k ], my[ k ], mz[ k ]), k < count,
+// x x + y y + z z in that order, and for the Euclidean distance its square root (as euclidean
+// computes it): two at a time where SSE2 is there (sqrt is exact IEEE either way).
+template <bool kSquared>
+inline void distances(double rx, double ry, double rz, const double* mx, const double* my, const double* mz,
+                      uint32_t count, double* error) {
   uint32_t k = 0;
 #if defined(__SSE2__)
   const __m128d x0 = _mm_set1_pd(rx), y0 = _mm_set1_pd(ry), z0 = _mm_set1_pd(rz);
@@ -102,28 +104,13 @@ inline void euclidean_errors(double rx, double ry, double rz, const double* mx, 
     const __m128d x = _mm_sub_pd(x0, _mm_loadu_pd(mx + k));
     const __m128d y = _mm_sub_pd(y0, _mm_loadu_pd(my + k));
     const __m128d z = _mm_sub_pd(z0, _mm_loadu_pd(mz + k));
-    _mm_storeu_pd(error + k, _mm_sqrt_pd(_mm_add_pd(_mm_add_pd(_mm_mul_pd(x, x), _mm_mul_pd(y, y)), _mm_mul_pd(z, z))));
-  }
-#endif
-  for (; k < count; ++k) error[k] = euclidean(rx - mx[k], ry - my[k], rz - mz[k]);
-}
-
-// The same squared: x x + y y + z z, in that order.
-inline void squared_errors(double rx, double ry, double rz, const double* mx, const double* my, const double* mz,
-                           uint32_t count, double* error) {
-  uint32_t k = 0;
-#if defined(__SSE2__)
-  const __m128d x0 = _mm_set1_pd(rx), y0 = _mm_set1_pd(ry), z0 = _mm_set1_pd(rz);
-  for (; k + 2 <= count; k += 2) {
-    const __m128d x = _mm_sub_pd(x0, _mm_loadu_pd(mx + k));
-    const __m128d y = _mm_sub_pd(y0, _mm_loadu_pd(my + k));
-    const __m128d z = _mm_sub_pd(z0, _mm_loadu_pd(mz + k));
-    _mm_storeu_pd(error + k, _mm_add_pd(_mm_add_pd(_mm_mul_pd(x, x), _mm_mul_pd(y, y)), _mm_mul_pd(z, z)));
+    const __m128d squared = _mm_add_pd(_mm_add_pd(_mm_mul_pd(x, x), _mm_mul_pd(y, y)), _mm_mul_pd(z, z));
+    _mm_storeu_pd(error + k, kSquared ? squared : _mm_sqrt_pd(squared));
   }
 #endif
   for (; k < count; ++k) {
     const double x = rx - mx[k], y = ry - my[k], z = rz - mz[k];
-    error[k] = x * x + y * y + z * z;
+    error[k] = kSquared ? x * x + y * y + z * z : euclidean(x, y, z);
   }
 }
 
