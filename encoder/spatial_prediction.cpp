@@ -9,17 +9,28 @@
 
 namespace d3dmc::enc {
 
+namespace {
+
+// The rounded mean of the motion of v's neighbours earlier in the prediction order, open loop.
+void earlier_neighbours_mean(const Neighbourhood& n, const std::vector<Motion>& motion, uint32_t v, int64_t mean[3]) {
+  int64_t sum[3] = {0, 0, 0}, count = 0;
+  for (uint32_t k = n.first[v]; k < n.first[v + 1]; ++k) {
+    const uint32_t u = n.neighbours[k];
+    if (n.rank[u] > n.rank[v]) continue;
+    ++count;
+    for (int c = 0; c < 3; ++c) sum[c] += motion[u][c];
+  }
+  for (int c = 0; c < 3; ++c) mean[c] = rounded_mean(sum[c], count);
+}
+
+}  // namespace
+
 std::vector<Motion> open_loop_residuals(const Neighbourhood& n, const std::vector<Motion>& motion) {
   std::vector<Motion> residual(motion.size());
   for (uint32_t v = 0; v < motion.size(); ++v) {
-    int64_t sum[3] = {0, 0, 0}, count = 0;
-    for (uint32_t k = n.first[v]; k < n.first[v + 1]; ++k) {
-      const uint32_t u = n.neighbours[k];
-      if (n.rank[u] > n.rank[v]) continue;
-      ++count;
-      for (int c = 0; c < 3; ++c) sum[c] += motion[u][c];
-    }
-    for (int c = 0; c < 3; ++c) residual[v][c] = motion[v][c] - rounded_mean(sum[c], count);
+    int64_t mean[3];
+    earlier_neighbours_mean(n, motion, v, mean);
+    for (int c = 0; c < 3; ++c) residual[v][c] = motion[v][c] - mean[c];
   }
   return residual;
 }
@@ -136,15 +147,8 @@ namespace {
 // residual[ r ][ v ] for each.
 void open_loop_residual(const Neighbourhood& n, const AffineGeometry& geometry, const std::vector<Motion>& motion,
                         uint32_t v, int first_ridge, int ridges, std::vector<Motion>* residual) {
-  int64_t sum[3] = {0, 0, 0}, count = 0;
-  for (uint32_t k = n.first[v]; k < n.first[v + 1]; ++k) {
-    const uint32_t u = n.neighbours[k];
-    if (n.rank[u] > n.rank[v]) continue;
-    ++count;
-    for (int c = 0; c < 3; ++c) sum[c] += motion[u][c];
-  }
   int64_t mean[3];
-  for (int c = 0; c < 3; ++c) mean[c] = rounded_mean(sum[c], count);
+  earlier_neighbours_mean(n, motion, v, mean);
   if (first_ridge == 0)
     for (int c = 0; c < 3; ++c) residual[0][v][c] = motion[v][c] - mean[c];
   if (ridges <= 1) return;
