@@ -93,7 +93,8 @@ const char* kUsage =
     "                         carried with every I-mesh (stream version 1.8)\n"
     "  --texcoord-bits N      texture coordinate lattice, 1..24 bits over the larger UV extent\n"
     "                         (default 16: off by at most extent / 131070)\n"
-    "  --draco-speed N        Draco encoder speed 0..10 (default 0: the smallest I-meshes)\n"
+    "  --draco-speed N        Draco encoder speed 0..10 for every I-mesh (default: each I-mesh at\n"
+    "                         speed 0 or 2, whichever codes it smaller)\n"
     "  --outliers P           coordinates so far from the rest that a lattice over them would put\n"
     "                         the other vertices on a few points (further from the median than\n"
     "                         1000 times the largest interquartile range): refuse (default, an\n"
@@ -277,6 +278,7 @@ int main(int argc, char** argv) {
   bool verbose = false;
   enc_cli::InputOptions input_options;
   enc::EncoderConfig config;
+  config.draco_speed = enc::kDracoSpeedSmallest;
   enc::Target target;
   int targets = 0;
   bool lambda_given = false, best_effort = false;
@@ -346,8 +348,11 @@ int main(int argc, char** argv) {
       else if (arg == "--no-hash") config.frame_hash = false;
       else if (arg == "--no-texcoords") config.texcoords = false;
       else if (arg == "--texcoord-bits") config.texcoord_bits = to_int(arg, value());
-      else if (arg == "--draco-speed") config.draco_speed = to_int(arg, value());
-      else if (arg == "--outliers") {
+      else if (arg == "--draco-speed") {
+        config.draco_speed = to_int(arg, value());
+        if (config.draco_speed < 0 || config.draco_speed > 10)
+          throw std::runtime_error("--draco-speed is 0 to 10, not " + std::to_string(config.draco_speed));
+      } else if (arg == "--outliers") {
         const std::string policy = value();
         if (policy == "refuse") config.outliers = enc::OutlierPolicy::refuse;
         else if (policy == "fit") config.outliers = enc::OutlierPolicy::fit;
@@ -396,8 +401,6 @@ int main(int argc, char** argv) {
     if (!(config.lambda >= 0)) throw std::runtime_error("--lambda must not be negative");
     if (config.threads < 0) throw std::runtime_error("--threads must not be negative (0: every core)");
     if (config.gom_length < 0) throw std::runtime_error("--gom must not be negative (0: no I-mesh forced by length)");
-    if (config.draco_speed < 0 || config.draco_speed > 10)
-      throw std::runtime_error("--draco-speed is 0 to 10, not " + std::to_string(config.draco_speed));
     if (config.fixed_threshold < 0) throw std::runtime_error("--threshold must not be negative");
     if (output == input) throw std::runtime_error("-o " + output + " is the input");
     const bool gltf_input = [&] {

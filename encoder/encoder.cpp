@@ -55,7 +55,8 @@ void validate_options(const EncoderConfig& config) {
   if (!(config.lambda >= 0) || !std::isfinite(config.lambda)) throw EncodeError("lambda must be a finite number >= 0");
   if (config.threads < 0) throw EncodeError("the thread count must not be negative");
   if (config.time_scale == 0) throw EncodeError("the time scale must be positive");
-  if (config.draco_speed < 0 || config.draco_speed > 10) throw EncodeError("the Draco speed must be 0 to 10");
+  if ((config.draco_speed < 0 || config.draco_speed > 10) && config.draco_speed != kDracoSpeedSmallest)
+    throw EncodeError("the Draco speed must be 0 to 10, or kDracoSpeedSmallest");
   if (config.gom_length < 0) throw EncodeError("the GOM length must not be negative");
   if (config.texcoord_bits < 1 || config.texcoord_bits > kMaxTexCoordBits)
     throw EncodeError("texture coordinate bits must be 1 to " + std::to_string(kMaxTexCoordBits));

@@ -100,6 +100,10 @@ const std::vector<ToolInfo>& coding_tool_table();
 bool parse_tools(const std::string& text, CodingTools* tools, std::string* error);
 std::string tools_text(const CodingTools& tools);  // "paper", "all" or the names of the tools on
 
+// EncoderConfig::draco_speed: each I-mesh coded at whichever of Draco's speeds 0 and 2 gives the
+// fewer bytes.
+inline constexpr int kDracoSpeedSmallest = -1;
+
 struct EncoderConfig {
   Mode mode = Mode::rdo;
   CodingTools tools = CodingTools::all();  // the best; paper() for a version 1.0 stream
@@ -127,7 +131,9 @@ struct EncoderConfig {
   bool texcoords = true;
   int texcoord_bits = 16;         // their lattice: 2^texcoord_bits values over the larger UV extent (1..24)
   bool measure_quality = true;    // EncodeResult::quality: d_m, Hausdorff, D_A, KG against the input
-  int draco_speed = 0;            // Draco encoder speed, 0 (smallest, decodes as fast) .. 10
+  int draco_speed = 0;            // Draco encoder speed, 0 (smallest, decodes as fast) .. 10, or
+                                  // kDracoSpeedSmallest: each I-mesh at whichever of speeds 0 and 2
+                                  // codes it in fewer bytes (d3dmc-enc's default)
   OutlierPolicy outliers = OutlierPolicy::refuse;  // coordinates that would collapse the lattice (outliers.h)
   bool squared_error = true;      // RDO: D sums squared vertex errors (what KG and RMSE measure);
                                   // false: Euclidean errors, the paper's d_m-like criterion

@@ -131,8 +131,10 @@ bool mappable(const std::vector<uint32_t>& sources, size_t vertex_count, size_t 
 
 uint64_t bytes_of(uint64_t bits) { return (bits + 7) / 8; }
 
-IntraCoded encode_intra(const std::vector<LatticePoint>& points, const std::vector<Triangle>& faces,
-                        bool preserve_order, int draco_speed, IntraOrderMode permutation_mode, bool vertex_map) {
+namespace {
+
+IntraCoded encode_intra_at(const std::vector<LatticePoint>& points, const std::vector<Triangle>& faces,
+                           bool preserve_order, int draco_speed, IntraOrderMode permutation_mode, bool vertex_map) {
   const std::unique_ptr<draco::Mesh> mesh = build_mesh(points, faces);
   IntraCoded out;
   if (!faces.empty()) {
@@ -176,6 +178,7 @@ IntraCoded encode_intra(const std::vector<LatticePoint>& points, const std::vect
     }
     if (best != IntraOrderMode::sequential) {
       out.mode = best;
+      out.order_bits = best_bits;
       out.draco = std::move(draco);
       out.source_vertex.resize(points.size());
       std::iota(out.source_vertex.begin(), out.source_vertex.end(), 0u);
@@ -203,6 +206,20 @@ IntraCoded encode_intra(const std::vector<LatticePoint>& points, const std::vect
   std::iota(out.source_vertex.begin(), out.source_vertex.end(), 0u);
   out.faces = std::move(decoded.faces);
   return out;
+}
+
+uint64_t coded_bytes(const IntraCoded& coded) { return coded.draco.size() + bytes_of(coded.order_bits); }
+
+}  // namespace
+
+IntraCoded encode_intra(const std::vector<LatticePoint>& points, const std::vector<Triangle>& faces,
+                        bool preserve_order, int draco_speed, IntraOrderMode permutation_mode, bool vertex_map) {
+  if (draco_speed != kDracoSpeedSmallest)
+    return encode_intra_at(points, faces, preserve_order, draco_speed, permutation_mode, vertex_map);
+  IntraCoded at_0 = encode_intra_at(points, faces, preserve_order, 0, permutation_mode, vertex_map);
+  IntraCoded at_2 = encode_intra_at(points, faces, preserve_order, 2, permutation_mode, vertex_map);
+  // Equal sizes keep speed 0, whose code was the default.
+  return coded_bytes(at_2) < coded_bytes(at_0) ? std::move(at_2) : std::move(at_0);
 }
 
 }  // namespace d3dmc::enc

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "canonical.h"
+#include "encoder.h"
 #include "syntax.h"
 
 namespace d3dmc::enc {
@@ -19,6 +20,7 @@ struct IntraCoded {
   std::vector<Triangle> draco_faces;
   std::vector<uint32_t> source_vertex;  // output vertex i is input vertex source_vertex[ i ]
   std::vector<Triangle> faces;          // as the decoder outputs them, in output vertex indices
+  uint64_t order_bits = 0;              // the code of the order after draco_data (alignment not counted)
 };
 
 // preserve_order: the output keeps the input's vertex order and count (edgebreaker with a
@@ -29,6 +31,9 @@ struct IntraCoded {
 // also keeps the order where edgebreaker splits vertices, and Draco sequential where it is
 // smaller; the smallest code is taken, or mode 4 where permutation_mode is edgebreaker_mapped.
 // Otherwise the output is in edgebreaker's order.
+// draco_speed: Draco's encoder speed, or kDracoSpeedSmallest for the smaller code of speeds 0 and
+// 2 (Draco's two edgebreaker set-ups that differ most: speed 0 is the smaller on large meshes,
+// speed 2 on some small ones, by 3 to 4 % on the shared sequences).
 IntraCoded encode_intra(const std::vector<LatticePoint>& points, const std::vector<Triangle>& faces,
                         bool preserve_order, int draco_speed,
                         IntraOrderMode permutation_mode = IntraOrderMode::sequential, bool vertex_map = false);

@@ -69,7 +69,8 @@ Coded run_d3dmc(const LoadedSequence& sequence, const CtcConfig& config, double 
   ec.lambda = config.param("lambda", ec.lambda);
   ec.fixed_threshold = config.param("threshold", 0);
   ec.gom_length = int(config.param("gom", 0));
-  ec.draco_speed = int(config.param("draco_speed", ec.draco_speed));
+  // As d3dmc-enc codes by default: each I-mesh at the smaller of Draco's speeds 0 and 2.
+  ec.draco_speed = int(config.param("draco_speed", enc::kDracoSpeedSmallest));
   ec.squared_error = config.param("squared_error", ec.squared_error ? 1 : 0) != 0;
   std::string tools_error;
   if (!config.tools.empty() && !enc::parse_tools(config.tools, &ec.tools, &tools_error))

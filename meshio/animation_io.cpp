@@ -132,6 +132,52 @@ WeldMap weld_by_position(std::vector<Mesh>& frames) {
   return map;
 }
 
+namespace {
+
+// A face's corners rotated so that its smallest vertex comes first (orientation kept).
+std::array<uint32_t, 3> rotated_to_smallest(const std::array<uint32_t, 3>& f) {
+  const int r = f[0] < f[1] ? (f[0] < f[2] ? 0 : 2) : (f[1] < f[2] ? 1 : 2);
+  return {f[size_t(r)], f[size_t((r + 1) % 3)], f[size_t((r + 2) % 3)]};
+}
+
+// The texture coordinates of a welded frame per corner of the original faces. The frame's faces
+// are the original ones over the welded vertices, less those welding closed up, though a decoder
+// may list them in another order and start each at another corner: each original face takes the
+// corners of the frame's face over the same vertices (the first of equal faces first), and a
+// face that welding closed up the first values met of its vertices.
+void unweld_texcoords(const Mesh& frame, const WeldMap& map, Mesh* out) {
+  constexpr uint32_t kNone = ~uint32_t{0};
+  std::multimap<std::array<uint32_t, 3>, uint32_t> faces_over;
+  std::vector<uint32_t> first_value(frame.positions.size(), kNone);
+  for (uint32_t f = 0; f < frame.faces.size(); ++f) {
+    for (int k = 0; k < 3; ++k)
+      if (first_value[frame.faces[f][size_t(k)]] == kNone) first_value[frame.faces[f][size_t(k)]] = frame.face_texcoords[f][size_t(k)];
+    faces_over.emplace(rotated_to_smallest(frame.faces[f]), f);
+  }
+  std::vector<std::array<uint32_t, 3>> corners;
+  corners.reserve(map.faces.size());
+  for (const auto& face : map.faces) {
+    const std::array<uint32_t, 3> w{map.welded[face[0]], map.welded[face[1]], map.welded[face[2]]};
+    std::array<uint32_t, 3> values{};
+    const auto it = faces_over.find(rotated_to_smallest(w));
+    if (it != faces_over.end()) {
+      const uint32_t f = it->second;
+      faces_over.erase(it);
+      int r = 0;
+      while (r < 3 && frame.faces[f][size_t(r)] != w[0]) ++r;
+      for (int k = 0; k < 3; ++k) values[size_t(k)] = frame.face_texcoords[f][size_t((r + k) % 3)];
+    } else {
+      for (int k = 0; k < 3; ++k) values[size_t(k)] = first_value[w[size_t(k)]];
+      if (values[0] == kNone || values[1] == kNone || values[2] == kNone) return;  // a vertex of no face: none
+    }
+    corners.push_back(values);
+  }
+  out->texcoords = frame.texcoords;
+  out->face_texcoords = std::move(corners);
+}
+
+}  // namespace
+
 Mesh unweld(const Mesh& frame, const WeldMap& map) {
   Mesh out;
   out.positions.reserve(map.welded.size());
@@ -142,6 +188,8 @@ Mesh unweld(const Mesh& frame, const WeldMap& map) {
     out.positions.push_back(frame.positions[w]);
   }
   out.faces = map.faces;
+  if (!frame.face_texcoords.empty() && frame.face_texcoords.size() == frame.faces.size())
+    unweld_texcoords(frame, map, &out);
   return out;
 }
 

@@ -94,6 +94,28 @@ TEST_F(CliFormats, GltfInBakedAndWeldedAndOutAsMorphTargets) {
   const Mesh raw = read_mesh(path("raw/f_05.ply"));
   EXPECT_EQ(1728u, raw.positions.size());
   EXPECT_EQ(read_weld_map(path("fox.weld")).faces, raw.faces);
+  // And as OBJ with the texture coordinates: each of the file's vertices has one TEXCOORD_0, which
+  // every corner of it has again, within half a step of the 16-bit lattice.
+  r = run(kDecoder + " " + path("fox.d3dmc") + " -q --unweld " + path("fox.weld") + " -o " + path("raw/f_%02d.obj"));
+  ASSERT_EQ(0, r.status) << r.output;
+  const Mesh raw_obj = read_mesh(path("raw/f_03.obj"));
+  ASSERT_EQ(raw_obj.faces, raw.faces);
+  ASSERT_EQ(raw_obj.face_texcoords.size(), raw_obj.faces.size());
+  AnimationOptions unwelded;
+  unwelded.weld = false;
+  const Mesh file = read_gltf(kData + "/Fox.glb", unwelded).frames.front();
+  ASSERT_EQ(file.texcoords.size(), 1728u);
+  double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
+  for (const auto& uv : file.texcoords)
+    for (int c = 0; c < 2; ++c) lo[c] = std::min(lo[c], uv[c]), hi[c] = std::max(hi[c], uv[c]);
+  const double step = std::max(hi[0] - lo[0], hi[1] - lo[1]) / 65535.0;
+  double worst = 0;
+  for (size_t t = 0; t < raw_obj.faces.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 2; ++c)
+        worst = std::max(worst, std::fabs(raw_obj.texcoords[raw_obj.face_texcoords[t][k]][c] -
+                                          file.texcoords[raw_obj.faces[t][k]][c]));
+  EXPECT_LE(worst, 0.5 * step * (1 + 1e-6));
 }
 
 TEST_F(CliFormats, GltfTexCoordsComeBackPerCornerWithinHalfAStep) {

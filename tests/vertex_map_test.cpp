@@ -116,6 +116,32 @@ TEST(VertexMap, FoxKeepsItsOrderAndTheEncoderTakesTheSmallestCode) {
   EXPECT_LE(double(chosen.meshes[0].bytes), 1.3 * double(draco_order.meshes[0].bytes));
 }
 
+TEST(VertexMap, TheSmallerOfDracosSpeedsIsTakenAndDecodes) {
+  // The fox's I-mesh is smaller at Draco's speed 2 than at 0: kDracoSpeedSmallest takes it, the
+  // decoder reads it like any other, and the order is kept.
+  const std::vector<meshio::Mesh> frames = sample("fox-walk", 3);
+  std::vector<LatticePoint> labels(frames[0].positions.size());
+  for (size_t v = 0; v < labels.size(); ++v) labels[v] = {int32_t(v), int32_t(v % 7), 0};
+  auto bytes = [](const enc::IntraCoded& c) { return c.draco.size() + (c.order_bits + 7) / 8; };
+  const enc::IntraCoded at_0 = enc::encode_intra(labels, frames[0].faces, true, 0, IntraOrderMode::sequential, true);
+  const enc::IntraCoded at_2 = enc::encode_intra(labels, frames[0].faces, true, 2, IntraOrderMode::sequential, true);
+  const enc::IntraCoded best =
+      enc::encode_intra(labels, frames[0].faces, true, enc::kDracoSpeedSmallest, IntraOrderMode::sequential, true);
+  EXPECT_EQ(bytes(best), std::min(bytes(at_0), bytes(at_2)));
+  EXPECT_GT(at_0.order_bits, 0u);
+
+  enc::EncoderConfig speed_0 = map_config(), smallest = map_config();
+  smallest.draco_speed = enc::kDracoSpeedSmallest;
+  const enc::EncodeResult a = enc::encode_sequence(frames, speed_0);
+  const enc::EncodeResult b = enc::encode_sequence(frames, smallest);
+  EXPECT_LT(b.meshes[0].bytes, a.meshes[0].bytes) << "speed 2 codes the fox's I-mesh smaller";
+  expect_input_order(frames, b);
+  EXPECT_EQ(a.stream.size() - a.meshes[0].bytes, b.stream.size() - b.meshes[0].bytes) << "the P-meshes are the same";
+  enc::EncoderConfig wrong = map_config();
+  wrong.draco_speed = -2;
+  EXPECT_THROW(enc::encode_sequence(frames, wrong), enc::EncodeError);
+}
+
 TEST(VertexMap, SequentialIsTakenWhereItIsSmaller) {
   // Two bow ties: a tiny non-manifold mesh whose sequential payload beats edgebreaker and its map.
   meshio::Mesh m;
