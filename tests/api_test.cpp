@@ -106,7 +106,9 @@ TEST(Api, TexCoordsOfVersion18StreamsPerFaceCorner) {
     for (size_t i = 0; i < t.uv.size(); ++i)
       for (int c = 0; c < 2; ++c) EXPECT_DOUBLE_EQ(t.uv[i][c], t.origin[c] + t.step * t.values[i][c]);
     // Shared by the frames of a GOM (GOMs of 4), new at each I-mesh.
-    if (previous) EXPECT_EQ(previous.get() == frame.texcoords.get(), !frame.intra) << "frame " << frame.index;
+    if (previous) {
+      EXPECT_EQ(previous.get() == frame.texcoords.get(), !frame.intra) << "frame " << frame.index;
+    }
     previous = frame.texcoords;
     ++frames;
   }

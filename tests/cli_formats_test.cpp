@@ -43,15 +43,6 @@ class CliFormats : public testing::Test {
   fs::path dir_;
 };
 
-double worst_difference(const Mesh& a, const Mesh& b) {
-  EXPECT_EQ(a.positions.size(), b.positions.size());
-  EXPECT_EQ(a.faces, b.faces);
-  double worst = 0;
-  for (size_t v = 0; v < std::min(a.positions.size(), b.positions.size()); ++v)
-    for (int k = 0; k < 3; ++k) worst = std::max(worst, std::fabs(a.positions[v][k] - b.positions[v][k]));
-  return worst;
-}
-
 TEST_F(CliFormats, GltfInBakedAndWeldedAndOutAsMorphTargets) {
   auto r = run(kEncoder + " " + kData + "/Fox.glb --clip Walk -o " + path("fox.d3dmc") + " --weld-map " + path("fox.weld") +
                " --mode direct");
