@@ -259,20 +259,27 @@ int main(int argc, char** argv) {
     std::filesystem::remove(out);
   }
 
-  // A rate target: the search against one encode at the lambda it ends with (all tools).
+  // A rate target: the search against one encode at the lambda it ends with (all tools), steered
+  // (the default) and at one lambda for every mesh (--constant-lambda).
   if (!decode_only) {
     enc::EncoderConfig config = make_config(configs[7]);
     config.measure_quality = false;
     const enc::Target target{enc::Target::bpvf, 0.5 * 8.0 * double(tools_stream.size()) / vertex_frames};
-    enc::TargetOutcome outcome;
-    enc::TargetOptions options;
-    options.best_effort = true;
-    const double search = best_of(1, [&] { enc::encode_to_target(frames, config, target, options, &outcome); });
-    config.lambda = outcome.lambda;
-    const double one = best_of(1, [&] { enc::encode_sequence(frames, config); });
-    std::printf("\n%-30s %10.3f s, %d encodes, %.2fx one encode at its lambda (%.3f s); target %.3f bpvf, reached %.3f (%s)\n",
-                "target search, rdo + all tools", search, outcome.encodes, search / one, one, target.value, outcome.reached,
-                outcome.met ? "met" : "NOT met");
+    std::printf("\n%-30s %10s %8s %7s %14s %10s %10s %10s\n", "target search, rdo + all tools", "seconds", "encodes",
+                "probes", "probe frames", "x one", "bpvf", "target");
+    for (const bool steer : {true, false}) {
+      enc::TargetOutcome outcome;
+      enc::TargetOptions options;
+      options.best_effort = true;
+      options.steer = steer;
+      const double search = best_of(1, [&] { enc::encode_to_target(frames, config, target, options, &outcome); });
+      enc::EncoderConfig at = config;
+      at.lambda = outcome.lambda;
+      const double one = best_of(1, [&] { enc::encode_sequence(frames, at); });
+      std::printf("%-30s %10.3f %8d %7d %14zu %9.2fx %10.3f %10.3f %s\n", steer ? "  steered" : "  one lambda", search,
+                  outcome.encodes, outcome.probes, outcome.probe_frames, search / one, outcome.reached, target.value,
+                  outcome.met ? "met" : "NOT met");
+    }
   }
 
   std::printf("\n%-34s %10s %14s %12s %10s %10s\n", "decode (one thread)", "seconds", "vertex-frames/s", "bins/s", "x hashed",

@@ -9,6 +9,7 @@ add_library(d3dmc_encoder STATIC
   octree_plan.cpp
   fixed_planner.cpp
   rate_model.cpp
+  sequence_layout.cpp
   rd_planner.cpp
   rd_cell_plan.cpp
   rd_trilinear.cpp
@@ -27,5 +28,5 @@ add_library(d3dmc_encoder STATIC
 target_include_directories(d3dmc_encoder PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(d3dmc_encoder PUBLIC d3dmc_syntax d3dmc_meshio d3dmc_metrics PRIVATE ${D3DMC_DRACO} ZLIB::ZLIB Threads::Threads)
 
-add_executable(d3dmc-enc d3dmc_enc.cpp enc_input.cpp)
+add_executable(d3dmc-enc d3dmc_enc.cpp enc_input.cpp enc_usage.cpp)
 target_link_libraries(d3dmc-enc PRIVATE d3dmc_encoder d3dmc_formats d3dmc_cli ZLIB::ZLIB)

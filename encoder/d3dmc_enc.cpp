@@ -13,6 +13,7 @@
 
 #include "canonical.h"
 #include "enc_input.h"
+#include "enc_usage.h"
 #include "encoder.h"
 #include "mesh_io.h"
 #include "output_files.h"
@@ -26,104 +27,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace d3dmc;
-
-const char* kUsage =
-    "usage: d3dmc-enc INPUT -o STREAM [options]\n"
-    "  INPUT                  a folder of frames, a pattern like walk/frame_%04d.obj, or an animation\n"
-    "                         file. Frames are .obj or .ply, either may end in .gz or .xz; a folder's\n"
-    "                         frames are its mesh files numbered alike (frame_0000.obj, frame_0001.obj,\n"
-    "                         ...), in number order; other mesh files there are skipped and named.\n"
-    "                         Animation files: .glb/.gltf (morph targets and skins baked at --fps),\n"
-    "                         .md2 (frames in file order), .pc2/.mdd point caches (with --base),\n"
-    "                         .wrl (VRML97 CoordinateInterpolator: a frame per key, at its time);\n"
-    "                         through Assimp .dae (Collada), .fbx, .md5mesh (with its .md5anim),\n"
-    "                         .x, .ms3d, .b3d, .smd (skins, node and morph animation baked at --fps)\n"
-    "  --clip NAME|N          glTF, Assimp: the animation to bake, by name or index (default: the\n"
-    "                         first); through Assimp, a clip of one pose (a bind or reference\n"
-    "                         pose) is refused, naming the clips that move\n"
-    "  --no-weld              glTF, Assimp: keep the file's vertices (by default vertices that\n"
-    "                         coincide in every frame, the seams of texture coordinates and\n"
-    "                         normals, are merged)\n"
-    "  --weld-map FILE        glTF, Assimp: write the map from the file's vertices to the welded\n"
-    "                         ones, for d3dmc-dec --unweld\n"
-    "  --base MESH            .pc2/.mdd: the OBJ or PLY mesh whose faces the point cache moves\n"
-    "  -v, --verbose          list every file read and skipped, and what an animation reader did\n"
-    "  -o, --output STREAM    the d3dmc stream to write\n"
-    "  --mode MODE            rdo (default): the RD-optimized octree with all cell modes;\n"
-    "                         rdo-ti, rdo-ti-direct: RDO with trilinear only / trilinear and direct;\n"
-    "                         direct: every vector coded (AFX-IC); fixed: Zhang & Owen octree\n"
-    "  --tools LIST           coding tools beyond the paper: all (default), paper (none: a\n"
-    "                         version 1.0 stream), or a list such as all,-temporal or spatial\n"
-    "                         (tools: spatial, temporal, order-map, intra-shift, lattice,\n"
-    "                         residual-contexts, residual-prediction, affine-prediction,\n"
-    "                         uniform-step, lean-header, compact-header, affine-key;\n"
-    "                         docs/proposal.md says what each is worth)\n"
-    "  --qbits N              motion vector quantization, 5..11 bits, 5..15 with coding tools\n"
-    "                         (default: rdo modes search per mesh; direct and fixed use 8)\n"
-    "  --lambda X             RDO trade-off: J = D + X R, D the summed vertex error relative to the\n"
-    "                         bounding box, R in bits (default 2e-5)\n"
-    "  --rd-error E           the RDO's distortion: squared (default; what KG and RMSE measure)\n"
-    "                         or euclidean (the paper's summed vertex distance)\n"
-    "  --threads N            threads for the RD search (default: all cores; same stream)\n"
-    "  --target-bpvf X        RDO: choose lambda for the most rate at or below X bits/vertex/frame\n"
-    "  --target-kbps X        RDO: the same in kbit/s at the time scale\n"
-    "  --target-dm X          RDO: the least rate whose mean vertex distance d_m is at most X\n"
-    "  --target-da X          RDO: the least rate whose normalized area distance D_A is at most X\n"
-    "                         (one target at most, not with --lambda; a rate target is met within\n"
-    "                         2 %, a distortion target at or up to 4 % below it; a target not met\n"
-    "                         is an error, exit status 1, saying what was reached and what would help)\n"
-    "  --best-effort          with a target: write the closest encode when the target is not met\n"
-    "  --target-memory MIB    with a target: refuse, before reading the frames, a sequence whose\n"
-    "                         frames and kept encodes would take more than this (default 4096)\n"
-    "  --stats FILE           per-mesh and sequence statistics as JSON (.json) or CSV (.csv)\n"
-    "  --position-bits N      lattice resolution of the positions, 1..24 bits, or auto (default):\n"
-    "                         from lambda, coarser at low rates where the I-mesh weighs most\n"
-    "  --threshold X          fixed mode: mean error allowed per cell, input units (default: one step)\n"
-    "  --gom N                at most N meshes per group of meshes, for random access (default 0:\n"
-    "                         no I-mesh forced by length)\n"
-    "  --no-intra-switch      I-meshes only at the first mesh, where connectivity changes and by\n"
-    "                         --gom (default, RDO modes: also any mesh whose I-mesh costs less\n"
-    "                         J = D + lambda R than its P-mesh, as at a cut or a jump of pose)\n"
-    "  --no-preserve-order    let the decoder output vertices in Draco's order (fewer bits)\n"
-    "  --fps N                frames per second, the time scale (default 30); the rate a glTF or\n"
-    "                         Assimp animation is baked at; MDD and VRML key times are rounded to it\n"
-    "  --times FILE           one mesh time per frame, in ticks of the time scale (uneven timing)\n"
-    "  --no-hash              write no frame_hash units\n"
-    "  --no-texcoords         drop the input's texture coordinates (OBJ vt); by default they are\n"
-    "                         carried with every I-mesh (stream version 1.8)\n"
-    "  --texcoord-bits N      texture coordinate lattice, 1..24 bits over the larger UV extent\n"
-    "                         (default 16: off by at most extent / 131070)\n"
-    "  --draco-speed N        Draco encoder speed 0..10 for every I-mesh (default: each I-mesh at\n"
-    "                         speed 0 or 2, whichever codes it smaller)\n"
-    "  --outliers P           coordinates so far from the rest that a lattice over them would put\n"
-    "                         the other vertices on a few points (further from the median than\n"
-    "                         1000 times the largest interquartile range): refuse (default, an\n"
-    "                         error naming the first), fit (warn; the lattice fitted to the rest,\n"
-    "                         outliers clamped onto it) or keep (warn; the lattice over everything)\n"
-    "  --allow-gaps           a frame number missing from the input's sequence is not an error\n"
-    "  --max-frame-size MIB   refuse frame files larger than this (default 512 MiB)\n"
-    "  --recon FILE           write the encoder's reconstruction as canonical output (clause 8.6)\n"
-    "  --trace FILE           print every syntax element written ('-' for stdout)\n"
-    "  -y                     overwrite existing outputs\n"
-    "  -n                     never overwrite existing outputs (the default without a terminal)\n"
-    "  -q, --quiet            print nothing but errors\n"
-    "  --version              print the encoder's version and the stream versions it writes\n"
-    "Frame files are read one at a time and kept parsed up to 64 MiB of frames; the encoder goes\n"
-    "over them once to check them and fit the lattice (a few times more where outliers must be\n"
-    "searched for), once to code them, reading again from its file only a frame beyond those kept,\n"
-    "so that memory does not grow with the number of frames; an animation file (.glb, .md2, ...)\n"
-    "is read whole. A target\n"
-    "(--target-*) keeps every frame in memory, as it encodes the sequence several times, up to\n"
-    "--target-memory.\n"
-    "Outputs (stream, --recon, --stats, --trace) are written to temporary files as the frames are\n"
-    "coded and put in place together once the encode succeeds (a failed encode leaves none);\n"
-    "'-' is standard output (the report then goes to standard error), where the stream goes out\n"
-    "unit by unit: an encode that fails leaves it without its end_of_stream unit, which a decoder\n"
-    "reports as truncated. Every option is checked\n"
-    "before the input is read; an option that has no effect with the others is warned about.\n"
-    "Exit status: 0 encoded, 1 the input cannot be coded or a target is not met, 2 usage error\n"
-    "(an unknown option, a bad or out-of-range value, options that exclude each other) or an output\n"
-    "refused (an input, an existing file without -y, a folder, a file that cannot be created).\n";
 
 // Options given that have no effect with the others, one warning each.
 std::vector<std::string> ineffective_options(const enc::EncoderConfig& config, const std::vector<std::string>& given) {
@@ -281,7 +184,7 @@ int main(int argc, char** argv) {
   config.draco_speed = enc::kDracoSpeedSmallest;
   enc::Target target;
   int targets = 0;
-  bool lambda_given = false, best_effort = false;
+  bool lambda_given = false, best_effort = false, constant_lambda = false;
   double target_memory_mib = 4096;
   auto set_target = [&](enc::Target::Kind kind, const std::string& text) {
     ++targets;
@@ -315,6 +218,7 @@ int main(int argc, char** argv) {
         config.lambda = to_double(arg, value());
         lambda_given = true;
       } else if (arg == "--best-effort") best_effort = true;
+      else if (arg == "--constant-lambda") constant_lambda = true;
       else if (arg == "--target-memory") {
         target_memory_mib = to_double(arg, value());
         if (!(target_memory_mib > 0)) throw std::runtime_error("--target-memory must be positive");
@@ -374,7 +278,7 @@ int main(int argc, char** argv) {
       else if (arg == "-n") overwrite = cli::Overwrite::no;
       else if (arg == "-q" || arg == "--quiet") quiet = true;
       else if (arg == "-h" || arg == "--help") {
-        std::fputs(kUsage, stdout);
+        std::fputs(enc_cli::kUsage, stdout);
         return 0;
       } else if (arg == "--version") {
         cli::print_version("d3dmc-enc", "writes", kVersionMinor);
@@ -387,6 +291,8 @@ int main(int argc, char** argv) {
     if (targets > 1) throw std::runtime_error("give one target at most (--target-bpvf, -kbps, -dm or -da)");
     if (targets == 1 && lambda_given) throw std::runtime_error("a target chooses lambda: give --lambda or a target, not both");
     if (best_effort && targets == 0) throw std::runtime_error("--best-effort needs a target");
+    if (constant_lambda && target.kind != enc::Target::bpvf && target.kind != enc::Target::kbps)
+      throw std::runtime_error("--constant-lambda needs a rate target (--target-bpvf or --target-kbps)");
     if (targets == 1 && (config.mode == enc::Mode::direct || config.mode == enc::Mode::fixed))
       throw std::runtime_error(std::string("a target needs an RDO mode; ") + enc::mode_name(config.mode) + " has no lambda");
     // Ranges, checked here so that they are usage errors found before any input is read.
@@ -418,7 +324,7 @@ int main(int argc, char** argv) {
     if (input == "-")
       throw std::runtime_error("the input is a sequence of frames, a folder or a pattern; standard input cannot hold one");
   } catch (const std::exception& error) {
-    std::fprintf(stderr, "d3dmc-enc: %s\n%s", meshio::printable(error.what()).c_str(), kUsage);
+    std::fprintf(stderr, "d3dmc-enc: %s\n%s", meshio::printable(error.what()).c_str(), enc_cli::kUsage);
     return 2;
   }
 
@@ -521,6 +427,7 @@ int main(int argc, char** argv) {
     if (targeted) {
       enc::TargetOptions options;
       options.best_effort = best_effort;
+      options.steer = !constant_lambda;
       if (terminal) {
         // One line for the whole search: its time left from its pace over all its encodes so far.
         options.progress = [&](const enc::TargetOptions::Progress& p) {
@@ -530,7 +437,8 @@ int main(int argc, char** argv) {
           last_print = now;
           printed = true;
           const size_t left = p.meshes_expected > p.meshes_done ? p.meshes_expected - p.meshes_done : 0;
-          std::fprintf(stderr, "\rtarget search: encode %d (lambda %.3g), %zu/%zu meshes, about %.1f s left   ", p.encode,
+          const std::string what = p.encode > 0 ? "encode " + std::to_string(p.encode) : std::string("probe");
+          std::fprintf(stderr, "\rtarget search: %s (lambda %.3g), %zu/%zu meshes, about %.1f s left   ", what.c_str(),
                        p.lambda, p.meshes_done, p.meshes_expected, elapsed / double(p.meshes_done) * double(left));
         };
       }
@@ -589,10 +497,20 @@ int main(int argc, char** argv) {
     if (quiet) return 0;
     std::fprintf(report, "%s: %s, lambda %g, %d position bits, %.2f s\n", output.c_str(), enc::mode_name(config.mode),
                 config.lambda, result.position_bits, seconds);
-    if (target.kind != enc::Target::none)
-      std::fprintf(report, "target %s %g: reached %g (%s) in %d encodes%s\n", enc::target_name(target.kind), target.value,
-                   outcome.reached, outcome.met ? "met" : "NOT met", outcome.encodes,
-                   outcome.stepped ? (", in a step of the measure: a lambda at most 3 % larger gives " + std::to_string(outcome.step_above)).c_str() : "");
+    if (target.kind != enc::Target::none) {
+      std::string how;
+      if (outcome.stepped) how = ", in a step of the measure: a lambda at most 3 % larger gives " + std::to_string(outcome.step_above);
+      if (outcome.steered) {
+        char text[120];
+        std::snprintf(text, sizeof text, ", lambda per mesh %.3g to %.3g", outcome.lambda_low, outcome.lambda_high);
+        how += text;
+      }
+      if (outcome.probes > 0)
+        how = " after " + std::to_string(outcome.probes) + " probe" + (outcome.probes > 1 ? "s" : "") + " of " +
+              std::to_string(outcome.probe_frames) + " frames" + how;
+      std::fprintf(report, "target %s %g: reached %g (%s) in %d encode%s%s\n", enc::target_name(target.kind), target.value,
+                   outcome.reached, outcome.met ? "met" : "NOT met", outcome.encodes, outcome.encodes == 1 ? "" : "s", how.c_str());
+    }
     enc::print_report(report, result, config, !quiet);
     if (std::fflush(stdout) != 0 || std::ferror(stdout)) throw std::runtime_error("cannot write standard output");
     return 0;

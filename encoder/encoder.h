@@ -100,6 +100,26 @@ const std::vector<ToolInfo>& coding_tool_table();
 bool parse_tools(const std::string& text, CodingTools* tools, std::string* error);
 std::string tools_text(const CodingTools& tools);  // "paper", "all" or the names of the tools on
 
+// Rate control's lambda chosen mesh by mesh as the rate accrues (rate_control.cpp): mesh i is
+// coded at EncoderConfig::lambda times the factor that brings the bits expected of the meshes
+// from i on to what the stream has left of stream_bits (steering_factor).
+struct RateSteering {
+  double stream_bits = 0;  // where the stream is to end
+  // Element i: the bits expected at EncoderConfig::lambda of meshes i to the last (one more
+  // element, 0, at the end): those that lambda moves (the P-meshes' octrees and values), and the
+  // rest (I-meshes, headers, hashes, the stream's end).
+  std::vector<double> steerable_from, fixed_from;
+  double slope = 1;       // -d log( steerable ) / d log( lambda ), positive
+  double max_factor = 4;  // the factor stays within 1 / max_factor .. max_factor
+};
+// The factor for mesh `mesh` when the stream so far holds bits_so_far, and the P-meshes steered so
+// far took `taken` of the steerable bits where `expected` were expected at their lambdas (by the
+// slope): the meshes to come are expected to take more or less in that proportion (a closed
+// loop codes at another lambda from another reference), by a prior of two meshes' worth.
+double steering_factor(const RateSteering& steering, size_t mesh, double bits_so_far, double taken = 0, double expected = 0);
+// What mesh `mesh` was expected to take of the steerable bits at `factor`.
+double steering_expected(const RateSteering& steering, size_t mesh, double factor);
+
 // EncoderConfig::draco_speed: each I-mesh coded at whichever of Draco's speeds 0 and 2 gives the
 // fewer bytes.
 inline constexpr int kDracoSpeedSmallest = -1;
@@ -144,6 +164,8 @@ struct EncoderConfig {
   // RDO modes (rate control): lambdas at which EncodeResult::lambda_grid reports what the RD
   // search would have chosen; the stream does not depend on them.
   std::vector<double> lambda_grid;
+  // RDO modes: lambda per mesh from the rate so far (rate control); null: lambda for every mesh.
+  const RateSteering* steering = nullptr;
 };
 
 // Why a mesh is an I-mesh.
@@ -185,6 +207,9 @@ struct MeshStats {
   double bits_intra = 0;      // I-mesh: the Draco payload and the vertex permutation or map
   double mean_error = 0;      // mean vertex distance to the input, input units
   double max_error = 0;
+  double lambda = 0;          // RDO: the lambda it was coded at (EncoderConfig::lambda unless steered)
+  // P-mesh, by EncoderConfig::lambda_grid: what its RD search would choose at each grid lambda.
+  std::vector<RdGridPoint> lambda_grid;
 };
 
 struct EncodeResult {
@@ -312,9 +337,13 @@ struct TargetOptions {
   double tolerance = 0.02;
   bool best_effort = false;  // a target not met gives the closest encode instead of an error
   int max_encodes = 8;
+  // A rate target: after the first encode, lambda is chosen mesh by mesh as the rate accrues
+  // (RateSteering), so that the second encode usually meets it; false: one lambda for every mesh,
+  // searched by whole encodes.
+  bool steer = true;
   // Called after every mesh of every encode of the search.
   struct Progress {
-    int encode;              // 1, 2, ...
+    int encode;              // 1, 2, ...; 0: a probe (of some frames only)
     double lambda;           // of this encode
     size_t meshes_done;      // over the whole search so far
     size_t meshes_expected;  // over the whole search, as now expected
@@ -328,12 +357,20 @@ struct TargetOutcome {
   double reached = 0;  // the target's measure for it
   bool met = false;
   int encodes = 0;     // whole encodes the search ran
+  // Probes (TargetOptions::steer): encodes of probe_frames frames of the sequence, in segments
+  // spread over it, from which the first whole encode's lambda is estimated.
+  int probes = 0;
+  size_t probe_frames = 0;
   // A distortion target inside a step of the measure: between two lambdas less than
   // kStepLambdaRatio apart the distortion jumps over the band the target allows; the lower side
   // is returned and counts as met (the least distortion at or below the target that any lambda
   // near there gives).
   bool stepped = false;
   double step_above = 0;  // the distortion just past the step
+  // The encode returned chose lambda mesh by mesh (TargetOptions::steer) around `lambda`, from
+  // lambda_low to lambda_high.
+  bool steered = false;
+  double lambda_low = 0, lambda_high = 0;
   std::string advice;  // when not met: what was reached and what would help
 };
 

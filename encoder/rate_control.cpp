@@ -7,6 +7,12 @@
 // what the encode measured at its own lambda, and the next lambda is read from it where it
 // crosses the target. Between two encodes on either side of the target the step stays inside
 // them (interpolating their measures where the model would leave the bracket).
+//
+// A rate target is steered: the second encode takes the lambda the first one's model gives and
+// chooses each mesh's lambda around it as the rate accrues, from the bits the first encode's
+// meshes took and what their RD searches would have taken at the grid's lambdas (RateSteering),
+// so that it usually ends within the tolerance. Only where it does not do whole encodes at one
+// lambda follow.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -23,6 +29,17 @@ constexpr double kMinLambda = 1e-9, kMaxLambda = 1e-1;
 constexpr int kGridHalf = 6;
 // TargetOutcome::stepped: trials on either side of a distortion target this close in lambda.
 constexpr double kStepLambdaRatio = 1.03;
+// A rate target's probe: the first kProbeFrames frames, or an eighth of the sequence where that
+// is more; a sequence of up to twice as many frames is probed whole.
+constexpr size_t kProbeFrames = 16;
+constexpr size_t kSegmentFrames = 8;  // a probe in segments of this many frames
+// A steered encode that meets a rate target is taken where its lambdas spread at most this much
+// (lambda_spread: about +-35 %); else a second is steered from what its meshes took.
+constexpr double kMaxSpread = 0.3;
+// The second steered encode's lambdas stay within a factor of this of its own (the first's are
+// allowed RateSteering::max_factor): its expectations come from a whole encode near its lambda,
+// and lambda closer to one codes with less distortion at the rate.
+constexpr double kSecondMaxFactor = 2;
 
 bool rate_kind(Target::Kind kind) { return kind == Target::bpvf || kind == Target::kbps; }
 
@@ -36,14 +53,128 @@ struct Trial {
   double lambda;
   double value;  // the target's measure
   EncodeResult result;
-  std::vector<double> grid_lambdas;
+  std::vector<double> grid_lambdas;  // empty: the encode reported no grid
+  bool steered = false;
 };
+
+// The log of a grid's bits at grid position x (0 .. 2 kGridHalf: lambda * 2^( x - kGridHalf )),
+// interpolated in log lambda.
+double grid_log_bits(const std::vector<RdGridPoint>& grid, double x) {
+  x = std::clamp(x, 0.0, double(2 * kGridHalf));
+  const size_t j = std::min(size_t(x), size_t(2 * kGridHalf - 1));
+  const double f = x - double(j);
+  return std::log(std::max(grid[j].bits, 1.0)) * (1 - f) + std::log(std::max(grid[j + 1].bits, 1.0)) * f;
+}
+
+// An encode a steering is estimated from: of the whole sequence (start 0), or of a segment of
+// it from frame `start` on (a probe), at `lambda`.
+struct Coded {
+  size_t start;
+  const EncodeResult* result;
+  double lambda;
+};
+
+// What an encode of frame_count frames at `lambda` steered to stream_bits expects of each mesh,
+// from encodes of the sequence or of segments of it: the bits each P-mesh coded there took,
+// moved as its RD search's grid says they move to `lambda` (or, without a grid, from the mesh's
+// own lambda by the slope); the sequence's first I-mesh as coded (on an automatic lattice about
+// a bit a coordinate more for each position bit more); each mesh no encode coded as the P-meshes
+// of the segment before it on average (a segment's own I-mesh is not the sequence's). The slope
+// from the grid summed over the P-meshes, else `slope`.
+RateSteering steering_from(const std::vector<Coded>& coded, const EncoderConfig& config, double lambda, double stream_bits,
+                           double slope, size_t frame_count) {
+  RateSteering s;
+  s.stream_bits = stream_bits;
+  const size_t grid_size = 2 * kGridHalf + 1;
+  std::vector<RdGridPoint> grid(grid_size);
+  bool gridded = true;
+  for (const Coded& c : coded) {
+    gridded = gridded && c.result->lambda_grid.size() == grid_size && c.lambda == coded[0].lambda;
+    for (size_t j = 0; gridded && j < grid_size; ++j) grid[j].bits += c.result->lambda_grid[j].bits;
+  }
+  const double x = std::log2(lambda / coded[0].lambda) + kGridHalf;  // grid position
+  s.slope = gridded ? std::clamp(-(grid_log_bits(grid, x + 0.5) - grid_log_bits(grid, x - 0.5)) / std::log(2.0), 0.2, 3.0)
+                    : slope;
+  std::vector<double> steerable(frame_count, -1), fixed(frame_count, 0);
+  std::vector<double> region_steerable(coded.size(), 0), region_fixed(coded.size(), 0);
+  for (size_t k = 0; k < coded.size(); ++k) {
+    const Coded& c = coded[k];
+    EncoderConfig at = config;
+    at.lambda = c.lambda;
+    const int bits_there = position_bits_for(at);
+    at.lambda = lambda;
+    const int more_bits = position_bits_for(at) - bits_there;
+    const double cx = std::log2(lambda / c.lambda) + kGridHalf;
+    size_t p_meshes = 0;
+    for (size_t i = 0; i < c.result->meshes.size() && c.start + i < frame_count; ++i) {
+      const MeshStats& m = c.result->meshes[i];
+      if (m.intra && c.start + i > 0) continue;  // a segment's own I-mesh
+      double own = m.intra ? 0 : m.bits_structure + m.bits_modes + m.bits_vectors;
+      double rest = 8.0 * double(m.bytes) - own;
+      if (m.intra) rest = std::max(0.1 * rest, rest + 3.0 * double(m.vertex_count) * double(more_bits));
+      if (!m.intra && m.lambda_grid.size() == grid_size)
+        own *= std::exp(grid_log_bits(m.lambda_grid, cx) - grid_log_bits(m.lambda_grid, kGridHalf));
+      else if (!m.intra && m.lambda > 0)
+        own *= std::pow(m.lambda / lambda, s.slope);
+      steerable[c.start + i] = own;
+      fixed[c.start + i] = rest;
+      if (!m.intra) {
+        region_steerable[k] += own;
+        region_fixed[k] += rest;
+        ++p_meshes;
+      }
+    }
+    if (p_meshes > 0) {
+      region_steerable[k] /= double(p_meshes);
+      region_fixed[k] /= double(p_meshes);
+    }
+  }
+  // The meshes not coded: as the P-meshes of the segment they follow.
+  size_t k = 0;
+  for (size_t i = 0; i < frame_count; ++i) {
+    while (k + 1 < coded.size() && coded[k + 1].start <= i) ++k;
+    if (steerable[i] < 0) {
+      steerable[i] = region_steerable[k];
+      fixed[i] = region_fixed[k];
+    }
+  }
+  s.steerable_from.assign(frame_count + 1, 0);
+  s.fixed_from.assign(frame_count + 1, 0);
+  for (size_t i = frame_count; i-- > 0;) {
+    s.steerable_from[i] = s.steerable_from[i + 1] + steerable[i];
+    s.fixed_from[i] = s.fixed_from[i + 1] + fixed[i];
+  }
+  return s;
+}
+
+// How far a steered encode's lambdas spread: the standard deviation of their logs over its
+// P-meshes, each weighed by its bits.
+double lambda_spread(const EncodeResult& r) {
+  double sum = 0, square = 0, weight = 0;
+  for (const MeshStats& m : r.meshes)
+    if (!m.intra && m.lambda > 0) {
+      const double w = m.bits_structure + m.bits_modes + m.bits_vectors + 1, y = std::log(m.lambda);
+      sum += w * y;
+      square += w * y * y;
+      weight += w;
+    }
+  if (!(weight > 0)) return 0;
+  const double mean = sum / weight;
+  return std::sqrt(std::max(0.0, square / weight - mean * mean));
+}
+
+// The bits of a stream's units outside its meshes' (the sequence header, the end of stream).
+double outside_meshes(const EncodeResult& r) {
+  double bits = 8.0 * double(r.stream_bytes);
+  for (const MeshStats& m : r.meshes) bits -= 8.0 * double(m.bytes);
+  return bits;
+}
 
 // The target's measure at each grid lambda, estimated from a trial.
 std::vector<double> model(const Trial& t, const EncoderConfig& config, Target::Kind kind) {
   const EncodeResult& r = t.result;
   std::vector<double> out(t.grid_lambdas.size(), t.value);
-  if (r.lambda_grid.size() != t.grid_lambdas.size()) return out;
+  if (t.grid_lambdas.empty() || r.lambda_grid.size() != t.grid_lambdas.size()) return out;
   const RdGridPoint& own = r.lambda_grid[size_t(kGridHalf)];
   if (rate_kind(kind)) {
     double p_bits = 0, intra_vertices = 0;
@@ -73,26 +204,53 @@ std::vector<double> model(const Trial& t, const EncoderConfig& config, Target::K
   return out;
 }
 
-// Where the model crosses the target, by interpolation in log lambda and log measure; the
-// grid's end beyond which it lies when it does not.
-double model_lambda(const Trial& t, const std::vector<double>& estimate, double target) {
+// Where estimate (at grid_lambdas) crosses the target, by interpolation in log lambda and log
+// measure; the grid's end beyond which it lies when it does not.
+double crossing(const std::vector<double>& grid_lambdas, const std::vector<double>& estimate, double target) {
   const size_t n = estimate.size();
   for (size_t j = 0; j + 1 < n; ++j) {
     const double a = estimate[j] - target, b = estimate[j + 1] - target;
-    if (a == 0) return t.grid_lambdas[j];
+    if (a == 0) return grid_lambdas[j];
     if ((a < 0) != (b < 0) || b == 0) {
       const double ya = std::log(estimate[j]), yb = std::log(estimate[j + 1]);
       const double f = yb != ya ? (std::log(target) - ya) / (yb - ya) : 0.5;
-      return std::exp(std::log(t.grid_lambdas[j]) + f * (std::log(t.grid_lambdas[j + 1]) - std::log(t.grid_lambdas[j])));
+      return std::exp(std::log(grid_lambdas[j]) + f * (std::log(grid_lambdas[j + 1]) - std::log(grid_lambdas[j])));
     }
   }
   // Rate falls and distortion rises with lambda: the side the target lies on.
   const bool increasing = estimate.back() > estimate.front();
   const bool above = target > std::max(estimate.front(), estimate.back());
-  return increasing == above ? t.grid_lambdas.back() : t.grid_lambdas.front();
+  return increasing == above ? grid_lambdas.back() : grid_lambdas.front();
+}
+
+double model_lambda(const Trial& t, const std::vector<double>& estimate, double target) {
+  return crossing(t.grid_lambdas, estimate, target);
+}
+
+std::vector<double> grid_around(double lambda) {
+  std::vector<double> out;
+  for (int k = -kGridHalf; k <= kGridHalf; ++k) out.push_back(lambda * std::exp2(double(k)));
+  return out;
 }
 
 }  // namespace
+
+double steering_factor(const RateSteering& steering, size_t mesh, double bits_so_far, double taken, double expected) {
+  const size_t n = steering.steerable_from.size();
+  if (mesh + 1 >= n) return 1;
+  const double prior = 2.0 * steering.steerable_from[0] / double(n - 1);
+  const double steerable = steering.steerable_from[mesh] * (taken + prior) / (expected + prior);
+  if (!(steerable > 0)) return 1;
+  // What the meshes from this one on may take beyond what lambda does not move.
+  const double left = steering.stream_bits - bits_so_far - steering.fixed_from[mesh];
+  const double factor = left > 0 ? std::pow(steerable / left, 1.0 / steering.slope) : steering.max_factor;
+  return std::clamp(factor, 1.0 / steering.max_factor, steering.max_factor);
+}
+
+double steering_expected(const RateSteering& steering, size_t mesh, double factor) {
+  if (mesh + 1 >= steering.steerable_from.size()) return 0;
+  return (steering.steerable_from[mesh] - steering.steerable_from[mesh + 1]) * std::pow(factor, -steering.slope);
+}
 
 const char* target_name(Target::Kind kind) {
   switch (kind) {
@@ -152,20 +310,27 @@ EncodeResult encode_to_target(const std::vector<meshio::Mesh>& frames, const Enc
       std::vector<LatticeFrame>().swap(trials[i].result.reconstruction);
     }
   };
-  auto run = [&](double lambda) -> const Trial& {
+  const bool steer = rate && options.steer && options.max_encodes >= 2;
+  // An encode at lambda, reporting the lambda grid (or not), steered (or not).
+  auto run = [&](double lambda, bool grid, const RateSteering* steering) -> const Trial& {
     Trial t;
     t.lambda = lambda;
+    t.steered = steering != nullptr;
     EncoderConfig trial = config;
     trial.lambda = lambda;
+    trial.steering = steering;
     trial.measure_quality = config.measure_quality || target.kind == Target::area_distance;
-    for (int k = -kGridHalf; k <= kGridHalf; ++k) t.grid_lambdas.push_back(lambda * std::exp2(double(k)));
+    if (grid) t.grid_lambdas = grid_around(lambda);
     trial.lambda_grid = t.grid_lambdas;
     const int encode = int(trials.size()) + 1;
     const size_t before = meshes_done;
-    trial.progress = [&, encode, before, lambda](size_t done, size_t total, uint64_t) {
+    // The meshes the search is expected to code in all: this encode's and, after it, none where
+    // it is steered (a second steered encode adds its own), one whole encode after the first of a
+    // steered search, else about three whole encodes in all.
+    const size_t after = steering ? 0 : steer ? frames.size() : frames.size() * size_t(std::max(0, 3 - encode));
+    trial.progress = [&, encode, before, lambda, after](size_t done, size_t total, uint64_t) {
       meshes_done = before + done;
-      if (options.progress)
-        options.progress({encode, lambda, meshes_done, total * size_t(std::max(3, encode))});
+      if (options.progress) options.progress({encode, lambda, meshes_done, before + total + after});
     };
     t.result = encode_sequence(frames, trial);
     meshes_done = before + frames.size();
@@ -180,8 +345,113 @@ EncodeResult encode_to_target(const std::vector<meshio::Mesh>& frames, const Enc
   bool at_end = false;  // the range's end was tried and the target lies beyond it
   bool stepped = false;  // a distortion target inside a step of the measure
   double gain = 1;  // the measure's move per move the model promised, in logs
-  while (int(trials.size()) < std::max(1, options.max_encodes)) {
-    const Trial& t = run(lambda);
+  RateSteering steering;
+  bool steered = false;  // the steered encodes were tried
+  int probes = 0;
+  const size_t n = frames.size();
+  // A rate target's stream bits: its measure is in proportion to them.
+  double target_bits = 0;
+  if (rate) {
+    EncodeResult unit;
+    unit.stream_bytes = 1;
+    unit.meshes.resize(n);
+    for (size_t i = 0; i < n; ++i) {
+      unit.meshes[i].vertex_count = uint32_t(frames[i].positions.size());
+      unit.meshes[i].mesh_time = config.mesh_times.empty() ? uint32_t(i) : config.mesh_times[i];
+    }
+    target_bits = 8.0 * T / target_measure(unit, config, target.kind);
+  }
+  // Steered encodes at `at`, from the expectation given; a second one, where the first missed,
+  // from what that one's meshes took (the lattice and the I-mesh as it coded them); then, if that
+  // too missed, whole encodes at one lambda from the one its rate suggests.
+  auto steer_from = [&](RateSteering expected, double at) {
+    steered = true;
+    steering = std::move(expected);
+    for (int k = 0; k < 2 && !chosen && int(trials.size()) < options.max_encodes; ++k) {
+      const Trial& t = run(at, false, &steering);
+      // Met with lambdas close enough to one, or met by the second: done.
+      if (met(t.value) && (k == 1 || lambda_spread(t.result) <= kMaxSpread)) {
+        chosen = trials.size() - 1;
+      } else {
+        // The next from this one's meshes, around the lambda they were coded at (weighed by
+        // their bits), not the one that missed.
+        double log_sum = 0, weight = 0;
+        for (const MeshStats& m : t.result.meshes)
+          if (!m.intra && m.lambda > 0) {
+            const double bits = m.bits_structure + m.bits_modes + m.bits_vectors + 1;
+            log_sum += bits * std::log(m.lambda);
+            weight += bits;
+          }
+        if (weight > 0) at = std::clamp(std::exp(log_sum / weight) * std::pow(t.value / T, 1.0 / steering.slope), kMinLambda, kMaxLambda);
+        steering = steering_from({{0, &t.result, t.lambda}}, config, at, target_bits, steering.slope, n);
+        steering.max_factor = kSecondMaxFactor;
+      }
+    }
+    // The first met, where the second did not.
+    for (size_t i = 0; i < trials.size() && !chosen; ++i)
+      if (trials[i].steered && met(trials[i].value)) chosen = i;
+    lambda = std::clamp(at * std::pow(trials.back().value / T, 1.0 / steering.slope), kMinLambda, kMaxLambda);
+  };
+  const size_t probe_frames = n <= kProbeFrames * 2 ? n : std::max(kProbeFrames, n / 8);
+  if (steer) {
+    // A probe: the first frames (all of a short sequence) at lambda with the grid, from which what
+    // the whole sequence takes at each grid lambda is estimated; again from the grid's end where
+    // the target lies beyond it.
+    for (int p = 0; p < 3 && !steered && !chosen; ++p) {
+      std::vector<EncodeResult> segment_results;
+      std::vector<Coded> probe;
+      if (probe_frames == n) {
+        const Trial& t = run(lambda, true, nullptr);
+        if (met(t.value)) {
+          chosen = trials.size() - 1;
+          break;
+        }
+        probe.push_back({0, &t.result, lambda});
+      } else {
+        // Segments of kSegmentFrames spread evenly over the sequence, each from an I-mesh of its own.
+        const size_t segments = (probe_frames + kSegmentFrames - 1) / kSegmentFrames;
+        segment_results.resize(segments);
+        const size_t probe_start = meshes_done;
+        for (size_t k = 0; k < segments; ++k) {
+          const size_t start = k * n / segments, count = std::min(kSegmentFrames, n - start);
+          std::vector<meshio::Mesh> part(frames.begin() + ptrdiff_t(start), frames.begin() + ptrdiff_t(start + count));
+          EncoderConfig trial = config;
+          trial.lambda = lambda;
+          trial.measure_quality = false;
+          trial.lambda_grid = grid_around(lambda);
+          if (!trial.mesh_times.empty())
+            trial.mesh_times.assign(config.mesh_times.begin() + ptrdiff_t(start), config.mesh_times.begin() + ptrdiff_t(start + count));
+          const size_t before = meshes_done;
+          const double at = lambda;
+          trial.progress = [&, before, at](size_t done, size_t, uint64_t) {
+            meshes_done = before + done;
+            if (options.progress)
+              options.progress({0, at, meshes_done, probe_start + segments * kSegmentFrames + n});
+          };
+          segment_results[k] = encode_sequence(part, trial);
+          meshes_done = before + count;
+          probe.push_back({start, &segment_results[k], lambda});
+        }
+        ++probes;
+      }
+      const std::vector<double> grid = grid_around(lambda);
+      std::vector<double> estimate(grid.size());
+      for (size_t j = 0; j < grid.size(); ++j) {
+        const RateSteering e = steering_from(probe, config, grid[j], 0, 1, n);
+        estimate[j] = outside_meshes(*probe[0].result) + e.fixed_from[0] + e.steerable_from[0];
+      }
+      const double next = std::clamp(crossing(grid, estimate, target_bits), kMinLambda, kMaxLambda);
+      if (next > grid.front() && next < grid.back()) {
+        steer_from(steering_from(probe, config, next, target_bits, 1, n), next);
+      } else if (next == lambda) {
+        break;  // the target lies beyond the range of lambda: the whole encodes below say so
+      } else {
+        lambda = next;
+      }
+    }
+  }
+  while (!chosen && int(trials.size()) < std::max(1, options.max_encodes)) {
+    const Trial& t = run(lambda, true, nullptr);
     if (met(t.value)) {
       chosen = trials.size() - 1;
       break;
@@ -216,7 +486,7 @@ EncodeResult encode_to_target(const std::vector<meshio::Mesh>& frames, const Enc
     // against how far the model of the encode before promised (closed-loop coding moves less,
     // or more, than one mesh planned against a fixed reference).
     const std::vector<double> estimate = model(t, config, target.kind);
-    if (trials.size() >= 2) {
+    if (trials.size() >= 2 && !trials[trials.size() - 2].grid_lambdas.empty()) {
       const Trial& previous = trials[trials.size() - 2];
       const std::vector<double> promised = model(previous, config, target.kind);
       const double x = std::log2(t.lambda / previous.lambda) + kGridHalf;  // grid position
@@ -242,17 +512,31 @@ EncodeResult encode_to_target(const std::vector<meshio::Mesh>& frames, const Enc
     for (const Trial& done : trials)
       if (std::abs(std::log(next / done.lambda)) < 1e-3) next = grow ? std::min(kMaxLambda, next * 2) : std::max(kMinLambda, next / 2);
     lambda = next;
+    // A rate target: steered encodes at the lambda the model gives, once it crosses the target
+    // inside its grid, where the probes did not get there.
+    if (steer && !steered && next > t.grid_lambdas.front() && next < t.grid_lambdas.back())
+      steer_from(steering_from({{0, &t.result, t.lambda}}, config, next, target_bits, 1, n), next);
   }
 
   TargetOutcome out;
   out.target = target;
   out.encodes = int(trials.size());
+  out.probes = probes;
+  out.probe_frames = probes > 0 ? probe_frames : 0;
   if (!chosen) chosen = closest();
   const Trial& c = trials[*chosen];
   out.lambda = c.lambda;
   out.reached = c.value;
   out.met = met(c.value) || (!rate && !at_end && c.value <= T && c.lambda >= kMaxLambda) || stepped;
   out.stepped = stepped;
+  out.steered = c.steered;
+  if (c.steered) {
+    out.lambda_low = INFINITY;
+    for (const MeshStats& m : c.result.meshes) {
+      out.lambda_low = std::min(out.lambda_low, m.lambda);
+      out.lambda_high = std::max(out.lambda_high, m.lambda);
+    }
+  }
   if (stepped)
     for (const Trial& t : trials)
       if (t.value > T && (out.step_above == 0 || t.value < out.step_above)) out.step_above = t.value;

@@ -121,7 +121,12 @@ void write_json(std::ostream& out, const EncodeResult& result, const EncoderConf
                        "\", \"value\": " + json_number(target->target.value) + ", \"reached\": " +
                        json_number(target->reached) + ", \"lambda\": " + json_number(target->lambda) +
                        ", \"met\": " + (target->met ? "true" : "false") +
-                       ", \"encodes\": " + std::to_string(target->encodes) + "}"
+                       ", \"encodes\": " + std::to_string(target->encodes) + ", \"probes\": " +
+                       std::to_string(target->probes) + ", \"probe_frames\": " + std::to_string(target->probe_frames) +
+                       (target->steered ? ", \"steered\": true, \"mesh_lambda_low\": " + json_number(target->lambda_low) +
+                                              ", \"mesh_lambda_high\": " + json_number(target->lambda_high)
+                                        : std::string(", \"steered\": false")) +
+                       "}"
                  : std::string())
       << ",\n  \"frames\": " << result.meshes.size() << ",\n  \"vertices\": " << result.meshes[0].vertex_count
       << ",\n  \"bytes\": " << t.bytes << ",\n  \"bpvf\": " << json_number(t.bpvf) << ",\n  \"kbps\": " << json_number(t.kbps)
@@ -155,6 +160,7 @@ void write_json(std::ostream& out, const EncodeResult& result, const EncoderConf
     if (m.intra_weighed)
       out << ", \"intra_weighed\": {\"cost_intra\": " << json_number(m.cost_intra)
           << ", \"cost_inter\": " << json_number(m.cost_inter) << "}";
+    if (m.lambda > 0) out << ", \"lambda\": " << json_number(m.lambda);
     out << ", \"bytes\": " << m.bytes
         << ", \"mv_quant_bits\": " << m.mv_quant_bits << ", \"cells\": " << m.leaf_cells << ", \"zero\": " << m.zero_cells
         << ", \"direct\": " << m.mode_cells[0] << ", \"mean\": " << m.mode_cells[1] << ", \"trilinear\": " << m.mode_cells[2]

@@ -134,6 +134,17 @@ TEST_F(Cli, TargetsAreMetOrFailAndStatisticsSaySo) {
   const std::string json((std::istreambuf_iterator<char>(stats)), {});
   EXPECT_NE(json.find("\"target\": {\"kind\": \"bpvf\", \"value\": 8"), std::string::npos) << json;
   EXPECT_NE(json.find("\"met\": true"), std::string::npos) << json;
+  // Steered by default, each mesh's lambda recorded; one lambda with --constant-lambda, which a
+  // distortion target does not take.
+  EXPECT_NE(json.find("\"steered\": true"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"type\": \"P\", \"lambda\": "), std::string::npos) << "each mesh's lambda: " << json;
+  EXPECT_EQ(run(base + " -y --target-dm 0.1 --constant-lambda").status, 2);
+  const CommandResult constant = run(base + " -y --target-bpvf 8 --constant-lambda --stats " + path("c.json"));
+  ASSERT_EQ(constant.status, 0) << constant.output;
+  std::ifstream constant_stats(path("c.json"));
+  const std::string constant_json((std::istreambuf_iterator<char>(constant_stats)), {});
+  EXPECT_NE(constant_json.find("\"steered\": false"), std::string::npos) << constant_json;
+  EXPECT_NE(constant_json.find("\"met\": true"), std::string::npos) << constant_json;
 }
 
 TEST_F(Cli, ATargetBoundsTheMemoryItHolds) {

@@ -76,24 +76,46 @@ TEST(Rdo, LambdaTradesRateForDistortion) {
 }
 
 // Rate control: the measure lands within the tolerance, from the planner's lambda grid in a
-// few encodes (not a bisection of a dozen), and the outcome says so.
+// few encodes (not a bisection of a dozen), and the outcome says so. A rate target's second
+// encode is steered: each mesh's lambda chosen as the rate accrues; with one lambda for every
+// mesh (TargetOptions::steer false) the search takes whole encodes.
 TEST(Rdo, TargetsAreMetInFewEncodes) {
-  const std::vector<meshio::Mesh> frames = sample(8);
+  const std::vector<meshio::Mesh> frames = sample(22);
   const enc::EncoderConfig config;
   enc::TargetOutcome outcome;
   // Targets away from the rate steps where the automatic lattice changes (12 to 11 position bits
   // between lambda 1.36e-3 and 1.46e-3 takes these frames from 6.3 to 5.9 bpvf with every tool).
-  for (double bpvf : {7.0, 15.0}) {
-    const enc::EncodeResult rate = enc::encode_to_target(frames, config, {enc::Target::bpvf, bpvf}, {}, &outcome);
-    EXPECT_TRUE(outcome.met) << outcome.advice;
-    EXPECT_NEAR(enc::result_bpvf(rate), bpvf, 0.02 * bpvf);
-    EXPECT_DOUBLE_EQ(outcome.reached, enc::result_bpvf(rate));
-    EXPECT_LE(outcome.encodes, 4) << "target " << bpvf << " bpvf";
-    // The stream returned is the one an encode at the chosen lambda gives.
-    enc::EncoderConfig at = config;
-    at.lambda = outcome.lambda;
-    EXPECT_EQ(enc::encode_sequence(frames, at).stream, rate.stream);
-  }
+  for (const bool steer : {true, false})
+    for (double bpvf : {7.0, 15.0}) {
+      SCOPED_TRACE(std::string(steer ? "steered, " : "one lambda, ") + std::to_string(bpvf) + " bpvf");
+      enc::TargetOptions options;
+      options.steer = steer;
+      const enc::EncodeResult rate = enc::encode_to_target(frames, config, {enc::Target::bpvf, bpvf}, options, &outcome);
+      EXPECT_TRUE(outcome.met) << outcome.advice;
+      EXPECT_NEAR(enc::result_bpvf(rate), bpvf, 0.02 * bpvf);
+      EXPECT_DOUBLE_EQ(outcome.reached, enc::result_bpvf(rate));
+      EXPECT_LE(outcome.encodes, steer ? 2 : 4);
+      expect_decoder_matches(rate);
+      if (outcome.steered) {
+        // Each mesh's lambda is recorded, within the range the outcome gives, and they differ.
+        double low = 1e300, high = 0;
+        for (const enc::MeshStats& m : rate.meshes) {
+          low = std::min(low, m.lambda);
+          high = std::max(high, m.lambda);
+        }
+        EXPECT_DOUBLE_EQ(low, outcome.lambda_low);
+        EXPECT_DOUBLE_EQ(high, outcome.lambda_high);
+        EXPECT_LT(low, high);
+        EXPECT_GE(low, outcome.lambda / 4);
+        EXPECT_LE(high, outcome.lambda * 4);
+      } else {
+        EXPECT_FALSE(steer && outcome.encodes == 2) << "a second encode that is not steered";
+        // The stream returned is the one an encode at the chosen lambda gives.
+        enc::EncoderConfig at = config;
+        at.lambda = outcome.lambda;
+        EXPECT_EQ(enc::encode_sequence(frames, at).stream, rate.stream);
+      }
+    }
   const enc::EncodeResult quality =
       enc::encode_to_target(frames, config, {enc::Target::mean_error, 0.05}, {}, &outcome);
   EXPECT_TRUE(outcome.met) << outcome.advice;
@@ -107,6 +129,73 @@ TEST(Rdo, TargetsAreMetInFewEncodes) {
     EXPECT_GE(enc::result_mean_error(quality), 0.05 * 0.96);
   }
   EXPECT_LE(outcome.encodes, 8);
+}
+
+// A sequence longer than twice kProbeFrames is probed in segments (16 frames of 44 here, two
+// segments of 8 spread over it) before its first whole encode, which is steered to the target.
+TEST(Rdo, LongSequencesAreProbedThenSteered) {
+  std::vector<meshio::Mesh> frames = sample(22);
+  for (size_t i = 22; i-- > 0;) frames.push_back(frames[i]);  // there and back
+  for (const double bpvf : {5.0, 9.0}) {
+    SCOPED_TRACE(std::to_string(bpvf) + " bpvf");
+    enc::TargetOutcome outcome;
+    const enc::EncodeResult r = enc::encode_to_target(frames, enc::EncoderConfig{}, {enc::Target::bpvf, bpvf}, {}, &outcome);
+    EXPECT_TRUE(outcome.met) << outcome.advice;
+    EXPECT_NEAR(enc::result_bpvf(r), bpvf, 0.02 * bpvf);
+    EXPECT_GE(outcome.probes, 1);
+    EXPECT_EQ(outcome.probe_frames, 16u);
+    EXPECT_TRUE(outcome.steered);
+    EXPECT_LE(outcome.encodes, 2);
+    EXPECT_EQ(r.meshes.size(), frames.size());
+    expect_decoder_matches(r);
+  }
+}
+
+// Steering: a mesh's lambda moves by the factor that brings the bits expected of it and the
+// meshes after it to what is left, within the range allowed.
+TEST(Rdo, SteeringMovesLambdaByWhatIsLeft) {
+  enc::RateSteering s;
+  s.stream_bits = 1000;
+  s.steerable_from = {600, 400, 200, 0};  // three meshes of 200 steerable bits
+  s.fixed_from = {300, 100, 50, 0};       // 200, 50 and 50 bits that lambda does not move
+  s.slope = 0.5;
+  s.max_factor = 4;
+  // On course: mesh 1 with 100 bits of header and 500 of mesh 0 spent leaves 400 for 400.
+  EXPECT_DOUBLE_EQ(enc::steering_factor(s, 1, 500), 1.0);
+  // 50 bits over: 350 left for 400 expected: lambda up by (400 / 350)^2.
+  EXPECT_NEAR(enc::steering_factor(s, 1, 550), std::pow(400.0 / 350.0, 2.0), 1e-12);
+  // 100 bits under at mesh 2: 300 left for 200: lambda down.
+  EXPECT_NEAR(enc::steering_factor(s, 2, 650), std::pow(200.0 / 300.0, 2.0), 1e-12);
+  // Nothing left, or far too much: the range's ends.
+  EXPECT_DOUBLE_EQ(enc::steering_factor(s, 2, 990), 4.0);
+  EXPECT_DOUBLE_EQ(enc::steering_factor(s, 0, -1e6), 0.25);
+  // Nothing to steer, or beyond the meshes known: lambda as it is.
+  EXPECT_DOUBLE_EQ(enc::steering_factor(s, 3, 500), 1.0);
+  EXPECT_DOUBLE_EQ(enc::steering_factor(s, 7, 500), 1.0);
+}
+
+// An encode steered to half its own rate takes lambda up mesh by mesh and spends less; the
+// stream still decodes to the encoder's reconstruction.
+TEST(Rdo, SteeredEncodeSpendsWhatItIsSteeredTo) {
+  const std::vector<meshio::Mesh> frames = sample(8);
+  enc::EncoderConfig config;
+  config.measure_quality = false;
+  const enc::EncodeResult free = enc::encode_sequence(frames, config);
+  enc::RateSteering s;
+  s.stream_bits = 0.6 * 8.0 * double(free.stream_bytes);
+  s.steerable_from.assign(frames.size() + 1, 0);
+  s.fixed_from.assign(frames.size() + 1, 0);
+  for (size_t i = frames.size(); i-- > 0;) {
+    const enc::MeshStats& m = free.meshes[i];
+    const double steerable = m.intra ? 0 : m.bits_structure + m.bits_modes + m.bits_vectors;
+    s.steerable_from[i] = s.steerable_from[i + 1] + steerable;
+    s.fixed_from[i] = s.fixed_from[i + 1] + 8.0 * double(m.bytes) - steerable;
+  }
+  config.steering = &s;
+  const enc::EncodeResult steered = enc::encode_sequence(frames, config);
+  EXPECT_LT(double(steered.stream_bytes), 0.8 * double(free.stream_bytes));
+  for (size_t i = 0; i < frames.size(); ++i) EXPECT_GT(steered.meshes[i].lambda, config.lambda) << "mesh " << i;
+  expect_decoder_matches(steered);
 }
 
 // A target no lambda reaches is an error that says what was reached and what would help; with
