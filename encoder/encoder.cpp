@@ -46,6 +46,7 @@ struct SequenceEncoder::State {
   // With EncoderConfig::steering: the steerable bits the P-meshes took, and were expected to take.
   double steered_taken = 0, steered_expected = 0;
   double least_intra_cost = 0;  // of the I-meshes of the current connectivity
+  double least_intra_lambda = 0;  // the lambda it was weighed at (J grows with lambda, when steered)
   ContextTable contexts = initial_contexts();
   PHeaderHistory header_history;  // 8.4.1 (version 1.6): the previous P-mesh header of the GOM
   FrameHasher hasher;
@@ -267,7 +268,9 @@ void SequenceEncoder::State::code(const meshio::Mesh& input, const meshio::Mesh*
     job.params.header_history = &header_history;
     p_contexts = contexts;
     p_coded = encode_p_mesh(reference.positions, job.current, job.params, p_contexts, stream->next_payload_bit(), trace.on());
-    if (intra_switch && p_coded.cost > config.intra_screen * least_intra_cost) {
+    // The least I-mesh J so far, at this mesh's lambda (the same where lambda does not move).
+    const double least_here = stats.lambda == least_intra_lambda ? least_intra_cost : least_intra_cost * (stats.lambda / least_intra_lambda);
+    if (intra_switch && p_coded.cost > config.intra_screen * least_here) {
       // The next mesh is weighed with this one where it is a P-mesh after either choice.
       NextMesh next;
       const bool look_ahead = following && same_connectivity(*following) &&
@@ -291,7 +294,10 @@ void SequenceEncoder::State::code(const meshio::Mesh& input, const meshio::Mesh*
       stats.intra_weighed = true;
       stats.cost_intra = weighed.cost_intra;
       stats.cost_inter = weighed.cost_inter;
-      least_intra_cost = std::min(least_intra_cost, weighed.choice.cost);
+      if (weighed.choice.cost < least_here) {
+        least_intra_cost = weighed.choice.cost;
+        least_intra_lambda = stats.lambda;
+      }
       if (weighed.intra) {
         reason = IntraReason::cost;
         intra_choice = std::move(weighed.choice);
@@ -300,7 +306,10 @@ void SequenceEncoder::State::code(const meshio::Mesh& input, const meshio::Mesh*
   }
   if (reason != IntraReason::none) {
     if (!intra_choice) intra_choice = choose_i_mesh(points, input.faces, uint32_t(i), recon.mesh_time, intra_settings);
-    if (reason != IntraReason::cost) least_intra_cost = intra_choice->cost;
+    if (reason != IntraReason::cost) {
+      least_intra_cost = intra_choice->cost;
+      least_intra_lambda = stats.lambda;
+    }
     const IntraCoded& intra = intra_choice->intra;
     const int shift = intra_choice->shift;
     std::vector<uint8_t> payload =

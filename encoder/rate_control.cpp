@@ -33,6 +33,7 @@ constexpr double kStepLambdaRatio = 1.03;
 // is more; a sequence of up to twice as many frames is probed whole.
 constexpr size_t kProbeFrames = 16;
 constexpr size_t kSegmentFrames = 8;  // a probe in segments of this many frames
+constexpr int kMaxProbes = 3;
 // A steered encode that meets a rate target is taken where its lambdas spread at most this much
 // (lambda_spread: about +-35 %); else a second is steered from what its meshes took.
 constexpr double kMaxSpread = 0.3;
@@ -394,10 +395,10 @@ EncodeResult encode_to_target(const std::vector<meshio::Mesh>& frames, const Enc
   };
   const size_t probe_frames = n <= kProbeFrames * 2 ? n : std::max(kProbeFrames, n / 8);
   if (steer) {
-    // A probe: the first frames (all of a short sequence) at lambda with the grid, from which what
-    // the whole sequence takes at each grid lambda is estimated; again from the grid's end where
-    // the target lies beyond it.
-    for (int p = 0; p < 3 && !steered && !chosen; ++p) {
+    // A probe: frames of the sequence (all of a short one) at lambda with the grid, from which
+    // what the whole sequence takes at each grid lambda is estimated; again from the grid's end
+    // where the target lies beyond it.
+    for (int p = 0; p < kMaxProbes && !steered && !chosen; ++p) {
       std::vector<EncodeResult> segment_results;
       std::vector<Coded> probe;
       if (probe_frames == n) {
@@ -419,6 +420,13 @@ EncodeResult encode_to_target(const std::vector<meshio::Mesh>& frames, const Enc
           trial.lambda = lambda;
           trial.measure_quality = false;
           trial.lambda_grid = grid_around(lambda);
+          // Only the P-meshes count, and the first segment's I-mesh (the sequence's): the other
+          // segments' I-meshes at one Draco speed and on the lattice itself, no I-mesh weighed.
+          trial.intra_switch = false;
+          if (k > 0) {
+            trial.tools.intra_shift = false;
+            if (trial.draco_speed == kDracoSpeedSmallest) trial.draco_speed = 0;
+          }
           if (!trial.mesh_times.empty())
             trial.mesh_times.assign(config.mesh_times.begin() + ptrdiff_t(start), config.mesh_times.begin() + ptrdiff_t(start + count));
           const size_t before = meshes_done;
