@@ -320,7 +320,10 @@ int main(int argc, char** argv) {
                 vertex_frames / printing, double(bins) / printing, 1.0, "-");
     std::printf("%-34s %10.4f %14.3e %12.3e %10.2f %10s\n", (std::string(name) + ", d3dmc-dec -q").c_str(), quiet,
                 vertex_frames / quiet, double(bins) / quiet, quiet / printing, "-");
-    if (!baseline_decoder.empty()) {
+    // A baseline that refuses the stream (an earlier build that predates its version) is said to.
+    if (!baseline_decoder.empty() && std::system((baseline_decoder + " " + file.string() + " -q > /dev/null 2>&1").c_str()) != 0) {
+      std::printf("%-34s %10s   the baseline does not decode this stream\n", (std::string(name) + ", baseline -q").c_str(), "-");
+    } else if (!baseline_decoder.empty()) {
       // This decoder and the baseline one in turns, so that both see the same load.
       const std::string baseline = baseline_decoder + " " + file.string() + " -q > /dev/null";
       std::vector<double> ours, theirs;

@@ -8,11 +8,12 @@
 // crosses the target. Between two encodes on either side of the target the step stays inside
 // them (interpolating their measures where the model would leave the bracket).
 //
-// A rate target is steered: the second encode takes the lambda the first one's model gives and
-// chooses each mesh's lambda around it as the rate accrues, from the bits the first encode's
-// meshes took and what their RD searches would have taken at the grid's lambdas (RateSteering),
-// so that it usually ends within the tolerance. Only where it does not do whole encodes at one
-// lambda follow.
+// A rate target is steered: a probe codes a few segments of the sequence (a short sequence
+// whole) with the grid, the model from it gives a lambda, and the whole encode at that lambda
+// chooses each mesh's lambda around it as the rate accrues, from the bits the probe's meshes
+// took and what their RD searches would have taken at the grid's lambdas (RateSteering), so
+// that it usually ends within the tolerance. A second steered encode follows where the first
+// missed or spread lambda too far; whole encodes at one lambda only where that too missed.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
