@@ -10,11 +10,45 @@ bool is_ignored_obj_keyword(std::string_view keyword) {
   return std::find(std::begin(ignored), std::end(ignored), keyword) != std::end(ignored);
 }
 
+// Face lines read on this thread and what each gave: the frames of an animation repeat their
+// connectivity, and a face line of the same text, read with as many vertices and texture
+// coordinates defined before it, gives the same faces (the line number enters only error
+// messages and forward references, and a line that failed or referred forward is not kept).
+// The n-th face line of a file is looked up as the n-th kept; from the first that differs, the
+// file's own lines replace the rest.
+struct FaceLineCache {
+  struct Line {
+    size_t text_begin, text_size;   // in text
+    uint64_t positions, texcoords;  // defined before the line
+    size_t faces_begin, faces_end;  // in faces and face_texcoords
+    bool textured;                  // its fan in face_texcoords too
+  };
+  std::string text;
+  std::vector<Line> lines;
+  std::vector<std::array<uint32_t, 3>> faces, face_texcoords;
+
+  // The first count lines kept.
+  void truncate(size_t count) {
+    if (count >= lines.size()) return;
+    text.resize(lines[count].text_begin);
+    faces.resize(lines[count].faces_begin);
+    face_texcoords.resize(lines[count].faces_begin);
+    lines.resize(count);
+  }
+};
+
 class ObjReader {
  public:
   ObjReader(const std::string& path, const std::string& data) : path_(path), data_(data) {}
 
   Mesh read() {
+    thread_local FaceLineCache cache;
+    cache_ = &cache;
+    return read_lines();
+  }
+
+ private:
+  Mesh read_lines() {
     // Lines end in LF or CR LF (the CR is then blank space); a file with CRs and no LF at all
     // has the classic Mac OS line endings, CR alone.
     const size_t size = data_.size();
@@ -43,7 +77,6 @@ class ObjReader {
     return std::move(mesh_);
   }
 
- private:
   [[noreturn]] void fail_here(const std::string& what) const {
     fail(path_ + ":" + std::to_string(line_number_) + ": " + what);
   }
@@ -76,7 +109,7 @@ class ObjReader {
     } else if (keyword == "vt") {
       read_texcoord(tokens);
     } else if (keyword == "f") {
-      read_face(tokens);
+      read_cached_face(begin, end, tokens);
     } else if (!is_ignored_obj_keyword(keyword)) {
       fail_here("unknown keyword " + quote_token(keyword));
     }
@@ -211,6 +244,54 @@ class ObjReader {
     append_fan(texture_corners_, mesh_.face_texcoords);
   }
 
+  // read_face, or what the same line gave before (FaceLineCache).
+  void read_cached_face(const char* begin, const char* end, Tokenizer& tokens) {
+    FaceLineCache& cache = *cache_;
+    const std::string_view text(begin, size_t(end - begin));
+    const uint64_t positions = mesh_.positions.size(), texcoords = mesh_.texcoords.size();
+    const size_t face_line = face_lines_++;
+    if (matching_) {
+      if (face_line < cache.lines.size()) {
+        const FaceLineCache::Line& line = cache.lines[face_line];
+        if (line.positions == positions && line.texcoords == texcoords && line.text_size == text.size() &&
+            std::memcmp(cache.text.data() + line.text_begin, text.data(), text.size()) == 0) {
+          for (size_t f = line.faces_begin; f < line.faces_end; ++f) mesh_.faces.push_back(cache.faces[f]);
+          if (!line.textured) {
+            ++faces_without_texcoords_;
+          } else {
+            for (size_t f = line.faces_begin; f < line.faces_end; ++f) mesh_.face_texcoords.push_back(cache.face_texcoords[f]);
+          }
+          return;
+        }
+      }
+      matching_ = false;
+      cache.truncate(face_line);
+    }
+    const size_t forward = forward_references_.size(), texture_forward = texture_forward_references_.size();
+    const size_t untextured = faces_without_texcoords_;
+    const bool broken = texcoords_broken_;
+    const size_t faces_begin = mesh_.faces.size();
+    read_face(tokens);
+    if (!recording_) return;
+    if (forward_references_.size() != forward || texture_forward_references_.size() != texture_forward ||
+        texcoords_broken_ != broken) {
+      recording_ = false;  // the lines kept stay those before this one
+      return;
+    }
+    FaceLineCache::Line line{cache.text.size(), text.size(), positions, texcoords, cache.faces.size(), 0,
+                             faces_without_texcoords_ == untextured};
+    cache.text.append(text);
+    cache.faces.insert(cache.faces.end(), mesh_.faces.begin() + std::ptrdiff_t(faces_begin), mesh_.faces.end());
+    line.faces_end = cache.faces.size();
+    if (line.textured)
+      cache.face_texcoords.insert(cache.face_texcoords.end(),
+                                  mesh_.face_texcoords.end() - std::ptrdiff_t(line.faces_end - line.faces_begin),
+                                  mesh_.face_texcoords.end());
+    else
+      cache.face_texcoords.resize(line.faces_end);
+    cache.lines.push_back(line);
+  }
+
   void check_forward_references() {
     for (const ForwardReference& reference : forward_references_) {
       if (reference.index >= mesh_.positions.size()) {
@@ -240,6 +321,10 @@ class ObjReader {
   std::vector<ForwardReference> texture_forward_references_;
   size_t faces_without_texcoords_ = 0;
   bool texcoords_broken_ = false;
+  FaceLineCache* cache_ = nullptr;
+  size_t face_lines_ = 0;  // read so far
+  bool matching_ = true;   // every face line so far found in the cache
+  bool recording_ = true;  // every face line so far kept in it
 };
 
 }  // namespace

@@ -211,6 +211,51 @@ TEST_F(MeshIoTest, ObjFacesMayReferToVerticesDefinedLater) {
   EXPECT_EQ((std::vector<Face>{{0, 1, 2}}), mesh.faces);
 }
 
+// Frames of one connectivity read one after the other: the faces a repeated line gave are not
+// taken again where the line, what came before it or the file's faces differ.
+TEST_F(MeshIoTest, ObjFramesReadInTurnEachGetTheirOwnFaces) {
+  const std::string vertices = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n";
+  const std::string faces = "f 1 2 3\nf -1 -2 -3\nf 2/1 3/2 4/3\n";
+  const std::string uv = "vt 0 0\nvt 1 0\nvt 1 1\n";
+  const Mesh first = read_mesh(write_text("frame1.obj", vertices + uv + faces));
+  const Mesh same = read_mesh(write_text("frame2.obj", vertices + uv + faces));
+  const std::vector<Face> expected = {{0, 1, 2}, {3, 2, 1}, {1, 2, 3}};
+  EXPECT_EQ(expected, first.faces);
+  EXPECT_EQ(expected, same.faces);
+  EXPECT_TRUE(same.texcoords.empty());  // the first two faces have none
+  // One vertex more before the faces: the relative indices name other vertices.
+  const Mesh more = read_mesh(write_text("frame3.obj", vertices + "v 2 2 2\n" + uv + faces));
+  EXPECT_EQ((std::vector<Face>{{0, 1, 2}, {4, 3, 2}, {1, 2, 3}}), more.faces);
+  // Every face textured, in the file read after one with the same face lines.
+  const std::string textured = "f 1/1 2/2 3/3\nf 2/1 3/2 4/3\n";
+  read_mesh(write_text("frame4.obj", vertices + uv + textured));
+  const Mesh again = read_mesh(write_text("frame5.obj", vertices + uv + textured));
+  EXPECT_EQ((std::vector<Face>{{0, 1, 2}, {1, 2, 3}}), again.faces);
+  EXPECT_EQ((std::vector<Face>{{0, 1, 2}, {0, 1, 2}}), again.face_texcoords);
+  EXPECT_EQ(3u, again.texcoords.size());
+  // A line changed in a later frame is read as written.
+  const Mesh changed = read_mesh(write_text("frame6.obj", vertices + uv + "f 1/1 2/2 3/3\nf 4/1 3/2 2/3\n"));
+  EXPECT_EQ((std::vector<Face>{{0, 1, 2}, {3, 2, 1}}), changed.faces);
+}
+
+TEST_F(MeshIoTest, ObjMalformedFaceInALaterFrameNamesFileAndLine) {
+  const std::string vertices = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n";
+  read_mesh(write_text("good.obj", vertices + "f 1 2 3\nf 2 3 4\nf 1 2 4\n"));
+  read_mesh(write_text("good2.obj", vertices + "f 1 2 3\nf 2 3 4\nf 1 2 4\n"));
+  const std::string message = read_error("bad.obj", vertices + "f 1 2 3\nf 2 3 x\nf 1 2 4\n");
+  EXPECT_TRUE(contains(message, path("bad.obj") + ":6: unparsable vertex index")) << message;
+  // A face that refers to a vertex the next frame does not have.
+  const std::string range = read_error("short.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\nf 2 3 4\nf 1 2 4\n");
+  EXPECT_TRUE(contains(range, path("short.obj") + ":5: vertex index 4 out of range")) << range;
+  // Vertices after the faces, so that each face refers forward; then one fewer.
+  read_mesh(write_text("late.obj", "f 1 2 3\nf 2 3 4\n" + vertices));
+  const std::string late = read_error("late2.obj", "f 1 2 3\nf 2 3 4\nv 0 0 0\nv 1 0 0\nv 0 1 0\n");
+  EXPECT_TRUE(contains(late, path("late2.obj") + ":2: vertex index 4 out of range")) << late;
+  // The frame after a failed one is read against the last good one.
+  const Mesh after = read_mesh(write_text("after.obj", vertices + "f 1 2 3\nf 2 3 4\nf 1 2 4\n"));
+  EXPECT_EQ((std::vector<Face>{{0, 1, 2}, {1, 2, 3}, {0, 1, 3}}), after.faces);
+}
+
 TEST_F(MeshIoTest, ObjUnparsableCoordinateNamesFileAndLine) {
   const std::string file = path("bad_number.obj");
   const std::string message = read_error("bad_number.obj", "v 0 0 0\nv 1 abc 0\nv 0 1 0\nf 1 2 3\n");
