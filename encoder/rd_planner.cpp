@@ -303,6 +303,9 @@ class Search {
     ValueRates rates;
     std::vector<double> cost, distortion;
     std::vector<double> bits;  // prefix sums, for the lambda grid only
+    // Each vertex's own distortion and bits (the terms of the sums), kept for direct coding
+    // without a mesh lattice: a cell of one vertex replaced by its mean codes that vector.
+    std::vector<double> vertex_distortion, vertex_bits;
   };
 
   // values: in the search's order (ordered_motion_ or ordered_predicted_). out: kept per thread
@@ -346,6 +349,11 @@ class Search {
     out.cost.assign(count + 1, 0);
     out.distortion.assign(count + 1, 0);
     if (params_.lambda_grid) out.bits.assign(count + 1, 0);
+    const bool keep = prefix_offset == kCtxMvPrefix && !snap && params_.modes == RdModes::all;
+    out.vertex_distortion.resize(keep ? count : 0);
+    out.vertex_bits.resize(keep ? count : 0);
+    double* const vertex_distortion = out.vertex_distortion.data();
+    double* const vertex_bits = out.vertex_bits.data();
     for (size_t i = 0; i < count; ++i) {
       const Motion r = dequantize(quantized[i]);
       const Motion& d = values[i];
@@ -370,6 +378,10 @@ class Search {
         for (int c = 0; c < 3; ++c) bits += class_rates[size_t(residual_context_class(n, sum[c]))].bits(c, quantized[i][c]);
       } else {
         bits = out.rates.bits(0, quantized[i][0]) + out.rates.bits(1, quantized[i][1]) + out.rates.bits(2, quantized[i][2]);
+      }
+      if (keep) {
+        vertex_distortion[i] = dist;
+        vertex_bits[i] = bits;
       }
       out.distortion[i + 1] = out.distortion[i] + dist;
       out.cost[i + 1] = out.cost[i] + dist + params_.lambda * bits;
@@ -468,34 +480,48 @@ class Search {
         // Mean replacement codes the same vectors whatever the cell's size: a cell whose one
         // child holds all its vertices has that child's distortion.
         // The vertices' order within the cell is the child's, so the sums agree to the bit.
-        const Values q = quantizer.quantize(node.mean);
-        const double bits = leaf_bits + mode_bits(kMean) + vector_bits(q);
         double d = 0;
         uint32_t i = node.begin;
-        if (node.single_child) {
-          const size_t child = size_t(*std::max_element(node.child, node.child + 8));
-          d = mean_distortion[child];
-          i = mean_reached[child];
-        }
-        const Motion r = dequantize(q);
-        if (doubles_exact(r)) {
-          // The errors a block at a time (the square roots two by two), summed in order as
-          // below; the sum is checked a block at a time, which changes where a hopeless sum
-          // stops but not what is chosen (the sum only grows).
-          const double rx = double(r[0]), ry = double(r[1]), rz = double(r[2]);
-          while (i < node.end && !hopeless(d + lambda * bits)) {
-            const uint32_t stop = std::min<uint32_t>(node.end, i + kBlock);
-            double error[kBlock];
-            plain_errors(rx, ry, rz, i, stop, error);
-            for (uint32_t k = 0; k < stop - i; ++k) d += error[k];
-            i = stop;
+        if (node.end - node.begin == 1 && !direct.vertex_bits.empty()) {
+          // One vertex: its mean is its motion, quantized and coded as direct coding codes it,
+          // and its error is the one per_vertex found (as the sum below computes it).
+          const double bits = leaf_bits + mode_bits(kMean) + direct.vertex_bits[node.begin];
+          if (!hopeless(d + lambda * bits)) {
+            d = direct.vertex_distortion[node.begin];
+            i = node.end;
           }
+          mean_distortion[n] = d;
+          mean_reached[n] = i;
+          if (i == node.end) consider(kMean, d + lambda * bits, d);
+          if (opts) opts->add(d, bits);
+        } else {
+          const Values q = quantizer.quantize(node.mean);
+          const double bits = leaf_bits + mode_bits(kMean) + vector_bits(q);
+          if (node.single_child) {
+            const size_t child = size_t(*std::max_element(node.child, node.child + 8));
+            d = mean_distortion[child];
+            i = mean_reached[child];
+          }
+          const Motion r = dequantize(q);
+          if (doubles_exact(r)) {
+            // The errors a block at a time (the square roots two by two), summed in order as
+            // below; the sum is checked a block at a time, which changes where a hopeless sum
+            // stops but not what is chosen (the sum only grows).
+            const double rx = double(r[0]), ry = double(r[1]), rz = double(r[2]);
+            while (i < node.end && !hopeless(d + lambda * bits)) {
+              const uint32_t stop = std::min<uint32_t>(node.end, i + kBlock);
+              double error[kBlock];
+              plain_errors(rx, ry, rz, i, stop, error);
+              for (uint32_t k = 0; k < stop - i; ++k) d += error[k];
+              i = stop;
+            }
+          }
+          for (; i < node.end && !hopeless(d + lambda * bits); ++i) d += vertex_error_at(i, r);
+          mean_distortion[n] = d;
+          mean_reached[n] = i;
+          if (i == node.end) consider(kMean, d + lambda * bits, d);
+          if (opts) opts->add(d, bits);
         }
-        for (; i < node.end && !hopeless(d + lambda * bits); ++i) d += vertex_error_at(i, r);
-        mean_distortion[n] = d;
-        mean_reached[n] = i;
-        if (i == node.end) consider(kMean, d + lambda * bits, d);
-        if (opts) opts->add(d, bits);
       }
       if (node.fit >= 0) {
         Motion corner[8];
