@@ -24,6 +24,14 @@ class Search {
     for (uint32_t v = 0; v < order_.size(); ++v) order_[v] = v;
     scratch_.resize(order_.size());
     build(0, uint32_t(order_.size()), 0, geometry.root_origin);
+    for (size_t n = nodes_.size(); n-- > 0;) {
+      const Node& node = nodes_[n];
+      all_cells_.push_back(uint32_t(n));
+      if (params.modes == RdModes::all && node.end - node.begin == 1 && !node.splittable && node.fit < 0)
+        single_cells_.push_back({uint32_t(n), node.begin, std::min(node.depth, kDepthContexts - 1)});
+      else
+        other_cells_.push_back(uint32_t(n));
+    }
     // The motion and the reference in the search's order: the sweeps over a cell's vertices
     // read them in sequence rather than gathered through order_.
     ordered_motion_.resize(order_.size());
@@ -432,7 +440,60 @@ class Search {
     const bool grid = params_.lambda_grid != nullptr;
     thread_local std::vector<NodeOptions> options;
     if (grid) options.assign(nodes_.size(), NodeOptions{});
-    for (size_t n = nodes_.size(); n-- > 0;) {
+    // The cells of one vertex first, in a sweep of their own where direct coding's errors and
+    // bits serve the mean (as below): they are most of the tree, and nothing in them depends on
+    // another cell. Then the others, bottom-up.
+    const bool single_sweep = !grid && !direct.vertex_bits.empty();
+    if (single_sweep) {
+      const double direct_mode_bits = mode_bits(kDirect), mean_mode_bits = mode_bits(kMean);
+      const double predicted_mode_bits = mode_bits(kPredicted);
+      for (const SingleCell& cell : single_cells_) {
+        const size_t n = cell.node;
+        const uint32_t b = cell.begin;
+        const FlagBits& flags = flag_bits_[cell.depth_context];
+        const double leaf_bits = flags.leaf[0];
+        Choice choice = kZero;
+        double distortion = zero_prefix_[b + 1] - zero_prefix_[b];
+        double cost = distortion + lambda * flags.zero;
+        {
+          const double c_cost = direct_cost[b + 1] - direct_cost[b] + lambda * (leaf_bits + direct_mode_bits);
+          if (c_cost < cost) {
+            cost = c_cost;
+            choice = kDirect;
+            distortion = direct_distortion[b + 1] - direct_distortion[b];
+          }
+        }
+        if (predicted) {
+          const double c_cost =
+              predicted->cost[b + 1] - predicted->cost[b] + lambda * (leaf_bits + predicted_mode_bits);
+          if (c_cost < cost) {
+            cost = c_cost;
+            choice = kPredicted;
+            distortion = predicted->distortion[b + 1] - predicted->distortion[b];
+          }
+        }
+        const double bits = leaf_bits + mean_mode_bits + direct.vertex_bits[b];
+        double d = 0;
+        uint32_t reached = b;
+        if (!(d + lambda * bits >= cost)) {  // hopeless, with no split to exceed
+          d = direct.vertex_distortion[b];
+          reached = b + 1;
+          const double c_cost = d + lambda * bits;
+          if (c_cost < cost) {
+            cost = c_cost;
+            choice = kMean;
+            distortion = d;
+          }
+        }
+        mean_distortion[n] = d;
+        mean_reached[n] = reached;
+        best[n] = cost;
+        best_distortion[n] = distortion;
+        e.choice[n] = choice;
+      }
+    }
+    const std::vector<uint32_t>& sweep = single_sweep ? other_cells_ : all_cells_;
+    for (const uint32_t n : sweep) {
       const Node& node = nodes_[n];
       const FlagBits& flags = flag_bits_[std::min(node.depth, kDepthContexts - 1)];
       const double leaf_bits = flags.leaf[node.splittable ? 1 : 0];
@@ -589,6 +650,14 @@ class Search {
   int max_depth_ = 0;
   std::vector<uint32_t> order_, scratch_;
   std::vector<Node> nodes_;
+  // The cells bottom-up (nodes_ reversed); those of one vertex that neither split nor fit
+  // (with RdModes::all), with the depth context of their flags; the others.
+  struct SingleCell {
+    uint32_t node, begin;
+    int depth_context;
+  };
+  std::vector<uint32_t> all_cells_, other_cells_;
+  std::vector<SingleCell> single_cells_;
   std::vector<Fit> fits_;
   std::vector<double> zero_prefix_;
   std::vector<Motion> ordered_motion_;          // motion_[ order_[ i ] ]
