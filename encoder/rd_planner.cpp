@@ -23,6 +23,12 @@ class Search {
     order_.resize(reference.size());
     for (uint32_t v = 0; v < order_.size(); ++v) order_[v] = v;
     scratch_.resize(order_.size());
+    // The tree's storage from the last search on this thread: grown once rather than from
+    // empty for every mesh (most of the copying of the search's set-up).
+    nodes_.swap(node_storage());
+    fits_.swap(fit_storage());
+    nodes_.clear();
+    fits_.clear();
     build(0, uint32_t(order_.size()), 0, geometry.root_origin);
     for (size_t n = nodes_.size(); n-- > 0;) {
       const Node& node = nodes_[n];
@@ -90,6 +96,13 @@ class Search {
       }
     }
   }
+
+  ~Search() {
+    node_storage().swap(nodes_);
+    fit_storage().swap(fits_);
+  }
+  Search(const Search&) = delete;
+  Search& operator=(const Search&) = delete;
 
   RdPlan run() {
     if (params_.fixed_quantizer) {
@@ -640,6 +653,15 @@ class Search {
 
   CellPlan build_plan(size_t n, const std::vector<uint8_t>& choice, const Quantizer& quantizer) const {
     return build_cell_plan({nodes_, order_, fits_, motion_}, n, choice, quantizer);
+  }
+
+  static std::vector<Node>& node_storage() {
+    thread_local std::vector<Node> storage;
+    return storage;
+  }
+  static std::vector<Fit>& fit_storage() {
+    thread_local std::vector<Fit> storage;
+    return storage;
   }
 
   const std::vector<LatticePoint>& reference_;
