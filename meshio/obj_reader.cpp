@@ -101,6 +101,9 @@ class ObjReader {
   }
 
   void read_line(const char* begin, const char* end) {
+    const char* p = begin;
+    while (p != end && is_space(*p)) ++p;
+    if (end - p >= 2 && p[0] == 'v' && is_space(p[1]) && read_plain_vertex(p + 2, end)) return;
     Tokenizer tokens(begin, end);
     std::string_view keyword;
     if (!tokens.next(keyword)) return;
@@ -140,6 +143,24 @@ class ObjReader {
     while (tokens.next(token)) parse_number(token);
     if (mesh_.positions.size() >= max_vertex_count) fail_here("too many vertices");
     mesh_.positions.push_back(position);
+  }
+
+  // A vertex line of three finite numbers and nothing else, each parsed where it starts (a
+  // number holds no blank, so it ends where its token does); false, and nothing read, for any
+  // other, which read_vertex reads or reports.
+  bool read_plain_vertex(const char* p, const char* end) {
+    std::array<double, 3> position{};
+    for (int axis = 0; axis < 3; ++axis) {
+      while (p != end && is_space(*p)) ++p;
+      if (p == end || *p == '+') return false;
+      const auto [last, error] = std::from_chars(p, end, position[axis]);
+      if (error != std::errc() || (last != end && !is_space(*last)) || !std::isfinite(position[axis])) return false;
+      p = last;
+    }
+    while (p != end && is_space(*p)) ++p;
+    if (p != end || mesh_.positions.size() >= max_vertex_count) return false;
+    mesh_.positions.push_back(position);
+    return true;
   }
 
   // "vt u [v [w]]": u and v kept (v 0 when absent), w dropped but checked.

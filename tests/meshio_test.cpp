@@ -256,6 +256,32 @@ TEST_F(MeshIoTest, ObjMalformedFaceInALaterFrameNamesFileAndLine) {
   EXPECT_EQ((std::vector<Face>{{0, 1, 2}, {1, 2, 3}, {0, 1, 3}}), after.faces);
 }
 
+// Vertex lines of three numbers, however spaced and ended, against what the numbers are; a
+// number glued to anything is still an error with its line.
+TEST_F(MeshIoTest, ObjPlainVertexLinesReadAsTheirNumbers) {
+  const Mesh mesh = read_mesh(write_text("plain.obj",
+                                         "v 0.1 -2 3e0\n"
+                                         "  v\t1.5   -0.25\t7 \r\n"
+                                         "v -0.013560300    0.583864000   -0.379364000\n"
+                                         "v 1e-310 -5e-324 123456789.123456789\f\n"
+                                         "v 0 0 0"));
+  const std::vector<Position> expected = {{0.1, -2, 3}, {1.5, -0.25, 7}, {-0.013560300, 0.583864000, -0.379364000},
+                                          {1e-310, -5e-324, 123456789.123456789}, {0, 0, 0}};
+  ASSERT_EQ(expected.size(), mesh.positions.size());
+  for (size_t v = 0; v < expected.size(); ++v)
+    for (int axis = 0; axis < 3; ++axis)
+      EXPECT_EQ(0, std::memcmp(&expected[v][axis], &mesh.positions[v][axis], sizeof(double))) << v << " " << axis;
+  EXPECT_TRUE(contains(read_error("slash.obj", "v 0 0 0\nv 1 2 3/4\n"), ":2: unparsable number '3/4'"));
+  EXPECT_TRUE(contains(read_error("comma.obj", "v 1, 2 3\n"), ":1: unparsable number '1,'"));
+  // Glued numbers that would each parse on their own.
+  EXPECT_TRUE(contains(read_error("glued_sign.obj", "v 0 0 0\nv 1-2 3\n"), ":2: unparsable number '1-2'"));
+  EXPECT_TRUE(contains(read_error("glued_dot.obj", "v 1.5.5 2\n"), ":1: unparsable number '1.5.5'"));
+  EXPECT_TRUE(contains(read_error("plus.obj", "v 1 +-2 3\n"), ":1: unparsable number '+-2'"));
+  EXPECT_TRUE(contains(read_error("four.obj", "v 1 2 3 x\n"), ":1: unparsable number 'x'"));
+  EXPECT_TRUE(contains(read_error("two.obj", "v 1 2\n"), ":1: vertex needs 3 coordinates, found 2"));
+  EXPECT_EQ(100.0, read_mesh(write_text("signed.obj", "v +1e2 0 0\n")).positions[0][0]);
+}
+
 TEST_F(MeshIoTest, ObjUnparsableCoordinateNamesFileAndLine) {
   const std::string file = path("bad_number.obj");
   const std::string message = read_error("bad_number.obj", "v 0 0 0\nv 1 abc 0\nv 0 1 0\nf 1 2 3\n");
