@@ -30,6 +30,9 @@ class Search {
     nodes_.clear();
     fits_.clear();
     build(0, uint32_t(order_.size()), 0, geometry.root_origin);
+    all_cells_.reserve(nodes_.size());
+    other_cells_.reserve(nodes_.size());
+    single_cells_.reserve(order_.size());
     for (size_t n = nodes_.size(); n-- > 0;) {
       const Node& node = nodes_[n];
       all_cells_.push_back(uint32_t(n));
@@ -60,8 +63,10 @@ class Search {
       ordered_py_[i] = double(ordered_reference_[i][1]);
       ordered_pz_[i] = double(ordered_reference_[i][2]);
     }
+    largest_motion_.assign(1, Motion{0, 0, 0});
     for (size_t i = 0; i < order_.size(); ++i) {
       const Motion& m = ordered_motion_[i];
+      for (int c = 0; c < 3; ++c) largest_motion_[0][c] = std::max<int64_t>(largest_motion_[0][c], m[c] < 0 ? -m[c] : m[c]);
       for (int c = 0; c < 3; ++c) exact_motion_ = exact_motion_ && std::abs(m[c]) < (int64_t{1} << 50);
       ordered_x_[i] = double(m[0]);
       ordered_y_[i] = double(m[1]);
@@ -128,7 +133,7 @@ class Search {
     const Tried& chosen = tried[best_of(tried)];
     std::vector<const Evaluation*> evaluations;
     for (const Tried& t : tried) evaluations.push_back(&t.evaluation);
-    return result(chosen.evaluation, Quantizer(motion_, chosen.candidate.bits, chosen.candidate.range_scale, params_.uniform_step),
+    return result(chosen.evaluation, Quantizer(largest_motion_, chosen.candidate.bits, chosen.candidate.range_scale, params_.uniform_step),
                   chosen.candidate.bits, evaluations);
   }
 
@@ -196,7 +201,7 @@ class Search {
     const int threads = std::max(1, std::min(params_.threads, n));
     auto work = [&](int t) {
       for (int j = t; j < n; j += threads)
-        results[size_t(j)] = evaluate(Quantizer(motion_, todo[size_t(j)].bits, todo[size_t(j)].range_scale, params_.uniform_step));
+        results[size_t(j)] = evaluate(Quantizer(largest_motion_, todo[size_t(j)].bits, todo[size_t(j)].range_scale, params_.uniform_step));
     };
     std::vector<std::thread> pool;
     for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
@@ -688,6 +693,9 @@ class Search {
   std::vector<double> ordered_x_, ordered_y_, ordered_z_;  // ordered_motion_'s components
   std::vector<double> ordered_px_, ordered_py_, ordered_pz_;  // ordered_reference_'s
   bool exact_motion_ = false;  // no snap, every motion component below 2^50
+  // One motion of each component's largest magnitude: the quantizers of the motion from it
+  // (their mv_range is that magnitude) without a pass over the vertices each.
+  std::vector<Motion> largest_motion_;
   struct FlagBits {
     double zero;     // cell_nonzero_flag 0
     double leaf[2];  // cell_nonzero_flag 1 and, where the cell may split (leaf[ 1 ]), split 0
