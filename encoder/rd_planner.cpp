@@ -23,7 +23,24 @@ class Search {
     order_.resize(reference.size());
     for (uint32_t v = 0; v < order_.size(); ++v) order_[v] = v;
     scratch_.resize(order_.size());
+    // The tree's storage from the last search on this thread: grown once rather than from
+    // empty for every mesh (most of the copying of the search's set-up).
+    nodes_.swap(node_storage());
+    fits_.swap(fit_storage());
+    nodes_.clear();
+    fits_.clear();
     build(0, uint32_t(order_.size()), 0, geometry.root_origin);
+    all_cells_.reserve(nodes_.size());
+    other_cells_.reserve(nodes_.size());
+    single_cells_.reserve(order_.size());
+    for (size_t n = nodes_.size(); n-- > 0;) {
+      const Node& node = nodes_[n];
+      all_cells_.push_back(uint32_t(n));
+      if (params.modes == RdModes::all && node.end - node.begin == 1 && !node.splittable && node.fit < 0)
+        single_cells_.push_back({uint32_t(n), node.begin, std::min(node.depth, kDepthContexts - 1)});
+      else
+        other_cells_.push_back(uint32_t(n));
+    }
     // The motion and the reference in the search's order: the sweeps over a cell's vertices
     // read them in sequence rather than gathered through order_.
     ordered_motion_.resize(order_.size());
@@ -46,8 +63,10 @@ class Search {
       ordered_py_[i] = double(ordered_reference_[i][1]);
       ordered_pz_[i] = double(ordered_reference_[i][2]);
     }
+    largest_motion_.assign(1, Motion{0, 0, 0});
     for (size_t i = 0; i < order_.size(); ++i) {
       const Motion& m = ordered_motion_[i];
+      for (int c = 0; c < 3; ++c) largest_motion_[0][c] = std::max<int64_t>(largest_motion_[0][c], m[c] < 0 ? -m[c] : m[c]);
       for (int c = 0; c < 3; ++c) exact_motion_ = exact_motion_ && std::abs(m[c]) < (int64_t{1} << 50);
       ordered_x_[i] = double(m[0]);
       ordered_y_[i] = double(m[1]);
@@ -83,6 +102,13 @@ class Search {
     }
   }
 
+  ~Search() {
+    node_storage().swap(nodes_);
+    fit_storage().swap(fits_);
+  }
+  Search(const Search&) = delete;
+  Search& operator=(const Search&) = delete;
+
   RdPlan run() {
     if (params_.fixed_quantizer) {
       const Evaluation e = evaluate(*params_.fixed_quantizer);
@@ -107,7 +133,7 @@ class Search {
     const Tried& chosen = tried[best_of(tried)];
     std::vector<const Evaluation*> evaluations;
     for (const Tried& t : tried) evaluations.push_back(&t.evaluation);
-    return result(chosen.evaluation, Quantizer(motion_, chosen.candidate.bits, chosen.candidate.range_scale, params_.uniform_step),
+    return result(chosen.evaluation, Quantizer(largest_motion_, chosen.candidate.bits, chosen.candidate.range_scale, params_.uniform_step),
                   chosen.candidate.bits, evaluations);
   }
 
@@ -175,7 +201,7 @@ class Search {
     const int threads = std::max(1, std::min(params_.threads, n));
     auto work = [&](int t) {
       for (int j = t; j < n; j += threads)
-        results[size_t(j)] = evaluate(Quantizer(motion_, todo[size_t(j)].bits, todo[size_t(j)].range_scale, params_.uniform_step));
+        results[size_t(j)] = evaluate(Quantizer(largest_motion_, todo[size_t(j)].bits, todo[size_t(j)].range_scale, params_.uniform_step));
     };
     std::vector<std::thread> pool;
     for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
@@ -303,6 +329,9 @@ class Search {
     ValueRates rates;
     std::vector<double> cost, distortion;
     std::vector<double> bits;  // prefix sums, for the lambda grid only
+    // Each vertex's own distortion and bits (the terms of the sums), kept for direct coding
+    // without a mesh lattice: a cell of one vertex replaced by its mean codes that vector.
+    std::vector<double> vertex_distortion, vertex_bits;
   };
 
   // values: in the search's order (ordered_motion_ or ordered_predicted_). out: kept per thread
@@ -346,6 +375,11 @@ class Search {
     out.cost.assign(count + 1, 0);
     out.distortion.assign(count + 1, 0);
     if (params_.lambda_grid) out.bits.assign(count + 1, 0);
+    const bool keep = prefix_offset == kCtxMvPrefix && !snap && params_.modes == RdModes::all;
+    out.vertex_distortion.resize(keep ? count : 0);
+    out.vertex_bits.resize(keep ? count : 0);
+    double* const vertex_distortion = out.vertex_distortion.data();
+    double* const vertex_bits = out.vertex_bits.data();
     for (size_t i = 0; i < count; ++i) {
       const Motion r = dequantize(quantized[i]);
       const Motion& d = values[i];
@@ -370,6 +404,10 @@ class Search {
         for (int c = 0; c < 3; ++c) bits += class_rates[size_t(residual_context_class(n, sum[c]))].bits(c, quantized[i][c]);
       } else {
         bits = out.rates.bits(0, quantized[i][0]) + out.rates.bits(1, quantized[i][1]) + out.rates.bits(2, quantized[i][2]);
+      }
+      if (keep) {
+        vertex_distortion[i] = dist;
+        vertex_bits[i] = bits;
       }
       out.distortion[i + 1] = out.distortion[i] + dist;
       out.cost[i + 1] = out.cost[i] + dist + params_.lambda * bits;
@@ -420,7 +458,60 @@ class Search {
     const bool grid = params_.lambda_grid != nullptr;
     thread_local std::vector<NodeOptions> options;
     if (grid) options.assign(nodes_.size(), NodeOptions{});
-    for (size_t n = nodes_.size(); n-- > 0;) {
+    // The cells of one vertex first, in a sweep of their own where direct coding's errors and
+    // bits serve the mean (as below): they are most of the tree, and nothing in them depends on
+    // another cell. Then the others, bottom-up.
+    const bool single_sweep = !grid && !direct.vertex_bits.empty();
+    if (single_sweep) {
+      const double direct_mode_bits = mode_bits(kDirect), mean_mode_bits = mode_bits(kMean);
+      const double predicted_mode_bits = mode_bits(kPredicted);
+      for (const SingleCell& cell : single_cells_) {
+        const size_t n = cell.node;
+        const uint32_t b = cell.begin;
+        const FlagBits& flags = flag_bits_[cell.depth_context];
+        const double leaf_bits = flags.leaf[0];
+        Choice choice = kZero;
+        double distortion = zero_prefix_[b + 1] - zero_prefix_[b];
+        double cost = distortion + lambda * flags.zero;
+        {
+          const double c_cost = direct_cost[b + 1] - direct_cost[b] + lambda * (leaf_bits + direct_mode_bits);
+          if (c_cost < cost) {
+            cost = c_cost;
+            choice = kDirect;
+            distortion = direct_distortion[b + 1] - direct_distortion[b];
+          }
+        }
+        if (predicted) {
+          const double c_cost =
+              predicted->cost[b + 1] - predicted->cost[b] + lambda * (leaf_bits + predicted_mode_bits);
+          if (c_cost < cost) {
+            cost = c_cost;
+            choice = kPredicted;
+            distortion = predicted->distortion[b + 1] - predicted->distortion[b];
+          }
+        }
+        const double bits = leaf_bits + mean_mode_bits + direct.vertex_bits[b];
+        double d = 0;
+        uint32_t reached = b;
+        if (!(d + lambda * bits >= cost)) {  // hopeless, with no split to exceed
+          d = direct.vertex_distortion[b];
+          reached = b + 1;
+          const double c_cost = d + lambda * bits;
+          if (c_cost < cost) {
+            cost = c_cost;
+            choice = kMean;
+            distortion = d;
+          }
+        }
+        mean_distortion[n] = d;
+        mean_reached[n] = reached;
+        best[n] = cost;
+        best_distortion[n] = distortion;
+        e.choice[n] = choice;
+      }
+    }
+    const std::vector<uint32_t>& sweep = single_sweep ? other_cells_ : all_cells_;
+    for (const uint32_t n : sweep) {
       const Node& node = nodes_[n];
       const FlagBits& flags = flag_bits_[std::min(node.depth, kDepthContexts - 1)];
       const double leaf_bits = flags.leaf[node.splittable ? 1 : 0];
@@ -468,34 +559,48 @@ class Search {
         // Mean replacement codes the same vectors whatever the cell's size: a cell whose one
         // child holds all its vertices has that child's distortion.
         // The vertices' order within the cell is the child's, so the sums agree to the bit.
-        const Values q = quantizer.quantize(node.mean);
-        const double bits = leaf_bits + mode_bits(kMean) + vector_bits(q);
         double d = 0;
         uint32_t i = node.begin;
-        if (node.single_child) {
-          const size_t child = size_t(*std::max_element(node.child, node.child + 8));
-          d = mean_distortion[child];
-          i = mean_reached[child];
-        }
-        const Motion r = dequantize(q);
-        if (doubles_exact(r)) {
-          // The errors a block at a time (the square roots two by two), summed in order as
-          // below; the sum is checked a block at a time, which changes where a hopeless sum
-          // stops but not what is chosen (the sum only grows).
-          const double rx = double(r[0]), ry = double(r[1]), rz = double(r[2]);
-          while (i < node.end && !hopeless(d + lambda * bits)) {
-            const uint32_t stop = std::min<uint32_t>(node.end, i + kBlock);
-            double error[kBlock];
-            plain_errors(rx, ry, rz, i, stop, error);
-            for (uint32_t k = 0; k < stop - i; ++k) d += error[k];
-            i = stop;
+        if (node.end - node.begin == 1 && !direct.vertex_bits.empty()) {
+          // One vertex: its mean is its motion, quantized and coded as direct coding codes it,
+          // and its error is the one per_vertex found (as the sum below computes it).
+          const double bits = leaf_bits + mode_bits(kMean) + direct.vertex_bits[node.begin];
+          if (!hopeless(d + lambda * bits)) {
+            d = direct.vertex_distortion[node.begin];
+            i = node.end;
           }
+          mean_distortion[n] = d;
+          mean_reached[n] = i;
+          if (i == node.end) consider(kMean, d + lambda * bits, d);
+          if (opts) opts->add(d, bits);
+        } else {
+          const Values q = quantizer.quantize(node.mean);
+          const double bits = leaf_bits + mode_bits(kMean) + vector_bits(q);
+          if (node.single_child) {
+            const size_t child = size_t(*std::max_element(node.child, node.child + 8));
+            d = mean_distortion[child];
+            i = mean_reached[child];
+          }
+          const Motion r = dequantize(q);
+          if (doubles_exact(r)) {
+            // The errors a block at a time (the square roots two by two), summed in order as
+            // below; the sum is checked a block at a time, which changes where a hopeless sum
+            // stops but not what is chosen (the sum only grows).
+            const double rx = double(r[0]), ry = double(r[1]), rz = double(r[2]);
+            while (i < node.end && !hopeless(d + lambda * bits)) {
+              const uint32_t stop = std::min<uint32_t>(node.end, i + kBlock);
+              double error[kBlock];
+              plain_errors(rx, ry, rz, i, stop, error);
+              for (uint32_t k = 0; k < stop - i; ++k) d += error[k];
+              i = stop;
+            }
+          }
+          for (; i < node.end && !hopeless(d + lambda * bits); ++i) d += vertex_error_at(i, r);
+          mean_distortion[n] = d;
+          mean_reached[n] = i;
+          if (i == node.end) consider(kMean, d + lambda * bits, d);
+          if (opts) opts->add(d, bits);
         }
-        for (; i < node.end && !hopeless(d + lambda * bits); ++i) d += vertex_error_at(i, r);
-        mean_distortion[n] = d;
-        mean_reached[n] = i;
-        if (i == node.end) consider(kMean, d + lambda * bits, d);
-        if (opts) opts->add(d, bits);
       }
       if (node.fit >= 0) {
         Motion corner[8];
@@ -555,6 +660,15 @@ class Search {
     return build_cell_plan({nodes_, order_, fits_, motion_}, n, choice, quantizer);
   }
 
+  static std::vector<Node>& node_storage() {
+    thread_local std::vector<Node> storage;
+    return storage;
+  }
+  static std::vector<Fit>& fit_storage() {
+    thread_local std::vector<Fit> storage;
+    return storage;
+  }
+
   const std::vector<LatticePoint>& reference_;
   const std::vector<Motion>& motion_;
   const OctreeGeometry& geometry_;
@@ -563,6 +677,14 @@ class Search {
   int max_depth_ = 0;
   std::vector<uint32_t> order_, scratch_;
   std::vector<Node> nodes_;
+  // The cells bottom-up (nodes_ reversed); those of one vertex that neither split nor fit
+  // (with RdModes::all), with the depth context of their flags; the others.
+  struct SingleCell {
+    uint32_t node, begin;
+    int depth_context;
+  };
+  std::vector<uint32_t> all_cells_, other_cells_;
+  std::vector<SingleCell> single_cells_;
   std::vector<Fit> fits_;
   std::vector<double> zero_prefix_;
   std::vector<Motion> ordered_motion_;          // motion_[ order_[ i ] ]
@@ -571,6 +693,9 @@ class Search {
   std::vector<double> ordered_x_, ordered_y_, ordered_z_;  // ordered_motion_'s components
   std::vector<double> ordered_px_, ordered_py_, ordered_pz_;  // ordered_reference_'s
   bool exact_motion_ = false;  // no snap, every motion component below 2^50
+  // One motion of each component's largest magnitude: the quantizers of the motion from it
+  // (their mv_range is that magnitude) without a pass over the vertices each.
+  std::vector<Motion> largest_motion_;
   struct FlagBits {
     double zero;     // cell_nonzero_flag 0
     double leaf[2];  // cell_nonzero_flag 1 and, where the cell may split (leaf[ 1 ]), split 0
