@@ -11,6 +11,7 @@ add_library(d3dmc_encoder STATIC
   rate_model.cpp
   sequence_layout.cpp
   rd_planner.cpp
+  rd_sweep.cpp
   rd_cell_plan.cpp
   rd_trilinear.cpp
   rate_control.cpp
