@@ -337,9 +337,9 @@ struct TargetOptions {
   double tolerance = 0.02;
   bool best_effort = false;  // a target not met gives the closest encode instead of an error
   int max_encodes = 8;
-  // A rate target: after the first encode, lambda is chosen mesh by mesh as the rate accrues
-  // (RateSteering), so that the second encode usually meets it; false: one lambda for every mesh,
-  // searched by whole encodes.
+  // A rate target: a probe of some frames estimates lambda, and the whole encodes that follow
+  // choose it mesh by mesh as the rate accrues (RateSteering), so that the first usually meets
+  // the target; false: one lambda for every mesh, searched by whole encodes.
   bool steer = true;
   // Called after every mesh of every encode of the search.
   struct Progress {
@@ -386,8 +386,9 @@ class TargetNotMet : public EncodeError {
 
 // Chooses lambda for a target: each encode also reports what its RD search would choose at a
 // grid of lambdas around its own (EncoderConfig::lambda_grid), from which the next lambda is
-// read, corrected by what that encode measured; usually two or three encodes. config.lambda
-// is the first lambda tried. Throws TargetNotMet unless the target is met or best effort is
+// read, corrected by what that encode measured; usually two or three encodes for a distortion
+// target, and for a rate target (steered, TargetOptions::steer) a probe and one or two encodes.
+// config.lambda is the first lambda tried. Throws TargetNotMet unless the target is met or best effort is
 // asked for; *outcome is filled either way.
 EncodeResult encode_to_target(const std::vector<meshio::Mesh>& frames, const EncoderConfig& config, const Target& target,
                               const TargetOptions& options, TargetOutcome* outcome);
