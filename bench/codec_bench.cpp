@@ -240,11 +240,14 @@ int main(int argc, char** argv) {
     for (const char* tools : {"paper", "all"})
       for (const char* threads : {"1", "2"}) {
         auto command = [&](const std::string& program) {
-          return std::vector<std::string>{program, folder, "-o", out, "-y", "-q", "--no-hash", "--tools", tools, "--threads", threads};
+          // No -y: the output is removed before each run, for builds older than that option.
+          std::filesystem::remove(out);
+          return std::vector<std::string>{program, folder, "-o", out, "-q", "--no-hash", "--tools", tools, "--threads", threads};
         };
         std::vector<double> ours, theirs;
         for (int i = 0; i < repeats; ++i) {
-          const bench::Run a = bench::measure(command(D3DMC_ENCODER)), b = bench::measure(command(baseline_encoder));
+          const bench::Run a = bench::measure(command(D3DMC_ENCODER));
+          const bench::Run b = bench::measure(command(baseline_encoder));
           if (a.status != 0 || b.status != 0) {
             std::fprintf(stderr, "d3dmc-bench: an encode with --tools %s failed\n", tools);
             return 1;
