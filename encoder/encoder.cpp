@@ -269,7 +269,7 @@ void SequenceEncoder::State::code(const meshio::Mesh& input, const meshio::Mesh*
     p_contexts = contexts;
     p_coded = encode_p_mesh(reference.positions, job.current, job.params, p_contexts, stream->next_payload_bit(), trace.on());
     // The least I-mesh J so far, at this mesh's lambda (the same where lambda does not move).
-    const double least_here = stats.lambda == least_intra_lambda ? least_intra_cost : least_intra_cost * (stats.lambda / least_intra_lambda);
+    const double least_here = least_intra_lambda > 0 ? least_intra_cost * (stats.lambda / least_intra_lambda) : least_intra_cost;
     if (intra_switch && p_coded.cost > config.intra_screen * least_here) {
       // The next mesh is weighed with this one where it is a P-mesh after either choice.
       NextMesh next;

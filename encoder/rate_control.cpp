@@ -225,10 +225,6 @@ double crossing(const std::vector<double>& grid_lambdas, const std::vector<doubl
   return increasing == above ? grid_lambdas.back() : grid_lambdas.front();
 }
 
-double model_lambda(const Trial& t, const std::vector<double>& estimate, double target) {
-  return crossing(t.grid_lambdas, estimate, target);
-}
-
 std::vector<double> grid_around(double lambda) {
   std::vector<double> out;
   for (int k = -kGridHalf; k <= kGridHalf; ++k) out.push_back(lambda * std::exp2(double(k)));
@@ -507,7 +503,7 @@ EncodeResult encode_to_target(const std::vector<meshio::Mesh>& frames, const Enc
         if (std::abs(promise) > 1e-6 && moved / promise > 0) gain = std::clamp(moved / promise, 0.3, 3.0);
       }
     }
-    double next = model_lambda(t, estimate, std::exp(std::log(t.value) + std::log(T / t.value) / gain));
+    double next = crossing(t.grid_lambdas, estimate, std::exp(std::log(t.value) + std::log(T / t.value) / gain));
     if (below && above) {
       const Trial &lo = trials[*below], &hi = trials[*above];
       if (!(next > lo.lambda && next < hi.lambda)) {

@@ -11,15 +11,23 @@ namespace d3dmc::enc {
 
 namespace {
 
-// The rounded mean of the motion of v's neighbours earlier in the prediction order, open loop.
-void earlier_neighbours_mean(const Neighbourhood& n, const std::vector<Motion>& motion, uint32_t v, int64_t mean[3]) {
-  int64_t sum[3] = {0, 0, 0}, count = 0;
+// The sum of the values of v's neighbours earlier in the prediction order, and their count.
+int64_t earlier_neighbours_sum(const Neighbourhood& n, const std::vector<Motion>& values, uint32_t v, int64_t sum[3]) {
+  int64_t count = 0;
+  sum[0] = sum[1] = sum[2] = 0;
   for (uint32_t k = n.first[v]; k < n.first[v + 1]; ++k) {
     const uint32_t u = n.neighbours[k];
     if (n.rank[u] > n.rank[v]) continue;
     ++count;
-    for (int c = 0; c < 3; ++c) sum[c] += motion[u][c];
+    for (int c = 0; c < 3; ++c) sum[c] += values[u][c];
   }
+  return count;
+}
+
+// The rounded mean of the motion of v's neighbours earlier in the prediction order, open loop.
+void earlier_neighbours_mean(const Neighbourhood& n, const std::vector<Motion>& motion, uint32_t v, int64_t mean[3]) {
+  int64_t sum[3];
+  const int64_t count = earlier_neighbours_sum(n, motion, v, sum);
   for (int c = 0; c < 3; ++c) mean[c] = rounded_mean(sum[c], count);
 }
 
@@ -183,13 +191,8 @@ std::vector<Motion> weighted_residuals(const Neighbourhood& n, const std::vector
   if (weight == 0) return residuals;
   std::vector<Motion> out(residuals.size());
   for (uint32_t v = 0; v < residuals.size(); ++v) {
-    int64_t sum[3] = {0, 0, 0}, count = 0;
-    for (uint32_t k = n.first[v]; k < n.first[v + 1]; ++k) {
-      const uint32_t u = n.neighbours[k];
-      if (n.rank[u] > n.rank[v]) continue;
-      ++count;
-      for (int c = 0; c < 3; ++c) sum[c] += residuals[u][c];
-    }
+    int64_t sum[3];
+    const int64_t count = earlier_neighbours_sum(n, residuals, v, sum);
     for (int c = 0; c < 3; ++c) out[v][c] = residuals[v][c] - (count ? rounded_mean(weight * sum[c], 4 * count) : 0);
   }
   return out;
