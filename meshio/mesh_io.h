@@ -14,7 +14,8 @@ namespace d3dmc::meshio {
 struct Mesh {
   std::vector<std::array<double, 3>> positions;
   std::vector<std::array<uint32_t, 3>> faces;  // triangles; polygons are fan-triangulated on read
-  // Texture coordinates per face corner (OBJ's vt and f v/vt): corner k of face f has
+  // Texture coordinates per face corner (OBJ's vt and f v/vt; PLY's face list texcoord, or its
+  // vertex pair s t, u v, ... where face_texcoords equals faces): corner k of face f has
   // texcoords[ face_texcoords[ f ][ k ] ]. Both empty when the mesh has none; otherwise
   // face_texcoords has one entry per face. Several corners of one vertex may differ (seams).
   std::vector<std::array<double, 2>> texcoords;

@@ -1,4 +1,6 @@
-// PLY reading, ascii and binary of either byte order; doubles kept exact.
+// PLY reading, ascii and binary of either byte order; doubles kept exact. Texture coordinates
+// come from a vertex pair (s t, u v, texture_u texture_v or texture_s texture_t) or, carrying
+// seams, from a face list of two values per corner (texcoord, as MeshLab writes them).
 #include "meshio_internal.h"
 
 namespace d3dmc::meshio::detail {
@@ -58,6 +60,7 @@ struct PlyProperty {
   PlyType type = PlyType::float32;  // the item type for a list
   bool is_list = false;
   PlyType count_type = PlyType::uint8;
+  int line = 0;  // of its declaration in the header, for messages
 };
 
 struct PlyElement {
@@ -81,6 +84,10 @@ struct PlyLayout {
   const PlyElement* face = nullptr;
   std::array<size_t, 3> coordinate_property{};  // x, y, z within the vertex element
   size_t index_list_property = 0;               // within the face element
+  // Texture coordinates: the per-corner list of the face element where there is one (it carries
+  // seams), else a pair of vertex properties.
+  std::optional<size_t> corner_texcoord_property;                 // within the face element
+  std::optional<std::array<size_t, 2>> vertex_texcoord_property;  // within the vertex element
 };
 
 PlyHeader parse_ply_header(const std::string& path, const std::string& data) {
@@ -156,12 +163,12 @@ PlyHeader parse_ply_header(const std::string& path, const std::string& data) {
         const auto item_type = ply_type_from_name(words[2]);
         if (!count_type || !is_integer_type(*count_type)) fail_at("bad list count type " + quote_token(words[1]));
         if (!item_type) fail_at("unknown property type " + quote_token(words[2]));
-        property = {std::string(words[3]), *item_type, true, *count_type};
+        property = {std::string(words[3]), *item_type, true, *count_type, line_number};
       } else {
         if (words.size() != 2) fail_at("expected 'property <type> <name>'");
         const auto type = ply_type_from_name(words[0]);
         if (!type) fail_at("unknown property type " + quote_token(words[0]));
-        property = {std::string(words[1]), *type, false, PlyType::uint8};
+        property = {std::string(words[1]), *type, false, PlyType::uint8, line_number};
       }
       for (const PlyProperty& existing : header.elements.back().properties) {
         if (existing.name == property.name) fail_at("property " + quote_token(property.name) + " declared twice");
@@ -196,6 +203,37 @@ PlyLayout find_ply_layout(const std::string& path, const PlyHeader& header) {
     layout.coordinate_property[axis] = static_cast<size_t>(found - properties.begin());
   }
 
+  // The pairs of names writers give vertex texture coordinates; the first pair the vertex has is
+  // taken. One name of a pair without the other is an error rather than a coordinate of 0.
+  static constexpr std::array<const char*, 2> texcoord_pairs[] = {
+      {"s", "t"}, {"u", "v"}, {"texture_u", "texture_v"}, {"texture_s", "texture_t"}};
+  for (const auto& pair : texcoord_pairs) {
+    const auto& properties = layout.vertex->properties;
+    std::array<const PlyProperty*, 2> found{};
+    for (int c = 0; c < 2; ++c) {
+      const auto it = std::find_if(properties.begin(), properties.end(),
+                                   [&](const PlyProperty& p) { return p.name == pair[c]; });
+      if (it != properties.end()) found[c] = &*it;
+    }
+    if (!found[0] && !found[1]) continue;
+    for (int c = 0; c < 2; ++c) {
+      if (!found[c]) {
+        fail(path + ":" + std::to_string(found[1 - c]->line) + ": vertex property '" + pair[1 - c] + "' without '" +
+             pair[c] + "' (texture coordinates need both)");
+      }
+    }
+    for (const PlyProperty* property : found) {
+      if (property->is_list) {
+        fail(path + ":" + std::to_string(property->line) + ": vertex property " + quote_token(property->name) +
+             " is a list (a texture coordinate is one value)");
+      }
+    }
+    if (!layout.vertex_texcoord_property) {
+      layout.vertex_texcoord_property = {static_cast<size_t>(found[0] - properties.data()),
+                                         static_cast<size_t>(found[1] - properties.data())};
+    }
+  }
+
   if (layout.face) {
     const auto& properties = layout.face->properties;
     const auto found = std::find_if(properties.begin(), properties.end(), [](const PlyProperty& p) {
@@ -206,6 +244,16 @@ PlyLayout find_ply_layout(const std::string& path, const PlyHeader& header) {
       fail(path + ": face property " + quote_token(found->name) + " is not a list of integers");
     }
     layout.index_list_property = static_cast<size_t>(found - properties.begin());
+    const auto texcoord = std::find_if(properties.begin(), properties.end(),
+                                       [](const PlyProperty& p) { return p.name == "texcoord"; });
+    if (texcoord != properties.end()) {
+      if (!texcoord->is_list) {
+        fail(path + ":" + std::to_string(texcoord->line) +
+             ": face property 'texcoord' is not a list (it holds 2 values per corner)");
+      }
+      layout.corner_texcoord_property = static_cast<size_t>(texcoord - properties.begin());
+      layout.vertex_texcoord_property.reset();
+    }
   }
   return layout;
 }
@@ -341,11 +389,16 @@ Mesh read_ply(const std::string& path, const std::string& data) {
 
   Mesh mesh;
   const uint64_t vertex_count = layout.vertex->count;
+  const bool vertex_texcoords = layout.face && layout.vertex_texcoord_property;
+  const bool corner_texcoords = layout.face && layout.corner_texcoord_property;
   // Counts come from the file, so never reserve more than the body could possibly hold.
   mesh.positions.reserve(static_cast<size_t>(std::min<uint64_t>(vertex_count, data.size())));
+  if (vertex_texcoords) mesh.texcoords.reserve(mesh.positions.capacity());
   if (layout.face) mesh.faces.reserve(static_cast<size_t>(std::min<uint64_t>(layout.face->count, data.size())));
 
   std::vector<uint32_t> corners;
+  std::vector<double> corner_uv;            // the texcoord list of the current face
+  std::vector<uint32_t> corner_uv_indices;  // where its pairs went in mesh.texcoords
   for (const PlyElement& element : header.elements) {
     const bool is_vertex = &element == layout.vertex;
     const bool is_face = &element == layout.face;
@@ -355,6 +408,8 @@ Mesh read_ply(const std::string& path, const std::string& data) {
     for (uint64_t record = 0; record < element.count; ++record) {
       source.begin_record(element, record);
       std::array<double, 3> position{};
+      std::array<double, 2> uv{};
+      corner_uv.clear();
       for (size_t p = 0; p < element.properties.size(); ++p) {
         const PlyProperty& property = element.properties[p];
         if (!property.is_list) {
@@ -366,18 +421,31 @@ Mesh read_ply(const std::string& path, const std::string& data) {
                 position[axis] = value;
               }
             }
+            if (vertex_texcoords) {
+              for (int c = 0; c < 2; ++c) {
+                if ((*layout.vertex_texcoord_property)[c] == p) {
+                  if (!std::isfinite(value)) source.fail_here("non-finite texture coordinate");
+                  uv[c] = value;
+                }
+              }
+            }
           }
           continue;
         }
         const double count = source.read(property.count_type);
         if (count < 0) source.fail_here("negative list length");
         const bool is_index_list = is_face && p == layout.index_list_property;
+        const bool is_texcoord_list = is_face && corner_texcoords && p == *layout.corner_texcoord_property;
         if (is_index_list) {
           if (count < 3) source.fail_here("face needs at least 3 vertices, found " + std::to_string(static_cast<long long>(count)));
           corners.clear();
         }
         for (uint64_t item = 0; item < static_cast<uint64_t>(count); ++item) {
           const double value = source.read(property.type);
+          if (is_texcoord_list) {
+            if (!std::isfinite(value)) source.fail_here("non-finite texture coordinate");
+            corner_uv.push_back(value);
+          }
           if (!is_index_list) continue;
           if (value < 0 || value >= static_cast<double>(vertex_count)) {
             source.fail_here("vertex index " + std::to_string(static_cast<long long>(value)) +
@@ -392,11 +460,35 @@ Mesh read_ply(const std::string& path, const std::string& data) {
           append_fan(corners, mesh.faces);
         }
       }
+      // The texcoord list may come before or after vertex_indices: it is matched to the corners
+      // once the whole record is read.
+      if (is_face && corner_texcoords) {
+        if (corner_uv.size() != 2 * corners.size()) {
+          source.fail_here("texcoord list has " + std::to_string(corner_uv.size()) + " values, not 2 for each of its " +
+                           std::to_string(corners.size()) + " corners");
+        }
+        if (mesh.texcoords.size() + corners.size() > max_vertex_count) source.fail_here("too many texture coordinates");
+        corner_uv_indices.clear();
+        for (size_t k = 0; k < corners.size(); ++k) {
+          corner_uv_indices.push_back(static_cast<uint32_t>(mesh.texcoords.size()));
+          mesh.texcoords.push_back({corner_uv[2 * k], corner_uv[2 * k + 1]});
+        }
+        append_fan(corner_uv_indices, mesh.face_texcoords);
+      }
       source.end_record();
-      if (is_vertex) mesh.positions.push_back(position);
+      if (is_vertex) {
+        mesh.positions.push_back(position);
+        if (vertex_texcoords) mesh.texcoords.push_back(uv);
+      }
     }
   }
   source.finish();
+  // Per-vertex texture coordinates: each corner takes its vertex's. None without faces (as OBJ).
+  if (vertex_texcoords) mesh.face_texcoords = mesh.faces;
+  if (mesh.faces.empty()) {
+    mesh.texcoords.clear();
+    mesh.face_texcoords.clear();
+  }
   return mesh;
 }
 

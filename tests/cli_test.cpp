@@ -4,11 +4,15 @@
 
 #include "run_command.h"
 
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <unistd.h>
+#include <vector>
 
 namespace fs = std::filesystem;
 using d3dmc::test::CommandResult;
@@ -162,6 +166,91 @@ TEST_F(Cli, ATargetBoundsTheMemoryItHolds) {
   const CommandResult untargeted = run(kEncoder + " " + kSample + " -o " + path("u.d3dmc") + " --target-memory 1");
   EXPECT_EQ(untargeted.status, 0) << untargeted.output;
   EXPECT_NE(untargeted.output.find("--target-memory has no effect without a target"), std::string::npos) << untargeted.output;
+}
+
+// An n x n grid waving from frame to frame, as ascii PLY with each vertex's texture coordinate in
+// s t; uv receives them.
+std::string grid_ply(int n, int frame, std::vector<std::array<double, 2>>& uv) {
+  std::string out = "ply\nformat ascii 1.0\nelement vertex " + std::to_string(n * n) +
+                    "\nproperty double x\nproperty double y\nproperty double z\nproperty float s\nproperty float t\n"
+                    "element face " + std::to_string(2 * (n - 1) * (n - 1)) +
+                    "\nproperty list uchar int vertex_indices\nend_header\n";
+  uv.clear();
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const float s = float(0.1 + 0.8 * i / (n - 1)), t = float(0.2 + 0.6 * j / (n - 1) + 0.01 * i * i / (n * n));
+      uv.push_back({s, t});
+      char line[160];
+      std::snprintf(line, sizeof line, "%.17g %.17g %.17g %.9g %.9g\n", i / double(n - 1), j / double(n - 1),
+                    0.1 * std::sin(0.5 * frame + i + 0.7 * j), s, t);
+      out += line;
+    }
+  for (int j = 0; j + 1 < n; ++j)
+    for (int i = 0; i + 1 < n; ++i) {
+      const int a = j * n + i, b = a + 1, c = a + n, d = c + 1;
+      out += "3 " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(d) + "\n";
+      out += "3 " + std::to_string(a) + " " + std::to_string(d) + " " + std::to_string(c) + "\n";
+    }
+  return out;
+}
+
+// PLY frames with vertex s t are encoded with their texture coordinates: the decoded OBJ has
+// every corner's vt within half a step of the 16-bit lattice over the input's UV extent.
+TEST_F(Cli, PlyTexcoordsAreEncodedAndDecodedToObjVt) {
+  constexpr int n = 9, frames = 4;
+  fs::create_directories(path("seq"));
+  std::vector<std::array<double, 2>> uv;
+  for (int f = 0; f < frames; ++f) {
+    char name[32];
+    std::snprintf(name, sizeof name, "seq/frame_%02d.ply", f);
+    std::ofstream(path(name), std::ios::binary) << grid_ply(n, f, uv);
+  }
+  const CommandResult encode = run(kEncoder + " " + path("seq") + " -q -o " + path("s.d3dmc"));
+  ASSERT_EQ(encode.status, 0) << encode.output;
+  const CommandResult decode = run(kDecoder + " " + path("s.d3dmc") + " -q -o " + path("out/f_%02d.obj"));
+  ASSERT_EQ(decode.status, 0) << decode.output;
+  double lo[2] = {1e9, 1e9}, hi[2] = {-1e9, -1e9};
+  for (const auto& p : uv)
+    for (int c = 0; c < 2; ++c) lo[c] = std::min(lo[c], p[c]), hi[c] = std::max(hi[c], p[c]);
+  const double tolerance = std::max(hi[0] - lo[0], hi[1] - lo[1]) / 131070 * (1 + 1e-9);
+  for (int f = 0; f < frames; ++f) {
+    SCOPED_TRACE("frame " + std::to_string(f));
+    char name[32];
+    std::snprintf(name, sizeof name, "out/f_%02d.obj", f);
+    std::ifstream in(path(name));
+    ASSERT_TRUE(in) << name;
+    std::vector<std::array<double, 3>> positions;
+    std::vector<std::array<double, 2>> vts;
+    size_t corners = 0;
+    for (std::string line; std::getline(in, line);) {
+      std::istringstream words(line);
+      std::string keyword;
+      words >> keyword;
+      if (keyword == "v") {
+        std::array<double, 3> p{};
+        words >> p[0] >> p[1] >> p[2];
+        positions.push_back(p);
+      } else if (keyword == "vt") {
+        std::array<double, 2> t{};
+        words >> t[0] >> t[1];
+        vts.push_back(t);
+      } else if (keyword == "f") {
+        for (std::string corner; words >> corner;) {
+          ++corners;
+          const size_t slash = corner.find('/');
+          ASSERT_NE(slash, std::string::npos) << "a corner without vt: " << line;
+          const size_t v = std::stoul(corner.substr(0, slash)) - 1, t = std::stoul(corner.substr(slash + 1)) - 1;
+          ASSERT_LT(v, uv.size());
+          ASSERT_LT(t, vts.size());
+          for (int c = 0; c < 2; ++c) EXPECT_NEAR(uv[v][c], vts[t][c], tolerance) << "vertex " << v << ": " << line;
+        }
+      }
+    }
+    ASSERT_EQ(size_t(n * n), positions.size());
+    // The vertices keep the input's order (what the comparison by index above relies on).
+    for (int v = 0; v < n * n; ++v) EXPECT_NEAR((v % n) / double(n - 1), positions[v][0], 1e-2) << "vertex " << v;
+    EXPECT_EQ(size_t(6 * (n - 1) * (n - 1)), corners);
+  }
 }
 
 TEST_F(Cli, BadOptionsAreRejected) {

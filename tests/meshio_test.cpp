@@ -469,6 +469,247 @@ TEST_F(MeshIoTest, PlyBinaryTruncationAndTrailingBytesAreErrors) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// PLY texture coordinates
+
+using TexCoord = std::array<double, 2>;
+
+// A quad and a triangle over five vertices, each vertex with the texture coordinate (x / 4, y / 8)
+// under the given pair of property names and type.
+std::string ply_with_vertex_uv(const std::string& u, const std::string& v, const std::string& type) {
+  return "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
+         "property " + type + " " + u + "\nproperty " + type + " " + v + "\n"
+         "element face 2\nproperty list uchar int vertex_indices\nend_header\n"
+         "0 0 0 0 0\n1 0 0 0.25 0\n1 1 0 0.25 0.125\n0 1 0 0 0.125\n2 3 0 0.5 0.375\n"
+         "4 0 1 2 3\n3 2 1 4\n";
+}
+
+const std::vector<TexCoord> quad_and_triangle_uv = {{0, 0}, {0.25, 0}, {0.25, 0.125}, {0, 0.125}, {0.5, 0.375}};
+const std::vector<Face> quad_and_triangle_faces = {{0, 1, 2}, {0, 2, 3}, {2, 1, 4}};
+
+TEST_F(MeshIoTest, PlyVertexTexcoordsAreReadUnderEachPairOfNames) {
+  const std::pair<std::string, std::string> names[] = {
+      {"s", "t"}, {"u", "v"}, {"texture_u", "texture_v"}, {"texture_s", "texture_t"}};
+  for (const auto& [u, v] : names) {
+    for (const std::string type : {"float", "double", "float32", "float64"}) {
+      SCOPED_TRACE(u + " " + v + " as " + type);
+      const Mesh mesh = read_mesh(write_text(u + "_" + type + ".ply", ply_with_vertex_uv(u, v, type)));
+      EXPECT_EQ(quad_and_triangle_faces, mesh.faces);
+      EXPECT_EQ(quad_and_triangle_uv, mesh.texcoords);
+      EXPECT_EQ(mesh.faces, mesh.face_texcoords) << "each corner takes its vertex's texture coordinate";
+    }
+  }
+  // Integer types are numbers too (a texture of whole-texel coordinates).
+  const Mesh whole = read_mesh(write_text("uchar.ply",
+                                          "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                          "property float z\nproperty uchar s\nproperty ushort t\nelement face 1\n"
+                                          "property list uchar int vertex_indices\nend_header\n"
+                                          "0 0 0 0 0\n1 0 0 255 0\n0 1 0 0 65535\n3 0 1 2\n"));
+  EXPECT_EQ((std::vector<TexCoord>{{0, 0}, {255, 0}, {0, 65535}}), whole.texcoords);
+}
+
+// Binary little- and big-endian bodies: s t in floats, u v in doubles, between other properties.
+TEST_F(MeshIoTest, PlyBinaryVertexTexcoordsAreRead) {
+  for (const bool little : {true, false}) {
+    SCOPED_TRACE(little ? "little-endian" : "big-endian");
+    std::string body;
+    auto put = [&](uint64_t bits, int size) {
+      for (int i = 0; i < size; ++i) body += static_cast<char>((bits >> (8 * (little ? i : size - 1 - i))) & 0xff);
+    };
+    auto put_float = [&](float value) {
+      uint32_t bits = 0;
+      std::memcpy(&bits, &value, sizeof bits);
+      put(bits, 4);
+    };
+    auto put_double = [&](double value) {
+      uint64_t bits = 0;
+      std::memcpy(&bits, &value, sizeof bits);
+      put(bits, 8);
+    };
+    const std::vector<Position> positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+    const std::vector<TexCoord> uv = {{0.1, 0.2}, {0.9, 1.0 / 3.0}, {-0.5, 1e-3}, {2.75, 0.5}};
+    for (const bool doubles : {false, true}) {
+      SCOPED_TRACE(doubles ? "u v doubles" : "s t floats");
+      body.clear();
+      for (size_t v = 0; v < positions.size(); ++v) {
+        for (double coordinate : positions[v]) put_float(static_cast<float>(coordinate));
+        put(7, 1);  // a colour between the coordinates and the texture coordinates
+        for (double coordinate : uv[v]) doubles ? put_double(coordinate) : put_float(static_cast<float>(coordinate));
+      }
+      for (const Face& face : std::vector<Face>{{0, 1, 3}, {0, 3, 2}}) {
+        put(3, 1);
+        for (uint32_t corner : face) put(corner, 4);
+      }
+      const std::string type = doubles ? "double" : "float";
+      const std::string names[2] = {doubles ? "u" : "s", doubles ? "v" : "t"};
+      const Mesh mesh = read_mesh(write_text(
+          "binary.ply", std::string("ply\nformat ") + (little ? "binary_little_endian" : "binary_big_endian") +
+                            " 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+                            "property uchar red\nproperty " + type + " " + names[0] + "\nproperty " + type + " " +
+                            names[1] + "\nelement face 2\nproperty list uchar uint vertex_indices\nend_header\n" + body));
+      ASSERT_EQ(uv.size(), mesh.texcoords.size());
+      for (size_t v = 0; v < uv.size(); ++v)
+        for (int c = 0; c < 2; ++c)
+          EXPECT_EQ(doubles ? uv[v][c] : double(float(uv[v][c])), mesh.texcoords[v][c]) << "vertex " << v;
+      EXPECT_EQ(mesh.faces, mesh.face_texcoords);
+    }
+  }
+}
+
+TEST_F(MeshIoTest, PlyTexcoordPairHalfPresentOrAListIsAnError) {
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string tail = "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0 0\n1 0 0 0\n0 1 0 0\n3 0 1 2\n";
+  std::string file = path("s_alone.ply");
+  std::string message = read_error("s_alone.ply", head + "property float s\n" + tail);
+  EXPECT_EQ(file + ":7: vertex property 's' without 't' (texture coordinates need both)", message);
+  message = read_error("v_alone.ply", head + "property double v\n" + tail);
+  EXPECT_TRUE(contains(message, path("v_alone.ply") + ":7: vertex property 'v' without 'u'")) << message;
+  message = read_error("texture_u_alone.ply", head + "property float texture_u\n" + tail);
+  EXPECT_TRUE(contains(message, ":7: vertex property 'texture_u' without 'texture_v'")) << message;
+  message = read_error("texture_t_alone.ply", head + "property float texture_t\n" + tail);
+  EXPECT_TRUE(contains(message, ":7: vertex property 'texture_t' without 'texture_s'")) << message;
+  message = read_error("list.ply", head + "property float s\nproperty list uchar float t\n" + tail);
+  EXPECT_TRUE(contains(message, ":8: vertex property 't' is a list")) << message;
+  message = read_error("scalar.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                     "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                     "property float texcoord\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 0\n");
+  EXPECT_TRUE(contains(message, ":9: face property 'texcoord' is not a list")) << message;
+}
+
+TEST_F(MeshIoTest, PlyMalformedTexcoordValuesNameTheRecord) {
+  std::string text = ply_with_vertex_uv("s", "t", "float");
+  text.replace(text.find("0.25 0.125"), 10, "0.25 abc");
+  std::string message = read_error("abc.ply", text);
+  EXPECT_TRUE(contains(message, path("abc.ply") + ":14: vertex 2: unparsable number 'abc'")) << message;
+  text = ply_with_vertex_uv("u", "v", "double");
+  text.replace(text.find("0.5 0.375"), 9, "inf 0.375");
+  message = read_error("inf.ply", text);
+  EXPECT_TRUE(contains(message, ":16: vertex 4: non-finite texture coordinate")) << message;
+  text = ply_with_vertex_uv("s", "t", "float");
+  text.replace(text.find("0 0.125\n"), 8, "0\n");
+  message = read_error("short.ply", text);
+  EXPECT_TRUE(contains(message, ":15: vertex 3: record has too few values")) << message;
+}
+
+// MeshLab's per-corner texture coordinates: a face list of 2 values per corner, which carries
+// seams and is taken over vertex s t.
+const std::string ply_corner_uv_header =
+    "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\nproperty float y\nproperty float z\n"
+    "property float s\nproperty float t\nelement face 2\nproperty list uchar int vertex_indices\n"
+    "property list uchar float texcoord\nproperty int texnumber\nend_header\n"
+    "0 0 0 9 9\n1 0 0 9 9\n1 1 0 9 9\n0 1 0 9 9\n2 3 0 9 9\n";
+
+TEST_F(MeshIoTest, PlyFaceTexcoordListsArePerCorner) {
+  const Mesh mesh = read_mesh(write_text("corners.ply", ply_corner_uv_header +
+                                                            "4 0 1 2 3 8 0 0 0.5 0 0.5 0.5 0 0.5 0\n"
+                                                            "3 2 1 4 6 0.75 0.5 0.75 0 1 1 0\n"));
+  EXPECT_EQ(quad_and_triangle_faces, mesh.faces);
+  const std::vector<TexCoord> uv = {{0, 0}, {0.5, 0}, {0.5, 0.5}, {0, 0.5}, {0.75, 0.5}, {0.75, 0}, {1, 1}};
+  EXPECT_EQ(uv, mesh.texcoords);
+  // Fanned as the faces are; vertices 1 and 2 have a texture coordinate on each side of a seam.
+  EXPECT_EQ((std::vector<Face>{{0, 1, 2}, {0, 2, 3}, {4, 5, 6}}), mesh.face_texcoords);
+
+  // The list may come before vertex_indices.
+  const Mesh before = read_mesh(write_text(
+      "before.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                    "element face 1\nproperty list uchar double texcoord\nproperty list uchar int vertex_indices\n"
+                    "end_header\n0 0 0\n1 0 0\n0 1 0\n6 0.1 0.2 0.3 0.4 0.5 0.6 3 2 0 1\n"));
+  EXPECT_EQ((std::vector<Face>{{2, 0, 1}}), before.faces);
+  EXPECT_EQ((std::vector<TexCoord>{{0.1, 0.2}, {0.3, 0.4}, {0.5, 0.6}}), before.texcoords);
+  EXPECT_EQ((std::vector<Face>{{0, 1, 2}}), before.face_texcoords);
+}
+
+TEST_F(MeshIoTest, PlyFaceTexcoordListOfTheWrongLengthNamesTheFace) {
+  const std::string file = path("length.ply");
+  std::string message = read_error("length.ply", ply_corner_uv_header +
+                                                     "4 0 1 2 3 8 0 0 0.5 0 0.5 0.5 0 0.5 0\n"
+                                                     "3 2 1 4 4 0.75 0.5 0.75 0 1\n");
+  EXPECT_EQ(file + ":20: face 1: texcoord list has 4 values, not 2 for each of its 3 corners", message);
+  message = read_error("empty.ply", ply_corner_uv_header + "4 0 1 2 3 0 0\n3 2 1 4 6 0.75 0.5 0.75 0 1 1 0\n");
+  EXPECT_TRUE(contains(message, ":19: face 0: texcoord list has 0 values, not 2 for each of its 4 corners")) << message;
+  message = read_error("nan.ply", ply_corner_uv_header + "4 0 1 2 3 8 0 0 0.5 0 0.5 nan 0 0.5 0\n"
+                                                         "3 2 1 4 6 0.75 0.5 0.75 0 1 1 0\n");
+  EXPECT_TRUE(contains(message, ":19: face 0: non-finite texture coordinate")) << message;
+}
+
+TEST_F(MeshIoTest, PlyWithoutFacesOrTexcoordsHasNone) {
+  const Mesh points = read_mesh(write_text(
+      "points.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
+                    "property float s\nproperty float t\nend_header\n0 0 0 0.5 0.5\n1 0 0 1 1\n"));
+  EXPECT_TRUE(points.texcoords.empty());
+  EXPECT_TRUE(points.face_texcoords.empty());
+  const Mesh no_faces = read_mesh(write_text(
+      "no_faces.ply", "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\n"
+                      "property float s\nproperty float t\nelement face 0\nproperty list uchar int vertex_indices\n"
+                      "end_header\n0 0 0 0.5 0.5\n1 0 0 1 1\n"));
+  EXPECT_TRUE(no_faces.faces.empty());
+  EXPECT_TRUE(no_faces.texcoords.empty()) << "no texture coordinates without faces, as from OBJ";
+  const Mesh plain = read_mesh(write_text("plain.ply", ply_ascii_header + "0 0 0 255\n1 0 0 0\n1 1 0 7\n0.5 1 -2 9\n"
+                                                                          "4 3 0 1 2 0.5\n3 2 1 0 1\n"));
+  EXPECT_TRUE(plain.texcoords.empty());
+  EXPECT_TRUE(plain.face_texcoords.empty());
+}
+
+// What the writer puts in s t (a mesh without seams) reads back as it was, in each encoding.
+TEST_F(MeshIoTest, PlyVertexTexcoordsRoundTrip) {
+  Mesh mesh = awkward_mesh();
+  mesh.texcoords = {{0.1, 1.0 / 3.0}, {-0.0, 1e-300}, {0.5, 0.75}, {std::nextafter(1.0, 2.0), 2.0 / 7.0}, {42, -1}};
+  mesh.face_texcoords = mesh.faces;
+  write_mesh(path("uv.ply"), mesh);
+  Mesh back = read_mesh(path("uv.ply"));
+  expect_same_mesh(mesh, back);
+  ASSERT_EQ(mesh.texcoords.size(), back.texcoords.size());
+  for (size_t v = 0; v < mesh.texcoords.size(); ++v)
+    EXPECT_EQ(0, std::memcmp(mesh.texcoords[v].data(), back.texcoords[v].data(), sizeof(TexCoord))) << "vertex " << v;
+  EXPECT_EQ(mesh.face_texcoords, back.face_texcoords);
+
+  d3dmc::meshio::WriteOptions ascii;
+  ascii.ply = d3dmc::meshio::PlyEncoding::ascii;
+  ascii.normals = true;
+  write_mesh(path("uv_ascii.ply"), mesh, ascii);
+  back = read_mesh(path("uv_ascii.ply"));
+  EXPECT_EQ(mesh.texcoords, back.texcoords);
+  EXPECT_EQ(mesh.face_texcoords, back.face_texcoords);
+
+  // Floats: values a float holds exactly come back exactly.
+  mesh.positions = {{0.5, -1.25, 2}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {3.75, 2, -8}};
+  mesh.texcoords = {{0.5, 0.25}, {0.125, 1}, {0, 0.0625}, {0.75, 0.375}, {1, 0.5}};
+  d3dmc::meshio::WriteOptions floats;
+  floats.ply = d3dmc::meshio::PlyEncoding::binary_float;
+  write_mesh(path("uv_float.ply"), mesh, floats);
+  back = read_mesh(path("uv_float.ply"));
+  EXPECT_EQ(mesh.positions, back.positions);
+  EXPECT_EQ(mesh.texcoords, back.texcoords);
+  EXPECT_EQ(mesh.face_texcoords, back.face_texcoords);
+}
+
+// OpenMesh stands in for other PLY tools that write vertex texture coordinates.
+TEST_F(MeshIoTest, PlyTexcoordsWrittenByOpenMeshAreRead) {
+  using OpenMeshTriangles = OpenMesh::TriMesh_ArrayKernelT<>;
+  OpenMeshTriangles theirs;
+  theirs.request_vertex_texcoords2D();
+  const std::vector<Position> positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}};
+  const std::vector<TexCoord> uv = {{0.5, 0.25}, {0.125, 1}, {0, 0.0625}, {0.75, 0.375}};
+  std::vector<OpenMeshTriangles::VertexHandle> handles;
+  for (size_t v = 0; v < positions.size(); ++v) {
+    handles.push_back(theirs.add_vertex({float(positions[v][0]), float(positions[v][1]), float(positions[v][2])}));
+    theirs.set_texcoord2D(handles.back(), {float(uv[v][0]), float(uv[v][1])});
+  }
+  theirs.add_face(handles[0], handles[1], handles[3]);
+  theirs.add_face(handles[0], handles[3], handles[2]);
+  for (const bool binary : {false, true}) {
+    SCOPED_TRACE(binary ? "binary" : "ascii");
+    OpenMesh::IO::Options options = OpenMesh::IO::Options::VertexTexCoord;
+    if (binary) options += OpenMesh::IO::Options::Binary;
+    const std::string file = path(binary ? "theirs_binary.ply" : "theirs_ascii.ply");
+    ASSERT_TRUE(OpenMesh::IO::write_mesh(theirs, file, options));
+    const Mesh back = read_mesh(file);
+    EXPECT_EQ(positions, back.positions);
+    EXPECT_EQ(uv, back.texcoords);
+    EXPECT_EQ(back.faces, back.face_texcoords);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
 // Files
 
 TEST_F(MeshIoTest, MissingFileErrorNamesThePathAndReason) {
