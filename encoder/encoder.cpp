@@ -321,6 +321,14 @@ void SequenceEncoder::State::code(const meshio::Mesh& input, const meshio::Mesh*
       texcoord_set = append_texcoord_data(&payload, stream->next_payload_bit(), payload_trace, input, config.texcoord_bits,
                                           intra.faces, intra.source_vertex);
       stats.texcoord_bytes = payload.size() - before;
+      // What the next I-meshes of this connectivity are charged for their texcoord_data( ); the
+      // least I-mesh J so far with it.
+      const uint64_t bits = 8 * stats.texcoord_bytes;
+      if (reason != IntraReason::cost)
+        least_intra_cost += intra_settings.lambda * (double(bits) - double(intra_settings.texcoord_bits));
+      intra_settings.texcoord_bits = bits;
+    } else {
+      intra_settings.texcoord_bits = 0;
     }
     stream->add_unit(UnitType::i_mesh, payload, text.str());
     source_vertex = intra.source_vertex;

@@ -100,7 +100,7 @@ IMeshChoice choose_i_mesh(const std::vector<LatticePoint>& points, const std::ve
     const size_t bytes = i_mesh_payload(candidate, mesh_index, mesh_time, uint32_t(candidate.source_vertex.size()), s,
                                         0, silent, &ignored)
                              .size();
-    const double cost = distortion + settings.lambda * 8.0 * double(bytes);
+    const double cost = distortion + settings.lambda * (8.0 * double(bytes) + double(settings.texcoord_bits));
     if (s == 0 || cost < best.cost) {
       best.cost = cost;
       best.shift = s;
@@ -155,7 +155,7 @@ IntraWeighing weigh_intra(const PMeshSetup& setup, const IMeshSettings& settings
   double distortion = 0;
   for (size_t v = 0; v < source.size(); ++v)
     distortion += vertex_error(out.choice.reconstruction[v], target[source[v]], settings.squared_error);
-  out.cost_intra = distortion + settings.lambda * 8.0 * double(out.choice.payload_bytes);
+  out.cost_intra = distortion + settings.lambda * (8.0 * double(out.choice.payload_bytes) + double(settings.texcoord_bits));
   out.cost_inter = coded.cost;
   if (next) {
     PMeshJob after_inter;

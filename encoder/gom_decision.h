@@ -38,10 +38,15 @@ struct IMeshSettings {
   int draco_speed = 0;
   IntraOrderMode permutation_mode = IntraOrderMode::sequential;
   bool order_map = false;
+  // The bits of the texcoord_data( ) that follows every I-mesh of a textured stream (version
+  // 1.8): the last I-mesh's, which each I-mesh of the same connectivity repeats, counted in the
+  // I-mesh's R (0 until the first I-mesh is coded, whose J is not weighed against a P-mesh).
+  uint64_t texcoord_bits = 0;
 };
 
 // The I-mesh on the lattice 2^shift coarser whose J = D + lambda R is least: R its payload's
-// bits, D its vertices' error against the points as the RDO measures it.
+// bits and its texcoord_data( )'s, D its vertices' error against the points as the RDO measures
+// it.
 struct IMeshChoice {
   IntraCoded intra;
   int shift = 0;

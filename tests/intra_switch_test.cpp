@@ -2,6 +2,8 @@
 // J = D + lambda R, than its P-mesh; --gom is then a maximum GOM length.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "decode_frames.h"
@@ -29,6 +31,24 @@ std::vector<meshio::Mesh> spliced(size_t at, double degrees) {
       x[0] = centre[0] + cs * dx - sn * dz;
       x[2] = centre[2] + sn * dx + cs * dz;
     }
+  return frames;
+}
+
+// The frames with texture coordinates, one per vertex (its first frame's x and z over their
+// extent), as a textured input gives them: every I-mesh then carries its texcoord_data( ).
+std::vector<meshio::Mesh> textured(std::vector<meshio::Mesh> frames) {
+  std::array<double, 3> lo = frames[0].positions[0], hi = lo;
+  for (const auto& x : frames[0].positions)
+    for (int c = 0; c < 3; ++c) {
+      lo[c] = std::min(lo[c], x[c]);
+      hi[c] = std::max(hi[c], x[c]);
+    }
+  std::vector<std::array<double, 2>> uv;
+  for (const auto& x : frames[0].positions) uv.push_back({(x[0] - lo[0]) / (hi[0] - lo[0]), (x[2] - lo[2]) / (hi[2] - lo[2])});
+  for (meshio::Mesh& m : frames) {
+    m.texcoords = uv;
+    m.face_texcoords = m.faces;
+  }
   return frames;
 }
 
@@ -177,7 +197,8 @@ TEST(IntraSwitch, TheScreenMissesNoIMesh) {
 // The switch never makes a stream dearer at equal lambda than the decision's rounding: each
 // choice lowers J of the mesh and the next one, as the search estimates them.
 TEST(IntraSwitch, NeverDearerAtEqualLambda) {
-  const std::vector<std::vector<meshio::Mesh>> sequences = {fox(), spliced(5, 20), spliced(15, 180)};
+  const std::vector<std::vector<meshio::Mesh>> sequences = {fox(), spliced(5, 20), spliced(15, 180),
+                                                             textured(spliced(15, 180))};
   for (size_t s = 0; s < sequences.size(); ++s)
     for (double lambda : {1e-6, 2e-5})
       for (enc::EncoderConfig config : {paper(lambda), enc::EncoderConfig{}}) {
@@ -187,6 +208,28 @@ TEST(IntraSwitch, NeverDearerAtEqualLambda) {
         const double j_on = sequence_cost(sequences[s], on, config), j_off = sequence_cost(sequences[s], off, config);
         EXPECT_LE(j_on, 1.01 * j_off) << "sequence " << s << " lambda " << lambda;
       }
+}
+
+// An I-mesh of a textured stream is charged its texcoord_data( ) too: with every mesh weighed,
+// the first P-mesh's I-mesh costs, by J, lambda times the bits its texture coordinates take
+// more on a finer texture lattice, and the P-mesh the same.
+TEST(IntraSwitch, TexturedIMeshesAreChargedTheirTextureCoordinates) {
+  const std::vector<meshio::Mesh> frames = textured(spliced(11, 180));
+  for (double lambda : {1e-6, 5e-6}) {
+    enc::EncoderConfig fine = paper(lambda), coarse = paper(lambda);
+    fine.texcoord_bits = 16;
+    coarse.texcoord_bits = 8;
+    const enc::EncodeResult a = encode(frames, fine, true, 0, 0.0);  // every mesh weighed
+    const enc::EncodeResult b = encode(frames, coarse, true, 0, 0.0);
+    ASSERT_GT(a.meshes[0].texcoord_bytes, b.meshes[0].texcoord_bytes);
+    ASSERT_TRUE(a.meshes[1].intra_weighed && b.meshes[1].intra_weighed) << "lambda " << lambda;
+    const double lattice_lambda = lambda * double((int64_t{1} << a.position_bits) - 1);
+    const double charge =
+        9.5 * lattice_lambda * lattice_lambda * 8.0 * double(a.meshes[0].texcoord_bytes - b.meshes[0].texcoord_bytes);
+    EXPECT_NEAR(a.meshes[1].cost_intra - b.meshes[1].cost_intra, charge, 1e-6 * a.meshes[1].cost_intra)
+        << "lambda " << lambda;
+    EXPECT_DOUBLE_EQ(a.meshes[1].cost_inter, b.meshes[1].cost_inter) << "lambda " << lambda;
+  }
 }
 
 // --gom N is the longest GOM: an I-mesh chosen by J restarts the count.
