@@ -72,6 +72,17 @@ int main(int argc, char** argv) {
                             "property float z\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
                             "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
   write(out / "ply" / "ascii.ply", std::vector<uint8_t>(ascii.begin(), ascii.end()));
+  // Texture coordinates: a vertex pair s t, and a face list texcoord of two values per corner.
+  const std::string vertex_uv = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                "property float z\nproperty float s\nproperty float t\nelement face 1\n"
+                                "property list uchar int vertex_indices\nend_header\n"
+                                "0 0 0 0 0\n1 0 0 1 0\n0 1 0 0 1\n3 0 1 2\n";
+  write(out / "ply" / "vertex-uv.ply", std::vector<uint8_t>(vertex_uv.begin(), vertex_uv.end()));
+  const std::string corner_uv = "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+                                "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                "property list uchar float texcoord\nend_header\n"
+                                "0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3 8 0 0 1 0 1 1 0 1\n";
+  write(out / "ply" / "corner-uv.ply", std::vector<uint8_t>(corner_uv.begin(), corner_uv.end()));
   // Animation files, each after the byte that selects its format (fuzz_animation.cpp): the
   // committed glTF and MD2 files, and glTF text, point caches and VRML written from three frames.
   const char* const formats[] = {".glb", ".gltf", ".md2", ".pc2", ".mdd", ".wrl"};
