@@ -17,4 +17,4 @@ add_executable(d3dmc-scale-bench scale_bench.cpp)
 add_dependencies(d3dmc-scale-bench d3dmc-enc d3dmc-dec)
 # The decoder core on given streams, interleaved, as ratios to the first.
 add_executable(d3dmc-decode-bench decode_bench.cpp)
-target_link_libraries(d3dmc-decode-bench PRIVATE d3dmc_decoder)
+target_link_libraries(d3dmc-decode-bench PRIVATE d3dmc_decoder d3dmc_encoder)

@@ -2,7 +2,8 @@
 // against baselines measured in the same run (the machine is noisy; ratios of medians travel
 // better): encodes against the direct mode, decodes against the decode that checks every frame
 // hash, the whole decoder process beside its core, and a rate target's search against one
-// encode at the lambda it ends with.
+// encode at the lambda it ends with; last, the arithmetic decoder alone (engine_bins.h), the
+// bound that the cores' bins/s are to be read against.
 //   d3dmc-bench [SEQUENCE_FOLDER] [repeats] [--decode-only] [--baseline-decoder DEC]
 //               [--baseline-encoder ENC]
 // Without a folder it takes horse-gallop from the shared sequences, or, where they are absent
@@ -21,6 +22,7 @@
 #include "child_process.h"
 #include "decoder.h"
 #include "encoder.h"
+#include "engine_bins.h"
 #include "mesh_io.h"
 #include "syntax.h"
 #include "version.h"
@@ -345,5 +347,7 @@ int main(int argc, char** argv) {
     }
   }
   std::filesystem::remove_all(folder_tmp);
+  // What the cores' bins/s are to be read against.
+  bench::print_engine_rates(std::max(3, repeats));
   return 0;
 }

@@ -11,12 +11,14 @@
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
+#include <stdexcept>
 #include <iterator>
 #include <utility>
 #include <string>
 #include <vector>
 
 #include "decoder.h"
+#include "engine_bins.h"
 
 namespace {
 
@@ -25,7 +27,9 @@ const char* kUsage =
     "  STREAM        d3dmc streams to decode; each is decoded N times, the runs interleaved\n"
     "  --repeats N   timed decodes of each stream, the median is printed (default 15)\n"
     "Prints per stream: median seconds of CPU time, vertex-frames/s, P-mesh CABAC bins/s and the time per\n"
-    "vertex-frame as a ratio to the first stream's.\n"
+    "vertex-frame as a ratio to the first stream's. Then the arithmetic decoder alone, in bins/s: context-coded\n"
+    "bins (independent, 10 % of them the less probable value, four contexts in turn) and bypass bins, one at a\n"
+    "time and 8 at a time, with no binarization, parsing or reconstruction around them.\n"
     "Exit status: 0 done, 1 a stream did not decode, 2 usage error or a file that cannot be read.\n";
 
 struct Stream {
@@ -115,6 +119,12 @@ int main(int argc, char** argv) {
     if (first_per_vf == 0) first_per_vf = per_vf;
     std::printf("%-40s %10zu %10.5f %15.4e %12.4e %12.3f\n", s.name.c_str(), s.bytes.size(), t, s.vertex_frames / t,
                 double(s.bins) / t, per_vf / first_per_vf);
+  }
+  try {
+    d3dmc::bench::print_engine_rates(std::max(3, repeats / 3));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "d3dmc-decode-bench: %s\n", e.what());
+    return 1;
   }
   return 0;
 }
