@@ -118,8 +118,8 @@ void set_affine_key_geometry(const PredictionTopology& topology, const std::vect
                              AffineKeyGeometry* key) {
   key->key.resize(positions.size());
   for (size_t i = 0; i < topology.order.size(); ++i) key->key[i] = positions[topology.order[i]];
-  key->known.assign(positions.size(), ~uint64_t{0});
-  key->kept.resize(positions.size());
+  key->kept.assign(positions.size(), KeptAffineFit{});
+  key->earlier.assign(positions.size(), KeptAffineFit{});
 }
 
 void affine_correction(int ridge, const AffineNeighbours& k, const int64_t reference_v[3], const int64_t mean[3],
@@ -128,7 +128,8 @@ void affine_correction(int ridge, const AffineNeighbours& k, const int64_t refer
   affine_shape(k, reference_v, &shape);
   int32_t y[3];
   affine_solve(ridge, shape, y);
-  apply_affine_fit(shape, y, k, mean, correction);
+  int64_t w[kAffineMaxNeighbours];
+  apply_affine_fit(affine_weights(shape, y, w), w, k, mean, correction);
 }
 
 }  // namespace d3dmc::dec

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstddef>
 #include <cstring>
+#include <utility>
 #include <vector>
 
 #include "affine_prediction.h"
@@ -428,8 +429,12 @@ class OctreeDecoder {
     const bool residual_context = header_.residual_context;
     const int64_t weight = header_.residual_prediction_weight;
     const int ridge = header_.affine_prediction_ridge;
-    // Version 1.7: the fit's geometry is KeyPos, and the weights of a vertex's last fit are kept.
+    // Version 1.7: the fit's geometry is KeyPos; the weights of a vertex's last two fits are kept.
     AffineKeyGeometry* const key = affine_key_;
+    // Every position lies in the lattice [ 0, LatticeMax ], the reference's too, so that a motion
+    // and a rounded mean of motions lie in [ -LatticeMax, LatticeMax ] and a deviation of 8.4.7.1
+    // within 2 LatticeMax: with at most 19 position bits none is clipped.
+    const bool unclipped = 2 * int64_t(lattice_max_) <= kAffineMotionClip;
     const std::array<int32_t, 3>* const ranked_residual = extras_.residual;
     const LatticePoint* const ranked_reference = extras_.reference;
     const int unary_cutoff = header_.residual_unary_cutoff, eg_order = header_.residual_eg_order;
@@ -442,30 +447,35 @@ class OctreeDecoder {
       // their mv_residual magnitudes (context classes, 9.3.2) and dequantized residuals
       // (residual prediction): unknown ones add zeros.
       AffineNeighbours fit;
+      // The count of the fit's rows in a local: the rows' stores could otherwise alias it.
+      int taken = 0;
       uint64_t fitted = 0;  // bit j: the j-th neighbour is in the fit (first 64 neighbours)
       int64_t total[8] = {0, 0, 0, 0, 0, 0, 0, 0};
       int64_t residual_sum[3] = {0, 0, 0};
       RecordLanes lanes;
-      for (uint32_t block = first[i]; block < first[i + 1]; block += kRecordLaneBlock) {
-        const uint32_t block_end = std::min(first[i + 1], block + kRecordLaneBlock);
+      const uint32_t begin = first[i], end = first[i + 1];
+      for (uint32_t block = begin; block < end; block += kRecordLaneBlock) {
+        const uint32_t block_end = std::min(end, block + kRecordLaneBlock);
         for (uint32_t k = block; k < block_end; ++k) {
-          const VertexState& u = state[neighbours[k]];
+          const uint32_t r = neighbours[k];
+          const VertexState& u = state[r];
           // 8.4.7.1: the first known neighbours, in increasing index. Each is written to the
           // next row and counted if known, without a branch on it (the ninth row takes the rest).
-          lanes.add(u, fit.motion[fit.count]);
+          lanes.add(u, fit.motion[taken]);
           if (ridge > 0) {
             if (ranked_reference)
-              for (int c = 0; c < 3; ++c) fit.reference[fit.count][c] = ranked_reference[neighbours[k]][c];
-            fit.index[fit.count] = neighbours[k];
-            const int take = u.known & int(fit.count < kAffineMaxNeighbours);
-            fitted |= uint64_t(take) << ((k - first[i]) & 63);
-            fit.count += take;
+              for (int c = 0; c < 3; ++c) fit.reference[taken][c] = ranked_reference[r][c];
+            fit.index[taken] = r;
+            const int take = u.known & int(taken < kAffineMaxNeighbours);
+            fitted |= uint64_t(take) << ((k - begin) & 63);
+            taken += take;
           }
           if (ranked_residual)
-            for (int c = 0; c < 3; ++c) residual_sum[c] += ranked_residual[neighbours[k]][c];
+            for (int c = 0; c < 3; ++c) residual_sum[c] += ranked_residual[r][c];
         }
         lanes.flush(total);
       }
+      fit.count = taken;
       // n neighbours decoded before v, count of them in predicted cells.
       const int64_t n = total[3], count = total[7];
       const int64_t sum[3] = {total[0], total[1], total[2]}, magnitude_sum[3] = {total[4], total[5], total[6]};
@@ -496,28 +506,37 @@ class OctreeDecoder {
         const int64_t mean[3] = {d[0], d[1], d[2]};
         int64_t correction[3];
         if (key) {
-          // The same KeyPos and K give the same shape, and with the same ridge the same Y: they
-          // are computed again only when K differs from this vertex's last in the GOM, or the
-          // ridge is new for it.
+          // The same KeyPos, K and ridge give the same weights: they are computed again only
+          // when K or the ridge differs from both of this vertex's last two in the GOM.
           KeptAffineFit& kept = key->kept[i];
-          const bool keepable = first[i + 1] - first[i] <= 64;
-          if (!keepable || key->known[i] != fitted) {
-            if (key->known[i] != ~uint64_t{0}) D3DMC_COVER("affine_key:neighbours_changed");
-            key->known[i] = keepable ? fitted : ~uint64_t{0};
-            for (int j = 0; j < fit.count; ++j)
-              for (int c = 0; c < 3; ++c) fit.reference[j][c] = key->key[fit.index[j]][c];
-            const std::array<int32_t, 3>& p = key->key[i];
-            const int64_t key_v[3] = {p[0], p[1], p[2]};
-            affine_shape(fit, key_v, &kept.shape);
-            kept.ridges = 0;
+          const bool keepable = end - begin <= 64;
+          if (!keepable || kept.known != fitted || kept.ridge != ridge) {
+            if (kept.known != ~uint64_t{0}) {
+              if (kept.known != fitted) D3DMC_COVER("affine_key:neighbours_changed");
+              else if (kept.ridge != ridge) D3DMC_COVER("affine_key:ridge_changed");
+            }
+            KeptAffineFit& earlier = key->earlier[i];
+            if (keepable && earlier.known == fitted && earlier.ridge == ridge) {
+              std::swap(kept, earlier);
+            } else {
+              earlier = kept;
+              kept.known = keepable ? fitted : ~uint64_t{0};
+              kept.ridge = uint8_t(ridge);
+              for (int j = 0; j < fit.count; ++j)
+                for (int c = 0; c < 3; ++c) fit.reference[j][c] = key->key[fit.index[j]][c];
+              const std::array<int32_t, 3>& p = key->key[i];
+              const int64_t key_v[3] = {p[0], p[1], p[2]};
+              AffineShape shape;
+              affine_shape(fit, key_v, &shape);
+              int32_t y[3];
+              affine_solve(ridge, shape, y);
+              kept.count = uint8_t(affine_weights(shape, y, kept.w));
+            }
           }
-          int32_t* y = kept.y[ridge - 1];
-          if (!(kept.ridges & (1 << (ridge - 1)))) {
-            if (kept.ridges != 0) D3DMC_COVER("affine_key:ridge_changed");
-            affine_solve(ridge, kept.shape, y);
-            kept.ridges = uint8_t(kept.ridges | (1 << (ridge - 1)));
-          }
-          apply_affine_fit(kept.shape, y, fit, mean, correction);
+          if (unclipped)
+            apply_affine_fit_unclipped(kept.count, kept.w, fit, mean, correction);
+          else
+            apply_affine_fit(kept.count, kept.w, fit, mean, correction);
         } else {
           const LatticePoint& r = ranked_reference[i];
           const int64_t reference_v[3] = {r[0], r[1], r[2]};
