@@ -208,6 +208,7 @@ void SequenceEncoder::State::start(const meshio::Mesh& first) {
     params.affine_prediction = affine_prediction;
     params.max_quant_bits = max_quant_bits(version_minor);
     params.squared_error = config.squared_error;
+    params.quant_distortion_weight = config.quant_distortion_weight;
     params.uniform_step = config.tools.uniform_step;
     params.lean_header = lean_p_mesh_header(version_minor);
     params.compact_header = compact_p_mesh_header(version_minor);

@@ -157,6 +157,13 @@ struct EncoderConfig {
   OutlierPolicy outliers = OutlierPolicy::refuse;  // coordinates that would collapse the lattice (outliers.h)
   bool squared_error = true;      // RDO: D sums squared vertex errors (what KG and RMSE measure);
                                   // false: Euclidean errors, the paper's d_m-like criterion
+  // RDO: the weight of D in the choice of each P-mesh's quantization, J = w D + lambda R (the
+  // cells' modes are chosen with w = 1). A mesh's error stays in the reference the next meshes
+  // are predicted from until they pay to correct it: counted once (w = 1), a coarser
+  // quantization wins where it barely does, and the sequence settles on a noisier reference
+  // and more costly residuals for the rest of it (about 2.5 % more rate at equal KG on
+  // horse-gallop). 1.5 is the best of 1 .. 2 on the shared sequences.
+  double quant_distortion_weight = 1.5;
   std::ostream* trace = nullptr;  // 7.5 trace of every syntax element written
   const StreamOverrides* overrides = nullptr;  // test-stream generation only
   // Called after every mesh with the meshes done and the stream bytes so far.

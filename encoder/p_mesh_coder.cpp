@@ -153,6 +153,7 @@ Planned plan_mesh(const std::vector<LatticePoint>& reference, const std::vector<
     rd.modes = rd_modes(params.mode);
     rd.lambda = rd_lambda(params);
     rd.squared_error = params.squared_error;
+    rd.quant_distortion_weight = params.quant_distortion_weight;
     rd.uniform_step = uniform_step;
     rd.depth_reduction = reduction;
     rd.threads = params.threads;

@@ -29,6 +29,7 @@ struct PMeshParams {
   const Neighbourhood* neighbourhood = nullptr;  // spatial prediction enabled: the GOM's
   bool temporal_enabled = false;                 // temporal_prediction_enabled_flag
   int max_quant_bits = kMaxQuantBits;            // of the stream's version
+  double quant_distortion_weight = 1;            // RDO: RdParams::quant_distortion_weight
   bool squared_error = false;                    // RDO distortion: squared rather than Euclidean error
   bool uniform_step = false;                     // one quantization step for x, y and z (Quantizer)
   // The mesh before the reference, when the reference is a P-mesh (temporal prediction).

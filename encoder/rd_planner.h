@@ -27,6 +27,10 @@ struct RdParams {
   int max_quant_bits = kMaxQuantBits;
   int threads = 1;     // the result does not depend on it
   bool squared_error = false;  // D sums squared errors (lambda in lattice units squared per bit)
+  // The weight w of D when the quantizations tried are compared, w D + lambda R: above 1, the
+  // error a mesh leaves in the reference of the next ones counts more than once (the cells'
+  // modes are chosen with w = 1 whatever it is).
+  double quant_distortion_weight = 1;
   bool uniform_step = false;   // the quantizers tried have one step for the three components
   int depth_reduction = 0;     // cells split no deeper than RootLog2 less this (a test stream's)
   // Spatial prediction enabled: each vertex's estimated residual (open_loop_residuals), and

@@ -57,10 +57,14 @@ class Search {
   // params_.threads threads, and appends them to tried.
   void evaluate_all(const std::vector<Candidate>& candidates, std::vector<Tried>* tried) const;
 
-  // The least J; ties go to the fewer bits, then to the full mv_range, so that the choice does
-  // not depend on the order of evaluation.
-  static size_t best_of(const std::vector<Tried>& tried) {
-    auto key = [](const Tried& t) { return std::make_tuple(t.evaluation.cost, t.candidate.bits, -t.candidate.range_scale); };
+  // The least J with D weighted by RdParams::quant_distortion_weight; ties go to the fewer
+  // bits, then to the full mv_range, so that the choice does not depend on the order of
+  // evaluation.
+  size_t best_of(const std::vector<Tried>& tried) const {
+    const double extra = params_.quant_distortion_weight - 1;
+    auto key = [&](const Tried& t) {
+      return std::make_tuple(t.evaluation.cost + extra * t.evaluation.distortion, t.candidate.bits, -t.candidate.range_scale);
+    };
     size_t best = 0;
     for (size_t i = 1; i < tried.size(); ++i)
       if (key(tried[i]) < key(tried[best])) best = i;

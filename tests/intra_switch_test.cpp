@@ -128,7 +128,9 @@ TEST(IntraSwitch, ASpliceIsSmallerAtEqualQuality) {
   std::vector<test::RdPoint> with, without;
   std::vector<double> chosen_at;
   for (double lambda : {5e-7, 1e-6, 2e-6, 5e-6, 1e-5, 2e-5}) {
-    const enc::EncoderConfig config = paper(lambda);
+    enc::EncoderConfig config = paper(lambda);
+    // The quantizations J with D counted once chooses: the lambdas above span both curves' errors.
+    config.quant_distortion_weight = 1;
     const enc::EncodeResult on = encode(frames, config, true);
     const enc::EncodeResult off = encode(frames, config, false);
     with.push_back({8.0 * double(on.stream.size()), sequence_distortion(frames, on)});

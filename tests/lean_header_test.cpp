@@ -92,6 +92,7 @@ TEST(LeanHeader, WithoutTheToolAVersion14ConformanceStreamIsWrittenByteForByte) 
   config.measure_quality = false;
   config.threads = 1;
   config.intra_switch = false;
+  config.quant_distortion_weight = 1;  // as the suite's streams are written
   EXPECT_FALSE(config.tools.lean_header);
   EXPECT_EQ(enc::encode_sequence(sample(4), config).stream, committed);
   config.tools.lean_header = true;

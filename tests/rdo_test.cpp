@@ -1,6 +1,7 @@
 // The RD-optimized encoder: its reconstruction equals the decoder's output for every variant
-// and lambda; the stream does not depend on the thread count; and the paper's claim that the
-// full RDO is nowhere worse than the other coders at matched distortion.
+// and lambda; the stream does not depend on the thread count; the paper's claim that the full
+// RDO is nowhere worse than the other coders at matched distortion; and the quantization chosen
+// with the error it leaves in later meshes' reference, not once.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -299,3 +300,39 @@ TEST(Rdo, FullRdoIsNowhereWorseThanTheOtherCoders) {
 }
 
 }  // namespace
+
+// The quantization of each P-mesh chosen with its error counted more than once (the error stays
+// in the reference of the meshes after it): less rate at equal KG than the greedy choice, which
+// counts it once, over the sample's range of lambdas.
+TEST(Rdo, PersistentErrorWeighsOnTheQuantization) {
+  const std::vector<meshio::Mesh> frames = sample(23);
+  auto curve = [&](double weight) {
+    std::vector<test::RdPoint> points;
+    for (double lambda : {5e-5, 1e-4, 2e-4, 3.5e-4, 6e-4, 1.1e-3}) {
+      enc::EncoderConfig config;
+      config.lambda = lambda;
+      config.quant_distortion_weight = weight;
+      const enc::EncodeResult r = enc::encode_sequence(frames, config);
+      EXPECT_TRUE(r.quality_measured);
+      points.push_back({double(r.stream.size()), r.quality.karni_gotsman});
+    }
+    return points;
+  };
+  const std::vector<test::RdPoint> greedy = curve(1.0), weighed = curve(enc::EncoderConfig{}.quant_distortion_weight);
+  // The mean log-rate ratio at KGs spread evenly in log over the range both curves measured.
+  double lo = 0, hi = 1e300;
+  for (const auto* points : {&greedy, &weighed}) {
+    const auto [a, b] = std::minmax_element(points->begin(), points->end(),
+                                            [](const test::RdPoint& x, const test::RdPoint& y) { return x.error < y.error; });
+    lo = std::max(lo, a->error);
+    hi = std::min(hi, b->error);
+  }
+  ASSERT_LT(lo, hi);
+  double sum = 0;
+  const int steps = 32;
+  for (int k = 0; k <= steps; ++k) {
+    const double error = std::exp(std::log(lo) + (std::log(hi) - std::log(lo)) * k / steps);
+    sum += std::log(test::rate_at(weighed, error) / test::rate_at(greedy, error));
+  }
+  EXPECT_LT(std::exp(sum / (steps + 1)), 0.999);
+}

@@ -82,6 +82,7 @@ std::vector<uint8_t> encode(const std::vector<meshio::Mesh>& frames, enc::Encode
   config.measure_quality = false;
   config.threads = 1;
   config.intra_switch = false;  // the committed streams' GOMs: I-meshes at the first mesh, connectivity changes and gom_length
+  config.quant_distortion_weight = 1;  // the committed streams' quantizations: J with D counted once
   const enc::EncodeResult result = enc::encode_sequence(frames, config);
   size_t i = 0;
   dec::decode_stream(result.stream.data(), result.stream.size(), {}, [&](const dec::DecodedFrame& f) {
@@ -412,6 +413,7 @@ std::vector<Case> reject_cases() {
     enc::EncoderConfig bad = paper_config();
     bad.overrides = &overrides;
     bad.measure_quality = false;
+    bad.quant_distortion_weight = 1;  // as the committed stream was written
     out.push_back(reject_case("RANGE_C_1", "out_of_range",
                               "A mean_mv of magnitude 2^mv_quant_bits, one above the largest a stream may code.",
                               enc::encode_sequence(sample(2), bad).stream,

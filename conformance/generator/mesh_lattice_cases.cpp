@@ -106,6 +106,7 @@ std::vector<Case> mesh_lattice_cases(const CaseBuilders& build) {
     c.position_bits = bits;
     c.overrides = &overrides;
     c.measure_quality = false;
+    c.quant_distortion_weight = 1;  // as the committed stream was written
     std::vector<uint8_t> s = enc::encode_sequence(std::vector<meshio::Mesh>(fox.begin(), fox.begin() + 4), c).stream;
     out.push_back(build.reject_case("MESHLATRANGE_A_1", "out_of_range",
                                     "A mesh_lattice_period of 255, below one lattice unit (256): outside its static "
