@@ -21,7 +21,8 @@ enc::EncodeResult encode(const std::vector<meshio::Mesh>& frames, const std::str
   std::string error;
   if (!enc::parse_tools(tool_list, &config.tools, &error)) throw std::runtime_error(error);
   config.lambda = 5e-6;  // cells of every mode: the known neighbours of a vertex change between meshes
-  // The quantizations J with D counted once chooses: streams whose flag, cleared, still parses.
+  // Each quantization chosen with D counted once, as these streams were first written: with the
+  // flag cleared they still parse.
   config.quant_distortion_weight = 1;
   config.gom_length = gom_length;
   config.overrides = overrides;

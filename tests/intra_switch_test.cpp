@@ -129,7 +129,8 @@ TEST(IntraSwitch, ASpliceIsSmallerAtEqualQuality) {
   std::vector<double> chosen_at;
   for (double lambda : {5e-7, 1e-6, 2e-6, 5e-6, 1e-5, 2e-5}) {
     enc::EncoderConfig config = paper(lambda);
-    // The quantizations J with D counted once chooses: the lambdas above span both curves' errors.
+    // Each quantization chosen with D counted once: over these lambdas the errors of the two
+    // curves overlap.
     config.quant_distortion_weight = 1;
     const enc::EncodeResult on = encode(frames, config, true);
     const enc::EncodeResult off = encode(frames, config, false);

@@ -196,8 +196,8 @@ std::vector<RdPoint> curve(const std::vector<meshio::Mesh>& frames, const enc::C
     config.tools = set;
     config.lambda = lambda;
     config.frame_hash = false;
-    // Each tool weighed with the quantizations J with D counted once chooses: the weight of the
-    // persistent error moves the sample's curves by more than a header tool's few bits.
+    // Each tool measured with each quantization chosen with D counted once: the weight of a
+    // mesh's persisting error moves the sample's curves by more than a header tool's few bits.
     config.quant_distortion_weight = 1;
     const enc::EncodeResult r = enc::encode_sequence(frames, config);
     points.push_back({8.0 * double(r.stream.size()), r.quality.mean_distance});
