@@ -208,7 +208,8 @@ void SequenceEncoder::State::start(const meshio::Mesh& first) {
     params.affine_prediction = affine_prediction;
     params.max_quant_bits = max_quant_bits(version_minor);
     params.squared_error = config.squared_error;
-    params.quant_distortion_weight = config.quant_distortion_weight;
+    // With the paper's Euclidean error the quantizations are compared as the paper does.
+    params.quant_distortion_weight = config.squared_error ? config.quant_distortion_weight : 1.0;
     params.uniform_step = config.tools.uniform_step;
     params.lean_header = lean_p_mesh_header(version_minor);
     params.compact_header = compact_p_mesh_header(version_minor);

@@ -162,7 +162,10 @@ struct EncoderConfig {
   // are predicted from until they pay to correct it: counted once (w = 1), a coarser
   // quantization wins where it barely does, and the sequence settles on a noisier reference
   // and more costly residuals for the rest of it (about 2.5 % more rate at equal KG on
-  // horse-gallop). 1.5 is the best of 1 .. 2 on the shared sequences.
+  // horse-gallop). 1.5 is the best of 1 .. 2 on the shared sequences. It applies with the
+  // squared error only: with the paper's Euclidean error (squared_error false) the quantizations
+  // are compared by D + lambda R, as the paper does (the weight there took 2 to 2.5 points off
+  // the paper's RDO coders' BD-rate against direct coding on faerie-md2 and fox-walk).
   double quant_distortion_weight = 1.5;
   std::ostream* trace = nullptr;  // 7.5 trace of every syntax element written
   const StreamOverrides* overrides = nullptr;  // test-stream generation only

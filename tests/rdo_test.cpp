@@ -336,3 +336,25 @@ TEST(Rdo, PersistentErrorWeighsOnTheQuantization) {
   }
   EXPECT_LT(std::exp(sum / (steps + 1)), 0.999);
 }
+
+// With the paper's Euclidean error the quantizations are compared by D + lambda R, as the paper
+// does, whatever the weight: the stream is the one of weight 1.
+TEST(Rdo, TheEuclideanErrorKeepsThePapersQuantizationChoice) {
+  const std::vector<meshio::Mesh> frames = sample(12);
+  int differs = 0;  // lambdas where, with the squared error, the weight changes the stream
+  for (double lambda : {5e-5, 1e-4, 2e-4, 6e-4}) {
+    enc::EncoderConfig config;
+    config.lambda = lambda;
+    config.squared_error = false;
+    config.measure_quality = false;
+    ASSERT_GT(config.quant_distortion_weight, 1.0);
+    const std::vector<uint8_t> weighed = enc::encode_sequence(frames, config).stream;
+    config.quant_distortion_weight = 1;
+    EXPECT_EQ(weighed, enc::encode_sequence(frames, config).stream) << "lambda " << lambda;
+    config.squared_error = true;
+    const std::vector<uint8_t> greedy = enc::encode_sequence(frames, config).stream;
+    config.quant_distortion_weight = 1.5;
+    differs += greedy != enc::encode_sequence(frames, config).stream;
+  }
+  EXPECT_GE(differs, 1) << "the weight changes no stream: the comparison above shows nothing";
+}
