@@ -9,12 +9,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
-#include <ctime>
 #include <fstream>
-#include <stdexcept>
 #include <iterator>
-#include <utility>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "decoder.h"
@@ -40,13 +39,6 @@ struct Stream {
   std::vector<double> times;
 };
 
-// The CPU time of this thread: what another process on the same core takes is not counted.
-double thread_seconds() {
-  timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
-}
-
 double decode_once(Stream& s) {
   d3dmc::dec::DecoderOptions options;
   options.check_hashes = false;
@@ -54,11 +46,11 @@ double decode_once(Stream& s) {
   uint64_t bins = 0;
   options.bin_count = &bins;
   double vertex_frames = 0;
-  const double start = thread_seconds();
+  const double start = d3dmc::bench::thread_seconds();
   d3dmc::dec::decode_stream(s.bytes.data(), s.bytes.size(), options, [&](const d3dmc::dec::DecodedFrame& f) {
     vertex_frames += double(f.frame.positions.size());
   });
-  const double seconds = thread_seconds() - start;
+  const double seconds = d3dmc::bench::thread_seconds() - start;
   s.vertex_frames = vertex_frames;
   s.bins = bins;
   return seconds;

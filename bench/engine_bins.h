@@ -17,8 +17,8 @@
 
 namespace d3dmc::bench {
 
-// The CPU time of this thread.
-inline double engine_thread_seconds() {
+// The CPU time of this thread: what another process on the same core takes is not counted.
+inline double thread_seconds() {
   timespec t{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
@@ -69,7 +69,7 @@ inline double engine_seconds(const EngineBins& bins, int kind, uint64_t* sum) {
   if (!cabac.init(&reader)) throw std::runtime_error("engine bins: CABAC initialization failed");
   ContextState contexts[4] = {};
   uint64_t total = 0;
-  const double start = engine_thread_seconds();
+  const double start = thread_seconds();
   if (kind == 0) {
     for (uint64_t i = 0; i < bins.count; ++i) total += uint64_t(cabac.decision(contexts[i & 3]));
   } else if (kind == 1) {
@@ -77,7 +77,7 @@ inline double engine_seconds(const EngineBins& bins, int kind, uint64_t* sum) {
   } else {
     for (uint64_t i = 0; i < bins.count; i += 8) total += cabac.bypass_bins(8);
   }
-  const double seconds = engine_thread_seconds() - start;
+  const double seconds = thread_seconds() - start;
   if (cabac.decode_terminate() != 1) throw std::runtime_error("engine bins: decoded past their end");
   *sum = total;
   return seconds;
